@@ -1,0 +1,177 @@
+# Build of the Pioneer 2-DX soccer-forward firmware, its tools, tests and benchmarks.
+# GNU Make only; out-of-tree into build/<arch>/. See docs/build.md for every target and variable.
+
+# ---- what we build for -------------------------------------------------------------------------
+HOST_ARCH := $(shell uname -m | sed -e 's/^aarch64$$/arm64/' -e 's/^armv7l$$/armhf/')
+ARCH      ?= $(HOST_ARCH)
+CROSS_COMPILE_arm64 := aarch64-linux-gnu-
+CROSS_COMPILE_armhf := arm-linux-gnueabihf-
+ifneq ($(ARCH),$(HOST_ARCH))
+CROSS_COMPILE ?= $(CROSS_COMPILE_$(ARCH))
+endif
+CXX := $(CROSS_COMPILE)g++
+AR  := $(CROSS_COMPILE)ar
+
+# SAN=1: the same build with AddressSanitizer + UndefinedBehaviorSanitizer, in its own folder.
+SAN ?= 0
+ifeq ($(SAN),1)
+BUILD    := build/$(ARCH)-san
+SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+OPT      := -O1 -g
+else
+BUILD    := build/$(ARCH)
+SANFLAGS :=
+OPT      ?= -O2 -g
+endif
+
+PREFIX  ?= /usr/local
+DESTDIR ?=
+
+# ---- Debian packages: the one list of what the project needs --------------------------------
+DEB_PACKAGES := g++ make pkg-config libeigen3-dev libopencv-dev libinih-dev \
+                libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
+
+# ---- flags ---------------------------------------------------------------------------------------
+CPPFLAGS := -I. -isystem /usr/include/eigen3 -MMD -MP
+CXXFLAGS := -std=c++17 $(OPT) -Wall -Wextra -Wshadow -Wno-psabi $(SANFLAGS)
+LDFLAGS  := $(SANFLAGS)
+OPENCV_CFLAGS := -isystem /usr/include/opencv4
+OPENCV_LIBS   := -lopencv_ml -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
+INIH_LIBS     := -linih
+GTEST_LIBS    := -lgtest -lpthread
+BENCH_LIBS    := -lbenchmark -lpthread
+
+ifeq ($(V),1)
+Q :=
+else
+Q := @
+endif
+
+# ---- modules: one static library per room --------------------------------------------------------
+# Order matters for static linking: a library comes before what it uses.
+MODULES := firmware hal_p2os hal_sim hal behaviors vision
+SRC_firmware  := $(filter-out firmware/main.cpp,$(wildcard firmware/*.cpp))
+SRC_hal_p2os  := $(wildcard hal/p2os/*.cpp)
+SRC_hal_sim   := $(wildcard hal/sim/*.cpp)
+SRC_hal       := $(wildcard hal/*.cpp)
+SRC_behaviors := $(wildcard behaviors/*.cpp)
+SRC_vision    := $(wildcard vision/*.cpp)
+
+obj = $(patsubst %.cpp,$(BUILD)/obj/%.o,$(1))
+lib = $(BUILD)/lib/lib$(1).a
+LIBS := $(foreach m,$(MODULES),$(call lib,$(m)))
+
+define module_rule
+$(call lib,$(1)): $(call obj,$(SRC_$(1)))
+	@mkdir -p $$(@D)
+	@echo "  AR      $$@"
+	$(Q)rm -f $$@ && $(AR) rcs $$@ $$^ && touch $$@
+endef
+$(foreach m,$(MODULES),$(eval $(call module_rule,$(m))))
+
+# The onboard binary: no OpenCV in it.
+FIRMWARE_BIN := $(BUILD)/bin/soccer
+# Tools, tests and benchmarks may use everything, OpenCV included.
+TOOL_SRC   := $(wildcard tools/*.cpp)
+TOOL_BINS  := $(patsubst tools/%.cpp,$(BUILD)/bin/%,$(TOOL_SRC))
+TEST_AREAS := $(notdir $(patsubst %/,%,$(filter %/,$(wildcard tests/*/))))
+TEST_AREAS := $(filter-out bench data,$(TEST_AREAS))
+TEST_BINS  := $(foreach a,$(TEST_AREAS),$(BUILD)/tests/test_$(a))
+BENCH_SRC  := $(wildcard tests/bench/*.cpp)
+BENCH_BINS := $(patsubst tests/bench/%.cpp,$(BUILD)/bench/%,$(BENCH_SRC))
+
+.PHONY: all firmware tools tests bench-bins test run bench cross install clean deps check-deps \
+        check-san fuzz
+.DEFAULT_GOAL := all
+all: firmware tools
+firmware: $(FIRMWARE_BIN)
+tools: $(TOOL_BINS)
+tests: $(TEST_BINS)
+bench-bins: $(BENCH_BINS)
+
+# Onboard code (vision, behaviors, hal, firmware) is compiled without the OpenCV include path,
+# so an OpenCV include there fails to build.
+$(BUILD)/obj/%.o: %.cpp
+	@mkdir -p $(@D)
+	@echo "  CXX     $<"
+	$(Q)$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
+
+$(BUILD)/obj/tools/%.o $(BUILD)/obj/tests/%.o: CPPFLAGS += $(OPENCV_CFLAGS)
+
+$(FIRMWARE_BIN): $(call obj,firmware/main.cpp) $(LIBS)
+	@mkdir -p $(@D)
+	@echo "  LD      $@"
+	$(Q)$(CXX) $(LDFLAGS) -o $@ $< $(LIBS) $(INIH_LIBS) -lpthread
+
+$(BUILD)/bin/%: $(BUILD)/obj/tools/%.o $(LIBS)
+	@mkdir -p $(@D)
+	@echo "  LD      $@"
+	$(Q)$(CXX) $(LDFLAGS) -o $@ $< $(LIBS) $(INIH_LIBS) $(OPENCV_LIBS) -lpthread
+
+# Each folder tests/<area>/ is one GoogleTest binary test_<area>.
+define test_rule
+$(BUILD)/tests/test_$(1): $(call obj,$(wildcard tests/$(1)/*.cpp)) $(LIBS)
+	@mkdir -p $$(@D)
+	@echo "  LD      $$@"
+	$(Q)$(CXX) $(LDFLAGS) -o $$@ $(call obj,$(wildcard tests/$(1)/*.cpp)) $(LIBS) $(INIH_LIBS) \
+	    $(OPENCV_LIBS) $(GTEST_LIBS)
+endef
+$(foreach a,$(TEST_AREAS),$(eval $(call test_rule,$(a))))
+
+$(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(LIBS)
+	@mkdir -p $(@D)
+	@echo "  LD      $@"
+	$(Q)$(CXX) $(LDFLAGS) -o $@ $< $(LIBS) $(INIH_LIBS) $(OPENCV_LIBS) $(BENCH_LIBS)
+
+# ---- dependencies --------------------------------------------------------------------------------
+# check-deps: install what is missing when root on a Debian machine, else print the command.
+check-deps:
+	@missing=""; for p in $(DEB_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	    echo "deps: installing$$missing"; \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing) \
+	      >$(or $(TMPDIR),/tmp)/soccer-deps.log 2>&1 || \
+	      { echo "deps: apt-get failed, see $(or $(TMPDIR),/tmp)/soccer-deps.log"; exit 1; }; \
+	  else \
+	    echo "deps: missing$$missing"; echo "run: sudo apt-get install -y$$missing"; exit 1; \
+	  fi; \
+	fi
+
+deps:
+	apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $(DEB_PACKAGES)
+
+# ---- the main jobs -------------------------------------------------------------------------------
+RUN_ARGS ?=
+run: check-deps
+	@$(MAKE) --no-print-directory all
+	$(BUILD)/bin/soccer --config config/soccer.ini $(RUN_ARGS)
+
+test: check-deps
+	@$(MAKE) --no-print-directory all tests
+	@sh tests/run_tests.sh $(BUILD) $(TEST_BINS)
+
+check-san: check-deps
+	@$(MAKE) --no-print-directory SAN=1 all tests
+	@sh tests/run_tests.sh build/$(ARCH)-san $(patsubst build/$(ARCH)/%,build/$(ARCH)-san/%,$(TEST_BINS))
+
+bench: check-deps
+	@$(MAKE) --no-print-directory bench-bins
+	@for b in $(BENCH_BINS); do echo "== $$b"; $$b --benchmark_min_time=0.2 || exit 1; done
+
+cross:
+	@test -n "$(CROSS_COMPILE)" || { echo "cross: set ARCH=arm64 or ARCH=armhf"; exit 2; }
+	@$(MAKE) --no-print-directory ARCH=$(ARCH) firmware
+
+install: firmware
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/soccer
+	install -m 755 $(FIRMWARE_BIN) $(DESTDIR)$(PREFIX)/bin/soccer
+	install -m 644 config/soccer.ini $(DESTDIR)$(PREFIX)/share/soccer/
+	cp -r models $(DESTDIR)$(PREFIX)/share/soccer/
+
+clean:
+	rm -rf build out
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
