@@ -38,7 +38,7 @@ LDFLAGS  := $(SANFLAGS)
 OPENCV_CFLAGS := -isystem /usr/include/opencv4
 OPENCV_LIBS   := -lopencv_ml -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
 INIH_LIBS     := -linih
-GTEST_LIBS    := -lgtest -lpthread
+GTEST_LIBS    := -lgtest_main -lgtest -lpthread
 BENCH_LIBS    := -lbenchmark -lpthread
 
 ifeq ($(V),1)
