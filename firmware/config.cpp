@@ -1,0 +1,270 @@
+// INI configuration: the key table (every setting once, with type, range and help) and the
+// inih-driven reader that turns any bad input into "FILE:LINE: message".
+#include "firmware/config.hpp"
+
+#include <ini.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace fw {
+namespace {
+
+enum class Type { i64, f32, boolean, text, choice };
+
+struct Key {
+    const char* section;
+    const char* name;
+    Type type;
+    void* (*field)(Config&);
+    double min, max;        // numbers: inclusive range
+    const char* choices;    // choice: names separated by '|', stored as their index (int32)
+    const char* help;
+};
+
+#define FIELD(member) [](Config& c) -> void* { return &c.member; }
+#define I64(sec, key, member, lo, hi, help) {sec, key, Type::i64, FIELD(member), lo, hi, nullptr, help}
+#define F32(sec, key, member, lo, hi, help) {sec, key, Type::f32, FIELD(member), lo, hi, nullptr, help}
+#define BOOL(sec, key, member, help) {sec, key, Type::boolean, FIELD(member), 0, 1, nullptr, help}
+#define TEXT(sec, key, member, help) {sec, key, Type::text, FIELD(member), 0, 0, nullptr, help}
+#define CHOICE(sec, key, member, names, help) {sec, key, Type::choice, FIELD(member), 0, 0, names, help}
+
+const Key kKeys[] = {
+    // [loop] the cyclic executive
+    I64("loop", "period_us", loop.period_us, 1000, 1000000, "cycle period; 58824 = 17 Hz"),
+    I64("loop", "cycles", loop.cycles, 0, 1e12, "cycles to run, 0 = until stopped"),
+    BOOL("loop", "realtime", loop.realtime, "true: real monotonic clock; false: simulated clock"),
+    I64("loop", "telemetry_every", loop.telemetry_every, 1, 100000, "telemetry stage rate divider"),
+    // [camera] frame source and the camera's model and mount
+    CHOICE("camera", "source", camera.source, "sim|sim-odometry|v4l2", "frame source"),
+    TEXT("camera", "device", camera.device, "V4L2 device path (source=v4l2)"),
+    F32("camera", "hfov_deg", camera.model.hfov_deg, 1, 170, "horizontal field of view"),
+    F32("camera", "mount_x_cm", camera.model.mount_x_cm, -50, 50, "lens ahead of the rotation centre"),
+    F32("camera", "mount_y_cm", camera.model.mount_y_cm, -50, 50, "lens to the left of the centre"),
+    F32("camera", "mount_height_cm", camera.model.mount_height_cm, 1, 200, "lens above the floor"),
+    F32("camera", "tilt_deg", camera.model.tilt_deg, -90, 45, "tilt, negative = looking down"),
+    F32("camera", "pan_deg", camera.model.pan_deg, -100, 100, "pan, positive = to the left"),
+    // [robot] the base
+    CHOICE("robot", "port", robot.port, "sim|serial", "robot base: simulated, or P2OS over serial"),
+    TEXT("robot", "device", robot.device, "serial device (port=serial)"),
+    I64("robot", "baud", robot.baud, 9600, 115200, "9600, 19200, 38400, 57600 or 115200"),
+};
+
+#undef FIELD
+#undef I64
+#undef F32
+#undef BOOL
+#undef TEXT
+#undef CHOICE
+
+bool valid_baud(std::int64_t b) {
+    return b == 9600 || b == 19200 || b == 38400 || b == 57600 || b == 115200;
+}
+
+struct Parse {
+    const char* file;
+    Config* cfg;
+    const std::string* text;
+    std::size_t pos = 0;
+    int line = 0;  // line most recently handed to inih
+    std::string error;
+    int error_line = 0;
+    std::set<std::string> seen;
+
+    void fail(const std::string& msg) {
+        if (!error.empty()) return;  // the first error wins
+        error = msg;
+        error_line = line;
+    }
+};
+
+char* read_line(char* str, int num, void* stream) {
+    Parse& p = *static_cast<Parse*>(stream);
+    const std::string& t = *p.text;
+    if (p.pos >= t.size() || num < 2) return nullptr;
+    int n = 0;
+    while (p.pos < t.size() && n < num - 1) {
+        const char ch = t[p.pos++];
+        str[n++] = ch;
+        if (ch == '\n') break;
+    }
+    str[n] = '\0';
+    ++p.line;
+    return str;
+}
+
+std::string where(const Key& k) { return std::string("[") + k.section + "] " + k.name; }
+
+bool set_value(Parse& p, const Key& k, const char* value) {
+    void* f = k.field(*p.cfg);
+    const std::string v = value;
+    auto bad = [&](const std::string& why) {
+        p.fail(where(k) + " = \"" + v + "\": " + why);
+        return false;
+    };
+    switch (k.type) {
+        case Type::i64: {
+            errno = 0;
+            char* end = nullptr;
+            const long long x = std::strtoll(value, &end, 10);
+            if (v.empty() || *end != '\0' || errno == ERANGE) return bad("not an integer");
+            if (x < k.min || x > k.max) {
+                std::ostringstream os;
+                os << "out of range [" << static_cast<long long>(k.min) << ", "
+                   << static_cast<long long>(k.max) << "]";
+                return bad(os.str());
+            }
+            if (std::strcmp(k.name, "baud") == 0 && !valid_baud(x))
+                return bad("not a supported baud rate (9600, 19200, 38400, 57600, 115200)");
+            *static_cast<std::int64_t*>(f) = x;
+            return true;
+        }
+        case Type::f32: {
+            errno = 0;
+            char* end = nullptr;
+            const double x = std::strtod(value, &end);
+            if (v.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(x))
+                return bad("not a number");
+            if (x < k.min || x > k.max) {
+                std::ostringstream os;
+                os << "out of range [" << k.min << ", " << k.max << "]";
+                return bad(os.str());
+            }
+            *static_cast<float*>(f) = static_cast<float>(x);
+            return true;
+        }
+        case Type::boolean:
+            if (v == "true" || v == "1" || v == "yes" || v == "on") {
+                *static_cast<bool*>(f) = true;
+                return true;
+            }
+            if (v == "false" || v == "0" || v == "no" || v == "off") {
+                *static_cast<bool*>(f) = false;
+                return true;
+            }
+            return bad("not a boolean (true/false, 1/0, yes/no, on/off)");
+        case Type::text:
+            if (v.empty()) return bad("empty");
+            *static_cast<std::string*>(f) = v;
+            return true;
+        case Type::choice: {
+            std::int32_t idx = 0;
+            const char* c = k.choices;
+            while (*c) {
+                const char* bar = std::strchr(c, '|');
+                const std::size_t len = bar ? static_cast<std::size_t>(bar - c) : std::strlen(c);
+                if (v.size() == len && std::strncmp(c, value, len) == 0) {
+                    *static_cast<std::int32_t*>(f) = idx;
+                    return true;
+                }
+                ++idx;
+                if (!bar) break;
+                c = bar + 1;
+            }
+            return bad(std::string("not one of ") + k.choices);
+        }
+    }
+    return bad("internal: unknown key type");
+}
+
+int on_key(void* user, const char* section, const char* name, const char* value) {
+    Parse& p = *static_cast<Parse*>(user);
+    bool section_known = false;
+    for (const Key& k : kKeys) {
+        if (std::strcmp(k.section, section) != 0) continue;
+        section_known = true;
+        if (std::strcmp(k.name, name) != 0) continue;
+        const std::string id = std::string(section) + "." + name;
+        if (!p.seen.insert(id).second) {
+            p.fail(where(k) + " given twice");
+            return 0;
+        }
+        return set_value(p, k, value) ? 1 : 0;
+    }
+    if (!section_known)
+        p.fail(section[0] ? std::string("unknown section [") + section + "]"
+                          : std::string("key \"") + name + "\" outside any section");
+    else
+        p.fail(std::string("unknown key \"") + name + "\" in section [" + section + "]");
+    return 0;
+}
+
+}  // namespace
+
+bool load_config_text(const char* name, const std::string& text, Config& cfg, std::string& error) {
+    Parse p;
+    p.file = name;
+    p.cfg = &cfg;
+    p.text = &text;
+    const int rc = ini_parse_stream(read_line, &p, on_key, &p);
+    if (rc == 0 && p.error.empty()) return true;
+    std::ostringstream os;
+    if (rc > 0 && (p.error.empty() || rc < p.error_line))
+        os << name << ":" << rc << ": syntax error (expected [section], key = value or ; comment)";
+    else if (rc < 0)
+        os << name << ": cannot parse (" << rc << ")";
+    else
+        os << name << ":" << p.error_line << ": " << p.error;
+    error = os.str();
+    return false;
+}
+
+bool load_config(const char* path, Config& cfg, std::string& error) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        error = std::string(path) + ": cannot open: " + std::strerror(errno);
+        return false;
+    }
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return load_config_text(path, ss.str(), cfg, error);
+}
+
+void print_config_reference(std::FILE* out, const Config& defaults) {
+    Config c = defaults;
+    const char* section = "";
+    for (const Key& k : kKeys) {
+        if (std::strcmp(section, k.section) != 0) {
+            section = k.section;
+            std::fprintf(out, "\n[%s]\n", section);
+        }
+        void* f = k.field(c);
+        switch (k.type) {
+            case Type::i64:
+                std::fprintf(out, "%s = %lld", k.name, static_cast<long long>(*static_cast<std::int64_t*>(f)));
+                std::fprintf(out, "   ; %s [%g, %g]\n", k.help, k.min, k.max);
+                break;
+            case Type::f32:
+                std::fprintf(out, "%s = %g   ; %s [%g, %g]\n", k.name, *static_cast<float*>(f), k.help, k.min, k.max);
+                break;
+            case Type::boolean:
+                std::fprintf(out, "%s = %s   ; %s\n", k.name, *static_cast<bool*>(f) ? "true" : "false", k.help);
+                break;
+            case Type::text:
+                std::fprintf(out, "%s = %s   ; %s\n", k.name, static_cast<std::string*>(f)->c_str(), k.help);
+                break;
+            case Type::choice: {
+                const std::int32_t idx = *static_cast<std::int32_t*>(f);
+                std::string names = k.choices, chosen;
+                std::int32_t i = 0;
+                std::size_t start = 0;
+                while (true) {
+                    const std::size_t bar = names.find('|', start);
+                    if (i == idx) chosen = names.substr(start, bar == std::string::npos ? std::string::npos : bar - start);
+                    if (bar == std::string::npos) break;
+                    start = bar + 1;
+                    ++i;
+                }
+                std::fprintf(out, "%s = %s   ; %s (%s)\n", k.name, chosen.c_str(), k.help, k.choices);
+                break;
+            }
+        }
+    }
+}
+
+}  // namespace fw

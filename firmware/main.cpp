@@ -1,0 +1,119 @@
+// The onboard binary: reads the config, builds the HAL and the blackboard once, then runs the
+// cyclic executive until the cycle count is reached or SIGINT/SIGTERM, and prints the stats.
+#include <getopt.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "firmware/config.hpp"
+#include "firmware/cycle.hpp"
+#include "firmware/executive.hpp"
+#include "firmware/firmware.hpp"
+#include "hal/clock.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+void usage(std::FILE* out) {
+    std::fprintf(out,
+                 "usage: soccer [--config FILE] [--cycles N] [--realtime] [--stats] [--print-config]\n"
+                 "  --config FILE   INI configuration (default: built-in defaults)\n"
+                 "  --cycles N      stop after N cycles (0 = until SIGINT/SIGTERM)\n"
+                 "  --realtime      real monotonic clock instead of the simulated one\n"
+                 "  --stats         print the cycle table before running\n"
+                 "  --print-config  print every key with its value and range, then exit\n");
+}
+
+bool parse_count(const char* s, std::int64_t& out) {
+    char* end = nullptr;
+    const long long v = std::strtoll(s, &end, 10);
+    if (!*s || *end || v < 0) return false;
+    out = v;
+    return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const option long_opts[] = {{"config", required_argument, nullptr, 'c'},
+                                {"cycles", required_argument, nullptr, 'n'},
+                                {"realtime", no_argument, nullptr, 'r'},
+                                {"stats", no_argument, nullptr, 's'},
+                                {"print-config", no_argument, nullptr, 'p'},
+                                {"help", no_argument, nullptr, 'h'},
+                                {nullptr, 0, nullptr, 0}};
+    const char* config_path = nullptr;
+    std::int64_t cycles = -1;
+    bool realtime = false, show_table = false, print_config = false;
+    int opt;
+    while ((opt = getopt_long(argc, argv, "c:n:rsph", long_opts, nullptr)) != -1) {
+        switch (opt) {
+            case 'c': config_path = optarg; break;
+            case 'n':
+                if (!parse_count(optarg, cycles)) {
+                    std::fprintf(stderr, "soccer: --cycles \"%s\": not a non-negative integer\n", optarg);
+                    return 2;
+                }
+                break;
+            case 'r': realtime = true; break;
+            case 's': show_table = true; break;
+            case 'p': print_config = true; break;
+            case 'h': usage(stdout); return 0;
+            default: usage(stderr); return 2;
+        }
+    }
+    if (optind < argc) {
+        std::fprintf(stderr, "soccer: unexpected argument \"%s\"\n", argv[optind]);
+        usage(stderr);
+        return 2;
+    }
+
+    fw::Config cfg;
+    if (config_path) {
+        std::string err;
+        if (!fw::load_config(config_path, cfg, err)) {
+            std::fprintf(stderr, "%s\n", err.c_str());
+            return 2;
+        }
+    }
+    if (print_config) {
+        fw::print_config_reference(stdout, cfg);
+        return 0;
+    }
+    if (cycles >= 0) cfg.loop.cycles = cycles;
+    if (realtime) cfg.loop.realtime = true;
+    if (!cfg.loop.realtime && cfg.loop.cycles == 0) cfg.loop.cycles = 17 * 60;  // a simulated minute
+
+    hal::MonotonicClock real_clock;
+    hal::SimClock sim_clock;
+    hal::Clock& schedule = cfg.loop.realtime ? static_cast<hal::Clock&>(real_clock) : sim_clock;
+
+    static fw::Firmware firmware;  // static: built once, never on the heap
+    std::string err;
+    if (!firmware.init(cfg, schedule, real_clock, err)) {
+        std::fprintf(stderr, "soccer: %s\n", err.c_str());
+        return 2;
+    }
+    if (show_table) {
+        std::printf("%-10s %9s %6s %-9s %-24s %s\n", "STAGE", "BUDGET_US", "EVERY", "REQUIRED", "INPUTS", "OUTPUTS");
+        for (std::size_t i = 0; i < fw::kCycleStages; ++i) {
+            const auto& s = fw::kCycle[i];
+            std::printf("%-10s %9u %6u %-9s %-24s %s\n", s.name, s.budget_us, s.rate_divider,
+                        s.required ? "yes" : "no", s.inputs, s.outputs);
+        }
+    }
+
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    std::printf("soccer: %s clock, period %lld us, %lld cycles\n", cfg.loop.realtime ? "real" : "simulated",
+                static_cast<long long>(cfg.loop.period_us), static_cast<long long>(cfg.loop.cycles));
+    firmware.run(static_cast<std::uint64_t>(cfg.loop.cycles), &g_stop);
+    firmware.stop();
+    fw::print_stats(firmware.executive(), stdout);
+    return 0;
+}

@@ -1,0 +1,25 @@
+#!/bin/sh
+# Runs every GoogleTest binary given, then prints one summary line: "tests: N passed, N failed".
+# Usage: run_tests.sh BUILD_DIR TEST_BIN... ; exit status non-zero when anything failed.
+build=$1; shift
+passed=0; failed=0; broken=""
+log=${TMPDIR:-/tmp}/soccer-tests.$$
+for t in "$@"; do
+  name=$(basename "$t")
+  "$t" --gtest_brief=1 >"$log" 2>&1
+  rc=$?
+  p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
+  f=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
+  p=${p:-0}; f=${f:-0}
+  if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
+    # crashed or exited without a gtest summary: count the binary as one failure
+    f=1; broken="$broken $name"
+  fi
+  [ "$f" -ne 0 ] && cat "$log"
+  echo "$name: $p passed, $f failed"
+  passed=$((passed + p)); failed=$((failed + f))
+done
+rm -f "$log"
+[ -n "$broken" ] && echo "crashed or no summary:$broken"
+echo "tests: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
