@@ -1,6 +1,10 @@
 // The onboard binary: reads the config, builds the HAL and the blackboard once, then runs the
 // cyclic executive until the cycle count is reached or SIGINT/SIGTERM, and prints the stats.
 #include <getopt.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
 
 #include <csignal>
 #include <cstdio>
@@ -27,6 +31,21 @@ void usage(std::FILE* out) {
                  "  --realtime      real monotonic clock instead of the simulated one\n"
                  "  --stats         print the cycle table before running\n"
                  "  --print-config  print every key with its value and range, then exit\n");
+}
+
+// Real-time set-up, once, before the first cycle (as cyclictest does): lock memory, ask for
+// SCHED_FIFO, touch the stack. Says plainly what was not permitted; never fails the run.
+void realtime_setup() {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+        std::fprintf(stderr, "soccer: mlockall not permitted (%s): pages may fault in the loop\n",
+                     std::strerror(errno));
+    sched_param sp{};
+    sp.sched_priority = 80;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
+        std::fprintf(stderr, "soccer: SCHED_FIFO not permitted (%s): running SCHED_OTHER\n",
+                     std::strerror(errno));
+    volatile unsigned char stack[64 * 1024];
+    for (std::size_t i = 0; i < sizeof stack; i += 4096) stack[i] = 0;
 }
 
 bool parse_count(const char* s, std::int64_t& out) {
@@ -108,6 +127,7 @@ int main(int argc, char** argv) {
         }
     }
 
+    if (cfg.loop.realtime) realtime_setup();
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     std::printf("soccer: %s clock, period %lld us, %lld cycles\n", cfg.loop.realtime ? "real" : "simulated",
