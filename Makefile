@@ -163,6 +163,8 @@ bench: check-deps
 
 cross:
 	@test -n "$(CROSS_COMPILE)" || { echo "cross: set ARCH=arm64 or ARCH=armhf"; exit 2; }
+	@command -v $(CXX) >/dev/null || { echo "cross: $(CXX) not found; install it with:"; \
+	  echo "  apt-get install g++-$(patsubst %-,%,$(CROSS_COMPILE)) libinih-dev:$(ARCH)"; exit 2; }
 	@$(MAKE) --no-print-directory ARCH=$(ARCH) firmware
 
 install: firmware

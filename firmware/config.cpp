@@ -41,8 +41,7 @@ const Key kKeys[] = {
     BOOL("loop", "realtime", loop.realtime, "true: real monotonic clock; false: simulated clock"),
     I64("loop", "telemetry_every", loop.telemetry_every, 1, 100000, "telemetry stage rate divider"),
     // [camera] frame source and the camera's model and mount
-    CHOICE("camera", "source", camera.source, "sim|sim-odometry|v4l2", "frame source"),
-    TEXT("camera", "device", camera.device, "V4L2 device path (source=v4l2)"),
+    CHOICE("camera", "source", camera.source, "sim|sim-odometry", "frame source: simulated camera, or rendered from the real base's odometry"),
     F32("camera", "hfov_deg", camera.model.hfov_deg, 1, 170, "horizontal field of view"),
     F32("camera", "mount_x_cm", camera.model.mount_x_cm, -50, 50, "lens ahead of the rotation centre"),
     F32("camera", "mount_y_cm", camera.model.mount_y_cm, -50, 50, "lens to the left of the centre"),

@@ -16,10 +16,9 @@ struct LoopConfig {
     std::int64_t telemetry_every = 17;  // telemetry stage rate divider (once a second at 17 Hz)
 };
 
-enum class CameraSource : std::int32_t { sim = 0, sim_odometry = 1, v4l2 = 2 };
+enum class CameraSource : std::int32_t { sim = 0, sim_odometry = 1 };
 struct CameraConfig {
     CameraSource source = CameraSource::sim;
-    std::string device = "/dev/video0";
     vision::CameraModel model;
 };
 

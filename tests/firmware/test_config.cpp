@@ -35,8 +35,7 @@ TEST(Config, ReadsEveryKindOfValue) {
         "period_us = 50000\n"
         "realtime = yes   ; inline comment\n"
         "[camera]\n"
-        "source = v4l2\n"
-        "device = /dev/video2\n"
+        "source = sim-odometry\n"
         "tilt_deg = -20.5\n"
         "[robot]\n"
         "port = serial\n"
@@ -44,8 +43,7 @@ TEST(Config, ReadsEveryKindOfValue) {
     ASSERT_TRUE(r.ok) << r.error;
     EXPECT_EQ(r.cfg.loop.period_us, 50000);
     EXPECT_TRUE(r.cfg.loop.realtime);
-    EXPECT_EQ(r.cfg.camera.source, fw::CameraSource::v4l2);
-    EXPECT_EQ(r.cfg.camera.device, "/dev/video2");
+    EXPECT_EQ(r.cfg.camera.source, fw::CameraSource::sim_odometry);
     EXPECT_FLOAT_EQ(r.cfg.camera.model.tilt_deg, -20.5f);
     EXPECT_EQ(r.cfg.robot.port, fw::RobotPort::serial);
     EXPECT_EQ(r.cfg.robot.baud, 38400);
@@ -77,7 +75,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"[camera]\ntilt_deg = -95\n", "test.ini:2: [camera] tilt_deg = \"-95\": out of range [-90, 45]"},
         BadCase{"[loop]\nrealtime = maybe\n",
                 "test.ini:2: [loop] realtime = \"maybe\": not a boolean (true/false, 1/0, yes/no, on/off)"},
-        BadCase{"[camera]\nsource = usb\n", "test.ini:2: [camera] source = \"usb\": not one of sim|sim-odometry|v4l2"},
+        BadCase{"[camera]\nsource = usb\n", "test.ini:2: [camera] source = \"usb\": not one of sim|sim-odometry"},
         BadCase{"[robot]\nbaud = 14400\n",
                 "test.ini:2: [robot] baud = \"14400\": not a supported baud rate (9600, 19200, 38400, 57600, 115200)"},
         BadCase{"[loop]\ncycles = 1\ncycles = 2\n", "test.ini:3: [loop] cycles given twice"},
