@@ -2,6 +2,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace vision {
 
@@ -44,6 +45,12 @@ struct View {
 
     Px* row(int y) const { return data + static_cast<std::ptrdiff_t>(y) * stride; }
     Px& at(int x, int y) const { return row(y)[x]; }
+
+    // A writable view is also a read-only one.
+    template <class Q = Px, std::enable_if_t<!std::is_const_v<Q>, int> = 0>
+    operator View<const Q>() const {
+        return View<const Q>{data, width, height, stride};
+    }
 };
 
 template <class Px, int W, int H>

@@ -12,6 +12,7 @@ struct ObjectObservation {
     std::int16_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // bounding box, inclusive
     float bearing_deg = 0;             // + = to the robot's left (counter-clockwise)
     float distance_cm = 0;             // floor distance from the camera's foot point
+    bool range_ok = false;             // distance_cm valid (the pixel's ray meets the plane)
 };
 
 // The ten HALCON region features of the wall-line region that the avoid tree reads

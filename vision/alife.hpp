@@ -1,0 +1,57 @@
+// Artificial Life pixel classifier (thesis 3.2.2): agents living on the work image gather on
+// pixels of the colour classes; the output is the class of the pixels under "+" agents.
+#pragma once
+#include <cstdint>
+
+#include "vision/classifiers.hpp"
+
+namespace vision {
+
+class AlifeClassifier final : public PixelClassifier {
+public:
+    static constexpr int kMaxAgents = 2500;
+    static constexpr int kMaxPixels = 160 * 120;  // largest world (image) supported
+
+    AlifeClassifier() = default;
+    const char* name() const override { return "alife"; }
+    // Seed, agent count (clamped to kMaxAgents and the image's pixel count) and turns per frame.
+    // Takes effect at the next classify (agents are re-placed).
+    void set_params(std::uint64_t seed, int agents, int steps_per_frame);
+    void configure(const Thresholds& t) override { sense_.configure(t); }
+    // Images larger than kMaxPixels get an all-zero map and count in oversize_frames().
+    void classify(View<const Rgb8> rgb, View<const Huv8> huv, View<std::uint8_t> out) override;
+    // Forget the agents' positions: the next frame places them afresh from the seed.
+    void reset() { placed_ = false; }
+
+    int num_agents() const { return num_agents_; }
+    int num_plus() const { return num_plus_; }
+    std::uint32_t oversize_frames() const { return oversize_; }
+    // Which movement rule the agents used in the last frame (thesis names), for tests/docs.
+    enum Move : int { kRandom, kStay, kToCandidate, kGather, kGatherAvoid, kCrowd, kNoForce, kMoveKinds };
+    std::uint32_t move_count(Move m) const { return moves_[m]; }
+
+private:
+    struct Agent {
+        std::int16_t x, y;
+        bool plus;
+    };
+    std::uint32_t rand_below(std::uint32_t n);
+    void place(int w, int h);
+    void turn(int i, View<const Rgb8> rgb, View<const Huv8> huv);
+
+    BruceClassifier sense_;  // how an agent senses the colour under and around it
+    Agent agents_[kMaxAgents] = {};
+    std::int16_t occ_[kMaxPixels] = {};  // agent index on each pixel, -1 none
+    std::uint64_t seed_ = 1;
+    std::uint64_t rng_ = 1;
+    int want_agents_ = kMaxAgents;
+    int steps_ = 1;
+    int num_agents_ = 0;
+    int num_plus_ = 0;
+    int w_ = 0, h_ = 0;
+    bool placed_ = false;
+    std::uint32_t oversize_ = 0;
+    std::uint32_t moves_[kMoveKinds] = {};
+};
+
+}  // namespace vision

@@ -1,0 +1,50 @@
+// The two table-free/table-driven colour classifiers: linear min/max thresholds and Bruce's
+// (CMVision) per-channel bit tables. Same Thresholds in -> identical class maps out.
+#pragma once
+#include <cstdint>
+
+#include "vision/classifier.hpp"
+
+namespace vision {
+
+// Channel order of ClassThresholds::lo/hi.
+enum Channel : int { kR = 0, kG, kB, kH, kU, kV, kNumChannels };
+
+// A level v lies in [lo, hi] (inclusive). lo > hi means the wrapped range [lo, 255] U [0, hi],
+// which is how a hue range across red (e.g. 240..10) is written.
+inline bool in_range(std::uint8_t v, std::uint8_t lo, std::uint8_t hi) {
+    return lo <= hi ? (v >= lo && v <= hi) : (v >= lo || v <= hi);
+}
+
+// Method 1: for every enabled class, 12 comparisons per pixel (the thesis's slowest method).
+class LinearClassifier final : public PixelClassifier {
+public:
+    const char* name() const override { return "linear"; }
+    void configure(const Thresholds& t) override;
+    void classify(View<const Rgb8> rgb, View<const Huv8> huv, View<std::uint8_t> out) override;
+
+private:
+    Thresholds t_{};
+    int active_[kMaxClasses] = {};
+    int num_active_ = 0;
+};
+
+// Method 2: six 256-entry tables, bit k set where the level is in class k's range; membership is
+// R[r] & G[g] & B[b] (two ANDs) & H[h] & U[u] & V[v] (two ANDs), then AND of both spaces.
+class BruceClassifier final : public PixelClassifier {
+public:
+    const char* name() const override { return "bruce"; }
+    void configure(const Thresholds& t) override;
+    void classify(View<const Rgb8> rgb, View<const Huv8> huv, View<std::uint8_t> out) override;
+
+    std::uint8_t classify_pixel(Rgb8 p, Huv8 q) const {
+        const std::uint8_t rgb = static_cast<std::uint8_t>(lut_[kR][p.r] & lut_[kG][p.g] & lut_[kB][p.b]);
+        const std::uint8_t huv = static_cast<std::uint8_t>(lut_[kH][q.h] & lut_[kU][q.u] & lut_[kV][q.v]);
+        return static_cast<std::uint8_t>(rgb & huv);
+    }
+
+private:
+    std::uint8_t lut_[kNumChannels][256] = {};
+};
+
+}  // namespace vision

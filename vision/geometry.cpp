@@ -1,0 +1,65 @@
+// Pinhole ray through a pixel, rotated by tilt then pan, intersected with a horizontal plane.
+#include "vision/geometry.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+namespace vision {
+
+namespace {
+
+constexpr float kDegToRad = 3.14159265358979f / 180.0f;
+
+float focal_px(const CameraModel& cam) {
+    return 0.5f * static_cast<float>(cam.width_px) / std::tan(0.5f * cam.hfov_deg * kDegToRad);
+}
+
+// Columns: the camera's forward, left and up axes in the robot frame (x fwd, y left, z up).
+Eigen::Matrix3f camera_axes(const CameraModel& cam) {
+    const float t = cam.tilt_deg * kDegToRad;
+    const float p = cam.pan_deg * kDegToRad;
+    Eigen::Matrix3f tilt;
+    tilt << std::cos(t), 0, -std::sin(t),
+            0,           1, 0,
+            std::sin(t), 0, std::cos(t);
+    Eigen::Matrix3f pan;
+    pan << std::cos(p), -std::sin(p), 0,
+           std::sin(p), std::cos(p),  0,
+           0,           0,            1;
+    return pan * tilt;
+}
+
+}  // namespace
+
+FloorFix locate(const CameraModel& cam, float u, float v, float plane_z_cm) {
+    const float f = focal_px(cam);
+    const float cu = 0.5f * static_cast<float>(cam.width_px - 1);
+    const float cv = 0.5f * static_cast<float>(cam.height_px - 1);
+    const Eigen::Vector3f ray_cam(1.0f, -(u - cu) / f, -(v - cv) / f);
+    const Eigen::Vector3f d = camera_axes(cam) * ray_cam;
+    const Eigen::Vector3f lens(cam.mount_x_cm, cam.mount_y_cm, cam.mount_height_cm);
+    FloorFix fix;
+    fix.bearing_deg = std::atan2(d.y(), d.x()) / kDegToRad;
+    const float dz = plane_z_cm - lens.z();
+    if ((dz < 0 && d.z() < 0) || (dz > 0 && d.z() > 0)) {
+        const Eigen::Vector3f pt = lens + (dz / d.z()) * d;
+        const Eigen::Vector2f rel(pt.x() - cam.mount_x_cm, pt.y() - cam.mount_y_cm);
+        fix.distance_cm = rel.norm();
+        fix.bearing_deg = std::atan2(rel.y(), rel.x()) / kDegToRad;
+        fix.hit = true;
+    }
+    return fix;
+}
+
+bool project(const CameraModel& cam, float x_cm, float y_cm, float z_cm, float& u, float& v) {
+    const Eigen::Vector3f rel = Eigen::Vector3f(x_cm, y_cm, z_cm) -
+                                Eigen::Vector3f(cam.mount_x_cm, cam.mount_y_cm, cam.mount_height_cm);
+    const Eigen::Vector3f c = camera_axes(cam).transpose() * rel;  // (forward, left, up)
+    if (c.x() <= 1e-6f) return false;
+    const float f = focal_px(cam);
+    u = 0.5f * static_cast<float>(cam.width_px - 1) - f * c.y() / c.x();
+    v = 0.5f * static_cast<float>(cam.height_px - 1) - f * c.z() / c.x();
+    return true;
+}
+
+}  // namespace vision

@@ -1,0 +1,28 @@
+// Where an image point lies on the floor: pinhole camera + mount (CameraModel) -> bearing and
+// floor distance from the camera's foot point. Conventions in docs/vision.md ("Geometry").
+#pragma once
+#include "vision/camera_model.hpp"
+
+namespace vision {
+
+struct FloorFix {
+    float bearing_deg = 0;   // + = left of the robot's heading
+    float distance_cm = 0;   // from the camera's foot point (mount_x, mount_y) on the floor
+    bool hit = false;        // false: the ray does not reach the plane (bearing still valid)
+};
+
+// (u, v): pixel coordinates in the capture image (width_px x height_px of the model), pixel
+// centres at integers, x right, y down. plane_z_cm: height of the plane the point lies on
+// (0 = floor, ball radius for the ball's centre).
+FloorFix locate(const CameraModel& cam, float u, float v, float plane_z_cm);
+
+// Work-image pixel -> capture pixel for a resize factor (centre of the box it averaged).
+inline float work_to_capture(float w, int factor) {
+    return (w + 0.5f) * static_cast<float>(factor) - 0.5f;
+}
+
+// The inverse, for the simulator and tests: pixel where a robot-frame point (cm) projects;
+// false when behind the camera.
+bool project(const CameraModel& cam, float x_cm, float y_cm, float z_cm, float& u, float& v);
+
+}  // namespace vision

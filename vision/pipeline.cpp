@@ -1,0 +1,103 @@
+// Pipeline wiring: which classifier, the work buffers, objects and features into the Percept.
+#include "vision/pipeline.hpp"
+
+#include "vision/geometry.hpp"
+#include "vision/huv.hpp"
+#include "vision/resize.hpp"
+
+namespace vision {
+
+bool Pipeline::init(const VisionConfig& cfg, const char** error) {
+    const char* err = nullptr;
+    if (cfg.resize_factor < 1 || cfg.resize_factor > 8) err = "vision: resize_factor must be 1..8";
+    else if (cfg.alife_agents < 1 || cfg.alife_agents > AlifeClassifier::kMaxAgents)
+        err = "vision: alife_agents must be 1..2500";
+    else if (cfg.alife_steps_per_frame < 1) err = "vision: alife_steps_per_frame must be >= 1";
+    for (int k = 0; k < kMaxClasses && !err; ++k)
+        if (cfg.min_area_px[k] < 0) err = "vision: min_area_px must be >= 0";
+    if (err) {
+        if (error) *error = err;
+        return false;
+    }
+    cfg_ = cfg;
+    linear_.configure(cfg.thresholds);
+    bruce_.configure(cfg.thresholds);
+    alife_.configure(cfg.thresholds);
+    alife_.set_params(cfg.alife_seed, cfg.alife_agents, cfg.alife_steps_per_frame);
+    switch (cfg.classifier) {
+        case ClassifierKind::linear: active_ = &linear_; break;
+        case ClassifierKind::alife: active_ = &alife_; break;
+        default: active_ = &bruce_; break;
+    }
+    return true;
+}
+
+bool Pipeline::resize(View<const Rgb8> capture) {
+    const int f = cfg_.resize_factor;
+    const int w = capture.width / f, h = capture.height / f;
+    frame_ok_ = capture.data != nullptr && w > 0 && h > 0 && capture.width % f == 0 &&
+                capture.height % f == 0 && work_rgb_.set_size(w, h);
+    if (!frame_ok_) {
+        ++bad_frames_;
+        work_rgb_.set_size(0, 0);
+        work_huv_.set_size(0, 0);
+        map_.set_size(0, 0);
+        return false;
+    }
+    work_huv_.set_size(w, h);
+    map_.set_size(w, h);
+    return resize_box(capture, f, view(work_rgb_));
+}
+
+void Pipeline::convert() { rgb_to_huv(work_rgb(), view(work_huv_)); }
+
+void Pipeline::classify_pixels() {
+    active_->classify(work_rgb(), work_huv(), view(map_));
+}
+
+bool Pipeline::classify(View<const Rgb8> capture) {
+    if (!resize(capture)) return false;
+    convert();
+    classify_pixels();
+    return true;
+}
+
+void Pipeline::observe(int region, float plane_z_cm, bool use_bottom, ObjectObservation& o) const {
+    const Region& g = regions_.regions()[region];
+    o.seen = true;
+    o.area_px = g.area;
+    o.cx = static_cast<float>(g.cx);
+    o.cy = static_cast<float>(g.cy);
+    o.x0 = g.x0;
+    o.y0 = g.y0;
+    o.x1 = g.x1;
+    o.y1 = g.y1;
+    const float f = static_cast<float>(cfg_.resize_factor);
+    // A goal stands on the floor: the lower edge of its lowest row is where it meets the floor.
+    const float v = use_bottom ? (static_cast<float>(g.y1) + 1.0f) * f - 0.5f
+                               : work_to_capture(o.cy, cfg_.resize_factor);
+    const FloorFix fix = locate(cfg_.camera, work_to_capture(o.cx, cfg_.resize_factor), v, plane_z_cm);
+    o.bearing_deg = fix.bearing_deg;
+    o.distance_cm = fix.hit ? fix.distance_cm : 0.0f;
+    o.range_ok = fix.hit;
+}
+
+void Pipeline::segment(std::int64_t t_us, Percept& out) {
+    out = Percept{};
+    out.t_us = t_us;
+    if (!frame_ok_) return;
+    regions_.find(class_map());
+    out.run_overflows = regions_.run_overflows();
+    out.region_overflows = regions_.region_overflows();
+    const int ball = regions_.largest(kBallIndex, cfg_.min_area_px[kBallIndex]);
+    const int goal = regions_.largest(kGoalIndex, cfg_.min_area_px[kGoalIndex]);
+    const int line = regions_.largest(kLineIndex, cfg_.min_area_px[kLineIndex]);
+    if (ball >= 0) observe(ball, cfg_.ball_radius_cm, false, out.ball);
+    if (goal >= 0) observe(goal, 0.0f, true, out.goal);
+    if (line >= 0) {
+        observe(line, cfg_.line_height_cm, false, out.line);
+        out.line_seen = region_features(regions_, line, scratch_.scratch(), out.line_features);
+    }
+}
+
+}  // namespace vision

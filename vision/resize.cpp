@@ -1,0 +1,60 @@
+// Box down-sampling: a fast path for the 2x2 case the firmware runs, a general loop otherwise.
+#include "vision/resize.hpp"
+
+#include <cstdint>
+
+namespace vision {
+
+namespace {
+
+void resize2(View<const Rgb8> src, View<Rgb8> dst) {
+    for (int y = 0; y < dst.height; ++y) {
+        const Rgb8* a = src.row(2 * y);
+        const Rgb8* b = src.row(2 * y + 1);
+        Rgb8* o = dst.row(y);
+        for (int x = 0; x < dst.width; ++x) {
+            const Rgb8* p = a + 2 * x;
+            const Rgb8* q = b + 2 * x;
+            // +2 rounds half up: the same as OpenCV's INTER_AREA on exact halves.
+            o[x].r = static_cast<std::uint8_t>((p[0].r + p[1].r + q[0].r + q[1].r + 2) >> 2);
+            o[x].g = static_cast<std::uint8_t>((p[0].g + p[1].g + q[0].g + q[1].g + 2) >> 2);
+            o[x].b = static_cast<std::uint8_t>((p[0].b + p[1].b + q[0].b + q[1].b + 2) >> 2);
+        }
+    }
+}
+
+void resize_n(View<const Rgb8> src, int f, View<Rgb8> dst) {
+    const int n = f * f;
+    for (int y = 0; y < dst.height; ++y) {
+        Rgb8* o = dst.row(y);
+        for (int x = 0; x < dst.width; ++x) {
+            int sr = 0, sg = 0, sb = 0;
+            for (int dy = 0; dy < f; ++dy) {
+                const Rgb8* p = src.row(y * f + dy) + x * f;
+                for (int dx = 0; dx < f; ++dx) {
+                    sr += p[dx].r;
+                    sg += p[dx].g;
+                    sb += p[dx].b;
+                }
+            }
+            o[x].r = static_cast<std::uint8_t>((sr + n / 2) / n);
+            o[x].g = static_cast<std::uint8_t>((sg + n / 2) / n);
+            o[x].b = static_cast<std::uint8_t>((sb + n / 2) / n);
+        }
+    }
+}
+
+}  // namespace
+
+bool resize_box(View<const Rgb8> src, int factor, View<Rgb8> dst) {
+    if (factor < 1 || dst.width != src.width / factor || dst.height != src.height / factor)
+        return false;
+    if (factor == 2) {
+        resize2(src, dst);
+    } else {
+        resize_n(src, factor, dst);
+    }
+    return true;
+}
+
+}  // namespace vision
