@@ -202,6 +202,8 @@ bool region_features(const RegionFinder& rf, int region, const FeatureScratch& s
     out.compactness = static_cast<float>(comp < 1 ? 1 : comp);
     out.convexity = static_cast<float>(F / d.hull_px);
     out.phi = static_cast<float>(phi);
+    // Keep -pi <= phi < pi after rounding to float (float(pi) lies above pi).
+    if (out.phi >= static_cast<float>(kPi)) out.phi = -static_cast<float>(kPi);
     out.mean_length = static_cast<float>(F / d.num_runs);
     out.sr_row2 = g.y1;
     out.sr_col2 = g.x1;
