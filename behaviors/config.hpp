@@ -1,0 +1,62 @@
+// Every speed, threshold and duration the behaviours use, with documented defaults (Pioneer 2-DX
+// limits: 750 mm/s, about 100 deg/s); firmware/config.cpp maps the [behaviors] INI keys onto it.
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace behaviors {
+
+struct BehaviorConfig {
+    // ---- output limits (every command is clamped to these) ----
+    float max_trans_mm_s = 750.0f;     // Pioneer 2-DX top speed (MobileSim: 0.75 m/s)
+    float max_rot_deg_s = 100.0f;      // about 1.74 rad/s, the base's limit
+
+    // ---- memory ----
+    float centre_band_deg = 6.0f;      // |bearing| <= this: the object is remembered as centred
+    std::int64_t forget_us = 0;        // a side older than this becomes unknown; 0 = never
+    std::int64_t seed = 1;             // random turn side when no side was ever seen
+
+    // ---- ball in the gripper (camera only: a big blob at the bottom centre of the 80x60
+    // image); see ball_in_gripper() in memory.hpp. Tune these in simulation. ----
+    std::int64_t grip_min_area_px = 120;   // region area at least this (4800 px in the image)
+    std::int64_t grip_bottom_margin_px = 2;  // bounding box reaches within this of the last row
+    float grip_max_offset_px = 14.0f;      // centroid within this of the image's middle column
+    std::int64_t grip_hold_us = 400000;    // ball out of view: still held this long after the
+                                           // last in-gripper sighting (it can drop below the view)
+
+    // ---- finding ball / finding goal: turn on the spot toward the remembered side ----
+    float ball_search_rot_deg_s = 50.0f;
+    float goal_search_rot_deg_s = 30.0f;   // slower: the ball is only held by a fixed gripper
+
+    // ---- approaching ball: centre it and drive onto it ----
+    float approach_max_mm_s = 400.0f;      // far from the ball
+    float approach_min_mm_s = 100.0f;      // at the ball (keeps pushing it into the gripper)
+    float approach_slow_cm = 80.0f;        // below this distance the speed ramps down to min
+    float approach_gain_deg_s_per_deg = 2.0f;  // turn rate per degree of bearing
+    float approach_max_rot_deg_s = 60.0f;
+    float approach_turn_only_deg = 20.0f;  // |bearing| beyond this: turn on the spot first
+
+    // ---- approaching goal: turn with the ball until the goal is centred ----
+    float goal_centred_deg = 4.0f;         // |goal bearing| <= this: centred, shoot
+    float goal_gain_deg_s_per_deg = 1.5f;
+    float goal_max_rot_deg_s = 30.0f;
+    float goal_min_rot_deg_s = 8.0f;       // below this the base barely turns (deadband)
+    float goal_creep_mm_s = 50.0f;         // forward while turning, keeps the ball in the gripper
+
+    // ---- shooting: abrupt speed increase for a set time ----
+    float short_shot_max_goal_cm = 65.0f;  // goal at most this far: short shot (thesis 3.3.1)
+    float short_shot_mm_s = 450.0f;
+    std::int64_t short_shot_us = 800000;
+    float long_shot_mm_s = 750.0f;
+    std::int64_t long_shot_us = 1500000;
+
+    // ---- avoiding: when the tree says collision, back off then turn, for set times ----
+    std::string avoid_collision_label = "1";  // the tree's class meaning "collision" (Fig. 4.1)
+    float avoid_back_mm_s = 200.0f;            // reversing speed (commanded negative)
+    std::int64_t avoid_back_us = 700000;
+    float avoid_turn_deg_s = 60.0f;
+    std::int64_t avoid_turn_us = 900000;
+    float avoid_line_side_deg = 8.0f;  // line centroid beyond this bearing: turn away from it
+};
+
+}  // namespace behaviors

@@ -1,0 +1,46 @@
+// The memory module of thesis section 3.3: the last direction (left / right / centred) in which
+// the ball and the goal were seen, and when; plus the ball-in-gripper state. Every behaviour
+// reads it; only the controller writes it, once per percept.
+#pragma once
+#include <cstdint>
+
+#include "behaviors/config.hpp"
+#include "vision/percept.hpp"
+
+namespace behaviors {
+
+enum class Side : std::uint8_t { unknown, left, centre, right };
+const char* side_name(Side s);
+
+// Side of a bearing (+ = left) with a centre band of +-centre_band_deg.
+Side side_of(float bearing_deg, float centre_band_deg);
+
+struct Sighting {
+    Side side = Side::unknown;     // where it was last seen
+    Side lateral = Side::unknown;  // the last left/right side (a centred sighting keeps it)
+    bool seen_now = false;         // seen in the newest percept
+    std::int64_t last_seen_us = -1;  // cycle time of the last sighting; -1 = never
+    float bearing_deg = 0;         // at the last sighting
+    float distance_cm = 0;
+
+    // Microseconds since the last sighting; -1 when never seen.
+    std::int64_t age_us(std::int64_t now_us) const { return last_seen_us < 0 ? -1 : now_us - last_seen_us; }
+};
+
+// The one place that decides from the image whether the ball sits in the gripper: seen, large,
+// reaching the bottom rows and horizontally centred (thresholds in BehaviorConfig::grip_*).
+bool ball_in_gripper(const vision::ObjectObservation& ball, const BehaviorConfig& cfg);
+
+struct Memory {
+    Sighting ball;
+    Sighting goal;
+    bool ball_held = false;
+    std::int64_t held_since_us = -1;
+    std::int64_t held_last_us = -1;  // last cycle ball_in_gripper() was true
+
+    void update(const vision::Percept& p, std::int64_t now_us, const BehaviorConfig& cfg);
+    // A shot releases the ball: forget the held state at once rather than after grip_hold_us.
+    void release();
+};
+
+}  // namespace behaviors

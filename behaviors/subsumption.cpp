@@ -1,0 +1,230 @@
+// One control cycle: update memory, decide which levels are active, apply the wiring's
+// suppressions and inhibitions, and run the one module whose output reaches the motors.
+#include "behaviors/subsumption.hpp"
+
+#include <cmath>
+
+#include "behaviors/line_schema.hpp"
+
+namespace behaviors {
+
+Side SideRng::next_side() {
+    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return (z >> 63) ? Side::left : Side::right;
+}
+
+namespace {
+
+float clampf(float v, float lim) { return v > lim ? lim : (v < -lim ? -lim : v); }
+
+float turn_sign(Side s) { return s == Side::left ? 1.0f : -1.0f; }
+
+}  // namespace
+
+bool Controller::init(const BehaviorConfig& cfg, const J48Tree& avoid_tree, std::string& error) {
+    if (avoid_tree.empty()) {
+        error = "behaviors: the avoid tree is not loaded";
+        return false;
+    }
+    if (avoid_tree.attribute_count() != kLineAttributeCount) {
+        error = "behaviors: the avoid tree was not read with the line-feature schema";
+        return false;
+    }
+    const int c = avoid_tree.class_index(cfg.avoid_collision_label);
+    if (c < 0) {
+        error = "behaviors: the avoid tree has no class '" + cfg.avoid_collision_label +
+                "' (avoid_collision_label)";
+        return false;
+    }
+    cfg_ = cfg;
+    tree_ = &avoid_tree;
+    collision_class_ = c;
+    reset();
+    return true;
+}
+
+void Controller::reset() {
+    memory_ = Memory{};
+    rng_ = SideRng(static_cast<std::uint64_t>(cfg_.seed));
+    report_ = ArbiterReport{};
+    stats_ = ControllerStats{};
+    search_drawn_ = Side::unknown;
+    search_source_ = -1;
+    shot_start_us_ = shot_end_us_ = -1;
+    shot_mm_s_ = 0;
+    avoid_start_us_ = avoid_turn_at_us_ = avoid_end_us_ = -1;
+    avoid_rot_deg_s_ = 0;
+}
+
+// Search module: turn on the spot toward its input side. A centred last sighting means "it was
+// straight ahead and is gone": turn toward the last lateral side; no side at all: a random one,
+// drawn once per search so the robot does not dither.
+void Controller::command_search(Side side, Side lateral, float rot_deg_s, bool goal_input, MotionCommand& out) {
+    const int source = goal_input ? 1 : 0;
+    if (source != search_source_) {
+        search_source_ = source;
+        search_drawn_ = Side::unknown;
+    }
+    Side s = side == Side::centre ? lateral : side;
+    if (s == Side::unknown || s == Side::centre) {
+        if (search_drawn_ == Side::unknown) search_drawn_ = rng_.next_side();
+        s = search_drawn_;
+    }
+    out.trans_mm_s = 0;
+    out.rot_deg_s = static_cast<std::int32_t>(std::lround(turn_sign(s) * rot_deg_s));
+}
+
+// Servo module: turn toward a bearing in proportion to it and drive forward with a speed that
+// ramps down near the target. Its normal input is the ball; approaching goal suppresses it
+// with the goal's bearing, a creep speed and the goal's gains.
+void Controller::command_servo(bool goal_input, MotionCommand& out) {
+    const Sighting& t = goal_input ? memory_.goal : memory_.ball;
+    float gain, max_rot, min_rot, deadband, max_mm_s, min_mm_s, slow_cm, turn_only;
+    if (goal_input) {
+        gain = cfg_.goal_gain_deg_s_per_deg;
+        max_rot = cfg_.goal_max_rot_deg_s;
+        min_rot = cfg_.goal_min_rot_deg_s;
+        deadband = cfg_.goal_centred_deg;
+        max_mm_s = min_mm_s = cfg_.goal_creep_mm_s;
+        slow_cm = 1.0f;
+        turn_only = 180.0f;
+    } else {
+        gain = cfg_.approach_gain_deg_s_per_deg;
+        max_rot = cfg_.approach_max_rot_deg_s;
+        min_rot = 0.0f;
+        deadband = 0.0f;
+        max_mm_s = cfg_.approach_max_mm_s;
+        min_mm_s = cfg_.approach_min_mm_s;
+        slow_cm = cfg_.approach_slow_cm;
+        turn_only = cfg_.approach_turn_only_deg;
+    }
+    float rot = clampf(gain * t.bearing_deg, max_rot);
+    if (std::fabs(t.bearing_deg) > deadband && std::fabs(rot) < min_rot) rot = t.bearing_deg > 0 ? min_rot : -min_rot;
+    float speed = max_mm_s;
+    if (slow_cm > 0 && t.distance_cm < slow_cm) {
+        const float d = t.distance_cm > 0 ? t.distance_cm : 0.0f;
+        speed = min_mm_s + (max_mm_s - min_mm_s) * d / slow_cm;
+    }
+    if (std::fabs(t.bearing_deg) > turn_only) speed = 0;
+    out.trans_mm_s = static_cast<std::int32_t>(std::lround(speed));
+    out.rot_deg_s = static_cast<std::int32_t>(std::lround(rot));
+}
+
+MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us) {
+    memory_.update(p, now_us, cfg_);
+    ArbiterReport r;
+    r.t_us = p.t_us;
+    r.shot_long = report_.shot_long;
+
+    // ---- avoiding (horizontal layer): the tree on the line region, then a timed manoeuvre ----
+    if (p.line_seen && tree_ && !avoid_running(now_us)) {
+        double x[kLineAttributeCount];
+        line_feature_values(p.line_features, x);
+        const int c = tree_->classify(x);
+        ++stats_.tree_queries;
+        if (c < 0) ++stats_.tree_missing;
+        r.tree_class = static_cast<std::int8_t>(c);
+        if (c == collision_class_) {
+            Side away = Side::unknown;
+            if (p.line.seen && std::fabs(p.line.bearing_deg) > cfg_.avoid_line_side_deg)
+                away = p.line.bearing_deg > 0 ? Side::right : Side::left;  // turn away from it
+            if (away == Side::unknown) {
+                const Sighting& target = memory_.ball_held ? memory_.goal : memory_.ball;
+                away = target.lateral;
+            }
+            if (away == Side::unknown) away = rng_.next_side();
+            avoid_start_us_ = now_us;
+            avoid_turn_at_us_ = now_us + cfg_.avoid_back_us;
+            avoid_end_us_ = avoid_turn_at_us_ + cfg_.avoid_turn_us;
+            avoid_rot_deg_s_ = turn_sign(away) * cfg_.avoid_turn_deg_s;
+            ++stats_.avoid_triggers;
+            // A shot that the manoeuvre interrupts is over: resuming it 1.6 s later, from
+            // wherever the robot then points, would not be a shot at the goal.
+            if (shot_running(now_us)) shot_end_us_ = now_us;
+        }
+    }
+
+    // ---- perceptual conditions of each level ----
+    const bool held = memory_.ball_held;
+    const bool goal_seen = memory_.goal.seen_now;
+    const bool goal_centred = goal_seen && std::fabs(memory_.goal.bearing_deg) <= cfg_.goal_centred_deg;
+    const bool avoiding = avoid_running(now_us);
+    if (!avoiding && !shot_running(now_us) && held && goal_centred) {
+        // Start a shot: its length and speed from the goal distance, fixed for the whole shot.
+        const bool long_shot = memory_.goal.distance_cm > cfg_.short_shot_max_goal_cm;
+        shot_start_us_ = now_us;
+        shot_end_us_ = now_us + (long_shot ? cfg_.long_shot_us : cfg_.short_shot_us);
+        shot_mm_s_ = long_shot ? cfg_.long_shot_mm_s : cfg_.short_shot_mm_s;
+        r.shot_long = long_shot;
+        ++(long_shot ? stats_.long_shots : stats_.short_shots);
+        memory_.release();
+    }
+    std::uint8_t active = bit(Behaviour::finding_ball);  // the bottom level always has an output
+    if (memory_.ball.seen_now && !memory_.ball_held) active |= bit(Behaviour::approaching_ball);
+    if (memory_.ball_held && !goal_seen) active |= bit(Behaviour::finding_goal);
+    if (memory_.ball_held && goal_seen && !goal_centred) active |= bit(Behaviour::approaching_goal);
+    if (shot_running(now_us)) active |= bit(Behaviour::shooting);
+    if (avoiding) active |= bit(Behaviour::avoiding);
+
+    // ---- the wiring: suppressions (inputs) and inhibitions (outputs) of active levels ----
+    std::uint8_t suppressed = 0, inhibited = 0;
+    for (const Wire& w : kWiring) {
+        if (!(active & bit(w.from))) continue;
+        (w.link == Link::suppress ? suppressed : inhibited) |= bit(w.to);
+    }
+    // The winner: the highest active level whose output is neither blocked nor taken over.
+    Behaviour winner = Behaviour::none;
+    for (int b = kBehaviourCount - 1; b > 0; --b) {
+        const Behaviour beh = static_cast<Behaviour>(b);
+        if ((active & bit(beh)) && !(inhibited & bit(beh)) && !(suppressed & bit(beh))) {
+            winner = beh;
+            break;
+        }
+    }
+
+    MotionCommand out;
+    out.t_us = p.t_us;
+    switch (winner) {
+        case Behaviour::finding_ball:
+            command_search(memory_.ball.side, memory_.ball.lateral, cfg_.ball_search_rot_deg_s, false, out);
+            break;
+        case Behaviour::finding_goal:  // runs the search module on its suppressing input
+            command_search(memory_.goal.side, memory_.goal.lateral, cfg_.goal_search_rot_deg_s, true, out);
+            break;
+        case Behaviour::approaching_ball: command_servo(false, out); break;
+        case Behaviour::approaching_goal: command_servo(true, out); break;  // on its suppressing input
+        case Behaviour::shooting:
+            out.trans_mm_s = static_cast<std::int32_t>(std::lround(shot_mm_s_));
+            out.rot_deg_s = 0;
+            break;
+        case Behaviour::avoiding:
+            if (now_us < avoid_turn_at_us_) {
+                out.trans_mm_s = static_cast<std::int32_t>(std::lround(-cfg_.avoid_back_mm_s));
+                out.rot_deg_s = 0;
+            } else {
+                out.trans_mm_s = 0;
+                out.rot_deg_s = static_cast<std::int32_t>(std::lround(avoid_rot_deg_s_));
+            }
+            break;
+        case Behaviour::none:
+        case Behaviour::count: break;
+    }
+    if (winner != Behaviour::finding_ball && winner != Behaviour::finding_goal) search_source_ = -1;
+    out.trans_mm_s = static_cast<std::int32_t>(clampf(static_cast<float>(out.trans_mm_s), cfg_.max_trans_mm_s));
+    out.rot_deg_s = static_cast<std::int32_t>(clampf(static_cast<float>(out.rot_deg_s), cfg_.max_rot_deg_s));
+    out.active = winner;
+
+    r.winner = winner;
+    r.active = active;
+    r.suppressed = suppressed;
+    r.inhibited = inhibited;
+    report_ = r;
+    ++stats_.cycles;
+    ++stats_.cycles_in[static_cast<int>(winner)];
+    return out;
+}
+
+}  // namespace behaviors

@@ -1,0 +1,127 @@
+// The control system of thesis section 3.3: memory, the six behaviours and their subsumption
+// wiring (inhibition on outputs, suppression on inputs), one step per percept, allocation-free.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "behaviors/config.hpp"
+#include "behaviors/j48.hpp"
+#include "behaviors/memory.hpp"
+#include "behaviors/motion.hpp"
+#include "vision/percept.hpp"
+
+namespace behaviors {
+
+constexpr int kBehaviourCount = static_cast<int>(Behaviour::count);
+constexpr std::uint8_t bit(Behaviour b) { return static_cast<std::uint8_t>(1u << static_cast<unsigned>(b)); }
+
+// The thesis's two ways a higher level subsumes a lower one (section 2.3.2):
+//  inhibit:  the higher level's output is connected to the lower one's output; while the higher
+//            level is active the lower one's output is blocked.
+//  suppress: the higher level's output is connected to the lower one's input; while the higher
+//            level is active its message replaces the lower one's normal input (the lower
+//            module runs on it, and what comes out is the higher level's command).
+enum class Link : std::uint8_t { inhibit, suppress };
+
+struct Wire {
+    Behaviour from;  // the subsuming (higher) level
+    Behaviour to;    // the subsumed (lower) level
+    Link link;
+    const char* why;
+};
+
+// Levels, lowest first: finding ball, approaching ball, finding goal, approaching goal, shooting
+// (the vertical stack), then avoiding (the horizontal layer that overrides all of them).
+// Finding ball and finding goal share one turn-on-the-spot module (search); approaching ball
+// and approaching goal share one centring module (servo).
+inline constexpr Wire kWiring[] = {
+    {Behaviour::approaching_ball, Behaviour::finding_ball, Link::inhibit, "ball in view: stop searching"},
+    {Behaviour::finding_goal, Behaviour::finding_ball, Link::suppress,
+     "ball held: the goal's remembered side replaces the ball's at the search module's input"},
+    {Behaviour::approaching_goal, Behaviour::approaching_ball, Link::suppress,
+     "ball held, goal in view: the goal's bearing replaces the ball's at the servo's input"},
+    {Behaviour::approaching_goal, Behaviour::finding_ball, Link::inhibit, "goal in view: stop searching"},
+    {Behaviour::shooting, Behaviour::approaching_goal, Link::inhibit, "shot under way"},
+    {Behaviour::shooting, Behaviour::finding_goal, Link::inhibit, "shot under way"},
+    {Behaviour::shooting, Behaviour::approaching_ball, Link::inhibit, "shot under way"},
+    {Behaviour::shooting, Behaviour::finding_ball, Link::inhibit, "shot under way"},
+    {Behaviour::avoiding, Behaviour::shooting, Link::inhibit, "collision ahead"},
+    {Behaviour::avoiding, Behaviour::approaching_goal, Link::inhibit, "collision ahead"},
+    {Behaviour::avoiding, Behaviour::finding_goal, Link::inhibit, "collision ahead"},
+    {Behaviour::avoiding, Behaviour::approaching_ball, Link::inhibit, "collision ahead"},
+    {Behaviour::avoiding, Behaviour::finding_ball, Link::inhibit, "collision ahead"},
+};
+
+// What the arbiter decided this cycle (bit masks use bit(Behaviour)).
+struct ArbiterReport {
+    std::int64_t t_us = 0;
+    Behaviour winner = Behaviour::none;
+    std::uint8_t active = 0;      // levels whose perceptual conditions hold (or whose timer runs)
+    std::uint8_t inhibited = 0;   // levels whose output a higher level blocked
+    std::uint8_t suppressed = 0;  // levels whose input a higher level replaced
+    std::int8_t tree_class = -1;  // avoid tree's answer on this percept; -1: not asked or missing
+    bool shot_long = false;       // the running (or last) shot is a long one
+};
+
+struct ControllerStats {
+    std::uint64_t cycles = 0;
+    std::uint64_t cycles_in[kBehaviourCount] = {};  // cycles each behaviour won
+    std::uint64_t avoid_triggers = 0;   // back-off manoeuvres started
+    std::uint64_t tree_queries = 0;
+    std::uint64_t tree_missing = 0;     // line features the tree could not route (NaN)
+    std::uint64_t short_shots = 0;
+    std::uint64_t long_shots = 0;
+};
+
+// Deterministic random source for the "random side" decisions (splitmix64).
+class SideRng {
+public:
+    explicit SideRng(std::uint64_t seed = 1) : s_(seed) {}
+    Side next_side();
+
+private:
+    std::uint64_t s_;
+};
+
+class Controller {
+public:
+    // tree must outlive the controller; it must be loaded and have cfg.avoid_collision_label as
+    // one of its classes. Returns false with a message otherwise.
+    bool init(const BehaviorConfig& cfg, const J48Tree& avoid_tree, std::string& error);
+    // Back to the state right after init (a new trial), the random source re-seeded.
+    void reset();
+
+    // One cycle: memory, behaviours, arbitration. now_us is the cycle time.
+    MotionCommand step(const vision::Percept& p, std::int64_t now_us);
+
+    const ArbiterReport& report() const { return report_; }
+    const Memory& memory() const { return memory_; }
+    const ControllerStats& stats() const { return stats_; }
+    const BehaviorConfig& config() const { return cfg_; }
+
+private:
+    void command_search(Side side, Side lateral, float rot_deg_s, bool goal_input, MotionCommand& out);
+    void command_servo(bool goal_input, MotionCommand& out);
+    bool avoid_running(std::int64_t now_us) const { return avoid_start_us_ >= 0 && now_us < avoid_end_us_; }
+    bool shot_running(std::int64_t now_us) const { return shot_start_us_ >= 0 && now_us < shot_end_us_; }
+
+    BehaviorConfig cfg_;
+    const J48Tree* tree_ = nullptr;
+    int collision_class_ = -1;
+    Memory memory_;
+    SideRng rng_;
+    ArbiterReport report_;
+    ControllerStats stats_;
+
+    // search module: the random side drawn for the current search, kept until it ends
+    Side search_drawn_ = Side::unknown;
+    int search_source_ = -1;  // 0 ball, 1 goal: a new source draws a new side
+    // shot timer
+    std::int64_t shot_start_us_ = -1, shot_end_us_ = -1;
+    float shot_mm_s_ = 0;
+    // avoid manoeuvre timers: back off until avoid_turn_at_us_, then turn until avoid_end_us_
+    std::int64_t avoid_start_us_ = -1, avoid_turn_at_us_ = -1, avoid_end_us_ = -1;
+    float avoid_rot_deg_s_ = 0;
+};
+
+}  // namespace behaviors

@@ -1,0 +1,450 @@
+// Tests of the memory module, each behaviour on scripted percepts, and the subsumption arbiter
+// (priorities, inhibition / suppression masks, avoid overriding all, determinism).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "behaviors/j48.hpp"
+#include "behaviors/line_schema.hpp"
+#include "behaviors/memory.hpp"
+#include "behaviors/subsumption.hpp"
+
+using namespace behaviors;
+
+namespace {
+
+constexpr std::int64_t kPeriodUs = 58824;  // 17 Hz
+
+const J48Tree& avoid_tree() {
+    static J48Tree tree;
+    static bool loaded = false;
+    if (!loaded) {
+        std::string err;
+        EXPECT_TRUE(tree.load("models/avoid-thesis.j48", line_feature_schema(), err)) << err;
+        loaded = true;
+    }
+    return tree;
+}
+
+vision::ObjectObservation object(float bearing_deg, float distance_cm) {
+    vision::ObjectObservation o;
+    o.seen = true;
+    o.bearing_deg = bearing_deg;
+    o.distance_cm = distance_cm;
+    o.area_px = 40;
+    o.cx = 39.5f - bearing_deg;  // roughly: left of centre for + bearings
+    o.cy = 30;
+    o.x0 = static_cast<std::int16_t>(o.cx - 3);
+    o.x1 = static_cast<std::int16_t>(o.cx + 3);
+    o.y0 = 27;
+    o.y1 = 33;
+    return o;
+}
+
+// The ball as the gripper holds it: a large blob at the bottom centre of the 80x60 image.
+vision::ObjectObservation held_ball() {
+    vision::ObjectObservation o;
+    o.seen = true;
+    o.area_px = 500;
+    o.cx = 39.5f;
+    o.cy = 54;
+    o.x0 = 25;
+    o.x1 = 54;
+    o.y0 = 48;
+    o.y1 = 59;
+    o.bearing_deg = 0;
+    o.distance_cm = 2;
+    return o;
+}
+
+// Line features that the thesis tree routes to "dsrRow21 > 34: 1" (collision) or to
+// "dMeanLength > 12.299213: 0" (none).
+vision::LineFeatures collision_line() {
+    vision::LineFeatures f;
+    f.sr_row2 = 50;
+    return f;
+}
+vision::LineFeatures clear_line() {
+    vision::LineFeatures f;
+    f.sr_row2 = 20;
+    f.phi = 0;
+    f.cont_length = 100;
+    f.mean_length = 20;
+    return f;
+}
+
+struct Rig {
+    Controller c;
+    std::int64_t now_us = 0;
+    explicit Rig(const BehaviorConfig& cfg = BehaviorConfig{}) {
+        std::string err;
+        EXPECT_TRUE(c.init(cfg, avoid_tree(), err)) << err;
+    }
+    MotionCommand step(vision::Percept p) {
+        p.t_us = now_us;
+        const MotionCommand m = c.step(p, now_us);
+        now_us += kPeriodUs;
+        return m;
+    }
+};
+
+vision::Percept nothing() { return vision::Percept{}; }
+vision::Percept ball_at(float b, float d) {
+    vision::Percept p;
+    p.ball = object(b, d);
+    return p;
+}
+vision::Percept holding(bool goal, float goal_bearing = 0, float goal_cm = 100) {
+    vision::Percept p;
+    p.ball = held_ball();
+    if (goal) p.goal = object(goal_bearing, goal_cm);
+    return p;
+}
+vision::Percept with_line(vision::Percept p, const vision::LineFeatures& f, float line_bearing = 0) {
+    p.line_seen = true;
+    p.line = object(line_bearing, 40);
+    p.line_features = f;
+    return p;
+}
+
+}  // namespace
+
+TEST(Memory, RemembersSideAndAgeOfBallAndGoal) {
+    BehaviorConfig cfg;
+    Memory m;
+    vision::Percept p;
+    p.ball = object(20, 100);
+    p.goal = object(-3, 150);
+    m.update(p, 1000, cfg);
+    EXPECT_EQ(m.ball.side, Side::left);
+    EXPECT_EQ(m.goal.side, Side::centre);
+    EXPECT_EQ(m.goal.lateral, Side::unknown);
+    m.update(ball_at(-20, 100), 2000, cfg);
+    EXPECT_EQ(m.ball.side, Side::right);
+    EXPECT_EQ(m.goal.side, Side::centre);  // not seen: remembered
+    EXPECT_FALSE(m.goal.seen_now);
+    EXPECT_EQ(m.goal.age_us(5000), 4000);
+    m.update(ball_at(2, 100), 3000, cfg);
+    EXPECT_EQ(m.ball.side, Side::centre);
+    EXPECT_EQ(m.ball.lateral, Side::right);  // a centred sighting keeps the last lateral side
+    EXPECT_EQ(Memory{}.ball.age_us(10), -1);
+}
+
+TEST(Memory, ForgetsAfterForgetUsOnlyWhenSet) {
+    BehaviorConfig cfg;
+    Memory m;
+    m.update(ball_at(20, 100), 0, cfg);
+    m.update(nothing(), 100000000, cfg);
+    EXPECT_EQ(m.ball.side, Side::left);  // default: never forgets
+    cfg.forget_us = 1000000;
+    m.update(nothing(), 100000001, cfg);
+    EXPECT_EQ(m.ball.side, Side::unknown);
+}
+
+TEST(Gripper, LargeBottomCentreBlobIsHeldOthersAreNot) {
+    BehaviorConfig cfg;
+    EXPECT_TRUE(ball_in_gripper(held_ball(), cfg));
+    vision::ObjectObservation o = held_ball();
+    o.area_px = static_cast<std::int32_t>(cfg.grip_min_area_px - 1);
+    EXPECT_FALSE(ball_in_gripper(o, cfg));
+    o = held_ball();
+    o.y1 = static_cast<std::int16_t>(59 - cfg.grip_bottom_margin_px - 1);
+    EXPECT_FALSE(ball_in_gripper(o, cfg));
+    o = held_ball();
+    o.cx = 39.5f + cfg.grip_max_offset_px + 1;
+    EXPECT_FALSE(ball_in_gripper(o, cfg));
+    o = held_ball();
+    o.seen = false;
+    EXPECT_FALSE(ball_in_gripper(o, cfg));
+}
+
+TEST(Gripper, HeldStateBridgesShortDropoutsOnly) {
+    BehaviorConfig cfg;
+    Memory m;
+    m.update(holding(false), 0, cfg);
+    EXPECT_TRUE(m.ball_held);
+    m.update(nothing(), cfg.grip_hold_us, cfg);  // out of view, within the hold time
+    EXPECT_TRUE(m.ball_held);
+    m.update(nothing(), cfg.grip_hold_us + 1, cfg);
+    EXPECT_FALSE(m.ball_held);
+    m.update(holding(false), 10000000, cfg);
+    EXPECT_TRUE(m.ball_held);
+    m.update(ball_at(10, 80), 10000001, cfg);  // seen away from the gripper: released at once
+    EXPECT_FALSE(m.ball_held);
+}
+
+TEST(FindingBall, TurnsTowardTheSideLastSeen) {
+    Rig r;
+    r.step(ball_at(25, 120));  // ball seen on the left
+    MotionCommand m = r.step(nothing());
+    EXPECT_EQ(m.active, Behaviour::finding_ball);
+    EXPECT_EQ(m.trans_mm_s, 0);
+    EXPECT_EQ(m.rot_deg_s, static_cast<int>(BehaviorConfig{}.ball_search_rot_deg_s));
+    r.step(ball_at(-25, 120));
+    m = r.step(nothing());
+    EXPECT_EQ(m.rot_deg_s, -static_cast<int>(BehaviorConfig{}.ball_search_rot_deg_s));
+    r.step(ball_at(1, 120));  // centred, last lateral side right
+    EXPECT_LT(r.step(nothing()).rot_deg_s, 0);
+}
+
+TEST(FindingBall, UnknownSideIsASeededRandomSideKeptForTheSearch) {
+    int left = 0, right = 0;
+    for (int seed = 1; seed <= 40; ++seed) {
+        BehaviorConfig cfg;
+        cfg.seed = seed;
+        Rig a(cfg), b(cfg);
+        const int first = a.step(nothing()).rot_deg_s;
+        EXPECT_NE(first, 0);
+        for (int k = 0; k < 20; ++k) EXPECT_EQ(a.step(nothing()).rot_deg_s, first) << "changed side mid-search";
+        EXPECT_EQ(b.step(nothing()).rot_deg_s, first) << "same seed, other side";
+        (first > 0 ? left : right)++;
+    }
+    EXPECT_GT(left, 5);
+    EXPECT_GT(right, 5);
+}
+
+TEST(ApproachingBall, CentresAndDrivesSlowingNearTheBall) {
+    BehaviorConfig cfg;
+    Rig r(cfg);
+    MotionCommand far_left = r.step(ball_at(10, 200));
+    EXPECT_EQ(far_left.active, Behaviour::approaching_ball);
+    EXPECT_EQ(r.c.report().inhibited & bit(Behaviour::finding_ball), bit(Behaviour::finding_ball));
+    EXPECT_GT(far_left.rot_deg_s, 0);
+    EXPECT_EQ(far_left.trans_mm_s, static_cast<int>(cfg.approach_max_mm_s));
+    MotionCommand right = r.step(ball_at(-10, 200));
+    EXPECT_LT(right.rot_deg_s, 0);
+    MotionCommand near = r.step(ball_at(0, 20));
+    EXPECT_LT(near.trans_mm_s, far_left.trans_mm_s);
+    EXPECT_GE(near.trans_mm_s, static_cast<int>(cfg.approach_min_mm_s));
+    EXPECT_EQ(near.rot_deg_s, 0);
+    MotionCommand wide = r.step(ball_at(cfg.approach_turn_only_deg + 20, 100));
+    EXPECT_EQ(wide.trans_mm_s, 0);  // turn on the spot first
+    EXPECT_EQ(wide.rot_deg_s, static_cast<int>(cfg.approach_max_rot_deg_s));
+}
+
+TEST(ApproachingBall, EndsWhenTheBallIsInTheGripper) {
+    Rig r;
+    EXPECT_EQ(r.step(ball_at(0, 15)).active, Behaviour::approaching_ball);
+    EXPECT_NE(r.step(holding(false)).active, Behaviour::approaching_ball);
+    EXPECT_TRUE(r.c.memory().ball_held);
+}
+
+TEST(FindingGoal, TurnsWithTheBallTowardTheGoalsLastSide) {
+    BehaviorConfig cfg;
+    Rig r(cfg);
+    vision::Percept p = ball_at(0, 100);
+    p.goal = object(-30, 200);  // goal seen on the right while going for the ball
+    r.step(p);
+    MotionCommand m = r.step(holding(false));
+    EXPECT_EQ(m.active, Behaviour::finding_goal);
+    EXPECT_EQ(m.rot_deg_s, -static_cast<int>(cfg.goal_search_rot_deg_s));
+    EXPECT_EQ(m.trans_mm_s, 0);
+    // finding goal runs the search module on its own input: finding ball is suppressed.
+    EXPECT_TRUE(r.c.report().suppressed & bit(Behaviour::finding_ball));
+    EXPECT_TRUE(r.c.report().active & bit(Behaviour::finding_ball));
+}
+
+TEST(ApproachingGoal, TurnsUntilTheGoalIsCentredThenShoots) {
+    BehaviorConfig cfg;
+    Rig r(cfg);
+    MotionCommand m = r.step(holding(true, -15, 150));
+    EXPECT_EQ(m.active, Behaviour::approaching_goal);
+    EXPECT_LT(m.rot_deg_s, 0);
+    EXPECT_GE(-m.rot_deg_s, static_cast<int>(cfg.goal_min_rot_deg_s));
+    EXPECT_LE(-m.rot_deg_s, static_cast<int>(cfg.goal_max_rot_deg_s));
+    EXPECT_EQ(m.trans_mm_s, static_cast<int>(cfg.goal_creep_mm_s));
+    EXPECT_TRUE(r.c.report().suppressed & bit(Behaviour::approaching_ball));
+    m = r.step(holding(true, 6, 150));
+    EXPECT_EQ(m.active, Behaviour::approaching_goal);
+    EXPECT_GT(m.rot_deg_s, 0);
+    m = r.step(holding(true, cfg.goal_centred_deg - 0.5f, 150));
+    EXPECT_EQ(m.active, Behaviour::shooting);
+}
+
+TEST(Shooting, ShortShotUpTo65cmLongShotBeyondEachForItsTime) {
+    BehaviorConfig cfg;
+    struct Case { float goal_cm; bool long_shot; };
+    for (const Case c : {Case{40, false}, Case{65, false}, Case{65.5f, true}, Case{150, true}}) {
+        Rig r(cfg);
+        const MotionCommand first = r.step(holding(true, 0, c.goal_cm));
+        ASSERT_EQ(first.active, Behaviour::shooting) << c.goal_cm;
+        EXPECT_EQ(r.c.report().shot_long, c.long_shot) << c.goal_cm;
+        EXPECT_EQ(first.trans_mm_s, static_cast<int>(c.long_shot ? cfg.long_shot_mm_s : cfg.short_shot_mm_s));
+        EXPECT_EQ(first.rot_deg_s, 0);
+        const std::int64_t dur = c.long_shot ? cfg.long_shot_us : cfg.short_shot_us;
+        // The ball leaves: nothing in view, the shot goes on for its set time, then stops.
+        int shot_cycles = 1;
+        while (r.step(nothing()).active == Behaviour::shooting) ++shot_cycles;
+        EXPECT_EQ(shot_cycles, static_cast<int>((dur + kPeriodUs - 1) / kPeriodUs)) << c.goal_cm;
+        EXPECT_EQ(r.c.stats().long_shots, c.long_shot ? 1u : 0u);
+        EXPECT_EQ(r.c.stats().short_shots, c.long_shot ? 0u : 1u);
+    }
+    // The abrupt increase: the shot's speed is above everything the approach behaviours command.
+    EXPECT_GT(cfg.short_shot_mm_s, cfg.approach_max_mm_s);
+}
+
+TEST(Avoiding, CollisionOverridesEveryOtherBehaviourForItsManoeuvre) {
+    BehaviorConfig cfg;
+    const std::vector<vision::Percept> situations = {nothing(), ball_at(10, 100), holding(false),
+                                                     holding(true, -15), holding(true, 0, 50)};
+    for (const vision::Percept& s : situations) {
+        Rig r(cfg);
+        MotionCommand m = r.step(with_line(s, collision_line()));
+        ASSERT_EQ(m.active, Behaviour::avoiding);
+        EXPECT_EQ(r.c.report().tree_class, avoid_tree().class_index("1"));
+        EXPECT_EQ(m.trans_mm_s, -static_cast<int>(cfg.avoid_back_mm_s));
+        EXPECT_EQ(m.rot_deg_s, 0);
+        const std::uint8_t others = r.c.report().active & ~bit(Behaviour::avoiding);
+        EXPECT_EQ(r.c.report().inhibited & others, others);
+        // The manoeuvre runs for its set time whatever the percepts say, backing off then turning.
+        int back = 1, turn = 0;
+        while (true) {
+            m = r.step(s);
+            if (m.active != Behaviour::avoiding) break;
+            if (m.rot_deg_s == 0) {
+                EXPECT_EQ(turn, 0) << "backed off again after turning";
+                ++back;
+            } else {
+                EXPECT_EQ(std::abs(m.rot_deg_s), static_cast<int>(cfg.avoid_turn_deg_s));
+                EXPECT_EQ(m.trans_mm_s, 0);
+                ++turn;
+            }
+        }
+        EXPECT_EQ(back, static_cast<int>((cfg.avoid_back_us + kPeriodUs - 1) / kPeriodUs));
+        EXPECT_EQ(back + turn,
+                  static_cast<int>((cfg.avoid_back_us + cfg.avoid_turn_us + kPeriodUs - 1) / kPeriodUs));
+        EXPECT_EQ(r.c.stats().avoid_triggers, 1u);
+    }
+}
+
+TEST(Avoiding, NoCollisionLeavesTheOthersInCharge) {
+    Rig r;
+    const MotionCommand m = r.step(with_line(ball_at(5, 100), clear_line()));
+    EXPECT_EQ(m.active, Behaviour::approaching_ball);
+    EXPECT_EQ(r.c.report().tree_class, avoid_tree().class_index("0"));
+}
+
+TEST(Avoiding, InterruptsAShotForGood) {
+    BehaviorConfig cfg;
+    cfg.long_shot_us = 10 * (cfg.avoid_back_us + cfg.avoid_turn_us);  // outlasts the manoeuvre
+    Rig r(cfg);
+    ASSERT_EQ(r.step(holding(true, 0, 150)).active, Behaviour::shooting);
+    ASSERT_EQ(r.step(with_line(nothing(), collision_line())).active, Behaviour::avoiding);
+    MotionCommand m;
+    do m = r.step(nothing());
+    while (m.active == Behaviour::avoiding);
+    EXPECT_EQ(m.active, Behaviour::finding_ball);
+}
+
+TEST(Avoiding, TurnsAwayFromAnOffCentreLineElseTowardTheTarget) {
+    BehaviorConfig cfg;
+    auto turn_after_backing = [&](Rig& r, const vision::Percept& trigger) {
+        r.step(trigger);
+        MotionCommand m;
+        do m = r.step(nothing());
+        while (m.active == Behaviour::avoiding && m.rot_deg_s == 0);
+        return m.rot_deg_s;
+    };
+    Rig a(cfg);
+    EXPECT_LT(turn_after_backing(a, with_line(nothing(), collision_line(), 20)), 0);  // line left: go right
+    Rig b(cfg);
+    EXPECT_GT(turn_after_backing(b, with_line(nothing(), collision_line(), -20)), 0);
+    Rig c(cfg);
+    c.step(ball_at(30, 150));  // ball last seen left, line straight ahead
+    EXPECT_GT(turn_after_backing(c, with_line(nothing(), collision_line(), 0)), 0);
+}
+
+TEST(Avoiding, UnroutableFeaturesAreCountedNotActedOn) {
+    Rig r;
+    vision::LineFeatures f = collision_line();
+    f.sr_row2 = NAN;
+    const MotionCommand m = r.step(with_line(ball_at(0, 100), f));
+    EXPECT_EQ(m.active, Behaviour::approaching_ball);
+    EXPECT_EQ(r.c.stats().tree_missing, 1u);
+    EXPECT_EQ(r.c.report().tree_class, -1);
+}
+
+TEST(Arbiter, WiringPointsFromHigherToLowerLevels) {
+    for (const Wire& w : kWiring) EXPECT_GT(static_cast<int>(w.from), static_cast<int>(w.to)) << w.why;
+}
+
+// Random percept streams: every cycle exactly one active level survives the wiring, it is the
+// winner, it is reported, and every other active level was inhibited or suppressed.
+TEST(Arbiter, ExactlyOneActiveLevelSurvivesEachCycle) {
+    std::srand(7);
+    Rig r;
+    for (int k = 0; k < 5000; ++k) {
+        vision::Percept p;
+        const int kind = std::rand() % 6;
+        if (kind == 1) p = ball_at(static_cast<float>(std::rand() % 60 - 30), 20 + std::rand() % 200);
+        if (kind == 2) p = holding(false);
+        if (kind >= 3) p = holding(true, static_cast<float>(std::rand() % 40 - 20), 30 + std::rand() % 150);
+        if (std::rand() % 10 == 0) p = with_line(p, std::rand() % 2 ? collision_line() : clear_line());
+        const MotionCommand m = r.step(p);
+        const ArbiterReport& rep = r.c.report();
+        ASSERT_NE(m.active, Behaviour::none);
+        EXPECT_EQ(m.active, rep.winner);
+        EXPECT_TRUE(rep.active & bit(rep.winner));
+        const std::uint8_t losers = rep.active & ~bit(rep.winner);
+        EXPECT_EQ((rep.inhibited | rep.suppressed) & losers, losers) << "cycle " << k;
+        EXPECT_FALSE((rep.inhibited | rep.suppressed) & bit(rep.winner));
+        EXPECT_LE(std::abs(m.trans_mm_s), 750);
+        EXPECT_LE(std::abs(m.rot_deg_s), 100);
+    }
+    std::uint64_t sum = 0;
+    for (int b = 0; b < kBehaviourCount; ++b) sum += r.c.stats().cycles_in[b];
+    EXPECT_EQ(sum, 5000u);
+    for (int b = 1; b < kBehaviourCount; ++b) EXPECT_GT(r.c.stats().cycles_in[b], 0u) << behaviour_name(static_cast<Behaviour>(b));
+}
+
+TEST(Arbiter, DeterministicForASeedAndResetReplays) {
+    auto run = [](Rig& r, unsigned stream) {
+        std::srand(stream);
+        std::vector<int> out;
+        for (int k = 0; k < 2000; ++k) {
+            vision::Percept p;
+            const int kind = std::rand() % 5;
+            if (kind == 1) p = ball_at(static_cast<float>(std::rand() % 60 - 30), 100);
+            if (kind == 2) p = holding(false);
+            if (kind == 3) p = holding(true, static_cast<float>(std::rand() % 40 - 20), 100);
+            if (std::rand() % 8 == 0) p = with_line(p, collision_line(), 0);
+            const MotionCommand m = r.step(p);
+            out.push_back(m.trans_mm_s * 1000 + m.rot_deg_s * 10 + static_cast<int>(m.active));
+        }
+        return out;
+    };
+    BehaviorConfig cfg;
+    cfg.seed = 42;
+    Rig a(cfg), b(cfg);
+    const std::vector<int> ra = run(a, 3);
+    EXPECT_EQ(ra, run(b, 3));
+    a.c.reset();
+    a.now_us = 0;
+    EXPECT_EQ(ra, run(a, 3));
+}
+
+TEST(Arbiter, CommandsAreClampedToTheBasesLimits) {
+    BehaviorConfig cfg;
+    cfg.approach_max_mm_s = 2000;
+    cfg.approach_max_rot_deg_s = 400;
+    cfg.approach_gain_deg_s_per_deg = 50;
+    Rig r(cfg);
+    const MotionCommand m = r.step(ball_at(10, 300));
+    EXPECT_EQ(m.trans_mm_s, 750);
+    EXPECT_EQ(m.rot_deg_s, 100);
+}
+
+TEST(Controller, InitRefusesAMissingTreeOrCollisionClass) {
+    Controller c;
+    std::string err;
+    J48Tree empty;
+    EXPECT_FALSE(c.init(BehaviorConfig{}, empty, err));
+    EXPECT_NE(err.find("not loaded"), std::string::npos);
+    BehaviorConfig cfg;
+    cfg.avoid_collision_label = "crash";
+    EXPECT_FALSE(c.init(cfg, avoid_tree(), err));
+    EXPECT_NE(err.find("no class 'crash'"), std::string::npos) << err;
+}
