@@ -131,19 +131,22 @@ bool PioneerEmulator::baud_mismatch() const {
     return cfgetospeed(&tio) != speed_of(faults_.expect_baud);
 }
 
-void PioneerEmulator::write_out(const std::uint8_t* bytes, std::size_t n) {
+bool PioneerEmulator::write_out(const std::uint8_t* bytes, std::size_t n) {
     std::uint8_t buf[2 * kMaxPacket];
     std::size_t m = 0;
     const bool garble = baud_mismatch();
+    bool intact = !garble;
     for (std::size_t i = 0; i < n && m < sizeof buf; ++i) {
         std::uint8_t b = bytes[i];
         if (faults_.drop_fraction > 0 && rnd01() < faults_.drop_fraction) {
             ++counters_.bytes_dropped;
+            intact = false;
             continue;
         }
         if (faults_.corrupt_fraction > 0 && rnd01() < faults_.corrupt_fraction) {
             b ^= static_cast<std::uint8_t>(1u << (rnd() % 8));
             ++counters_.bytes_corrupted;
+            intact = false;
         }
         if (garble) b = static_cast<std::uint8_t>(b * 37 + 11);  // framing at the wrong speed
         buf[m++] = b;
@@ -152,13 +155,14 @@ void PioneerEmulator::write_out(const std::uint8_t* bytes, std::size_t n) {
     // A full pty buffer (nobody reading) drops the bytes, as a serial line would.
     if (master_ >= 0) (void)!::write(master_, buf, m);
     if (client_fd_ >= 0) (void)!::send(client_fd_, buf, m, MSG_NOSIGNAL);
+    return intact;
 }
 
-void PioneerEmulator::send_packet(const std::uint8_t* body, std::size_t n) {
-    if (faults_.mute) return;
+bool PioneerEmulator::send_packet(const std::uint8_t* body, std::size_t n) {
+    if (faults_.mute) return false;
     std::uint8_t pkt[kMaxPacket];
     const std::size_t len = frame(pkt, sizeof pkt, body, n);
-    if (len) write_out(pkt, len);
+    return len && write_out(pkt, len);
 }
 
 void PioneerEmulator::read_fd(int fd, Receiver& rx, Micros now_us, bool is_tcp) {
@@ -341,9 +345,9 @@ void PioneerEmulator::send_sip() {
     }
     std::uint8_t body[kMaxCount];
     const std::size_t n = encode_sip_body(s, body, sizeof body);
-    if (n) {
-        send_packet(body, n);
-        if (!faults_.mute) ++counters_.sips_sent;
+    if (n && !faults_.mute) {
+        if (send_packet(body, n)) ++counters_.sips_intact;
+        ++counters_.sips_sent;
     }
 }
 

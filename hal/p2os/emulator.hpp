@@ -46,6 +46,7 @@ struct EmulatorCounters {
     std::uint64_t packets_in = 0;
     std::uint64_t cmd_count[256] = {};
     std::uint64_t sips_sent = 0;
+    std::uint64_t sips_intact = 0;   // SIPs that left with no byte dropped or corrupted
     std::uint64_t watchdog_trips = 0;
     std::uint64_t bytes_out = 0, bytes_dropped = 0, bytes_corrupted = 0, garbage_bytes = 0;
     std::uint64_t ignored_in_wait = 0, unsupported = 0, bad_args = 0;
@@ -96,8 +97,9 @@ public:
 
 private:
     void handle(const PacketView& p, Micros now_us);
-    void send_packet(const std::uint8_t* body, std::size_t n);
-    void write_out(const std::uint8_t* bytes, std::size_t n);
+    // Both return true when every byte left unaltered.
+    bool send_packet(const std::uint8_t* body, std::size_t n);
+    bool write_out(const std::uint8_t* bytes, std::size_t n);
     void read_fd(int fd, Receiver& rx, Micros now_us, bool is_tcp);
     void move(Micros now_us);
     void send_sip();

@@ -91,6 +91,8 @@ TEST(P2osSerial, ReadReportsWouldBlockThenData) {
 
 // Fill the pty until the kernel refuses (EAGAIN), then drain it: every byte arrives exactly
 // once and in order, i.e. a partial write resumed where it stopped instead of restarting.
+std::uint8_t pattern(std::uint32_t v) { return static_cast<std::uint8_t>(v * 7 + (v >> 8)); }
+
 TEST(P2osSerial, PartialWritesResumeWhereTheyStopped) {
     Pty pty;
     SerialPort port;
@@ -100,7 +102,7 @@ TEST(P2osSerial, PartialWritesResumeWhereTheyStopped) {
     std::uint64_t queued = 0;
     for (int round = 0; round < 4000 && got.size() < 400'000; ++round) {
         std::uint8_t chunk[200];
-        for (auto& c : chunk) c = static_cast<std::uint8_t>(next_value++ * 7 + (next_value >> 8));
+        for (auto& c : chunk) c = pattern(next_value++);
         while (!port.queue(chunk, sizeof chunk)) {
             // Queue full: the kernel buffer is full too. Read some on the far side.
             ASSERT_NE(port.flush(0), PortStatus::lost);
@@ -117,8 +119,7 @@ TEST(P2osSerial, PartialWritesResumeWhereTheyStopped) {
     ASSERT_EQ(got.size(), queued);
     std::uint32_t v = 0;
     for (std::size_t i = 0; i < got.size(); ++i, ++v) {
-        const auto want = static_cast<std::uint8_t>(v * 7 + ((v + 1) >> 8));
-        ASSERT_EQ(got[i], want) << "byte " << i;
+        ASSERT_EQ(got[i], pattern(v)) << "byte " << i;
     }
     EXPECT_GT(port.counters().would_block, 0u);
     EXPECT_GT(port.counters().partial_writes, 0u);

@@ -1,0 +1,333 @@
+// The P2OS driver against the robot emulator over a real pty, on the real clock with bounded
+// waits: handshake, a robot already streaming, motion and odometry round trip, VEL2, watchdog
+// fed by PULSE, link loss -> zero within one period and reconnect within 1 s, corrupted bytes,
+// a vanishing device, shutdown order, baud search, and the per-cycle byte budget.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "hal/clock.hpp"
+#include "hal/p2os/codec.hpp"
+#include "hal/p2os/driver.hpp"
+#include "hal/p2os/emulator.hpp"
+
+using namespace hal::p2os;
+using hal::BaseCommand;
+using hal::BaseState;
+using hal::BaseStatus;
+using hal::Micros;
+
+namespace {
+constexpr Micros kCycleUs = 58'824;  // 17 Hz
+constexpr Micros kEmuTickUs = 2'000;
+
+std::string unique_link() {
+    static int n = 0;
+    return "/tmp/p2os_emu_" + std::to_string(getpid()) + "_" + std::to_string(n++);
+}
+
+// One emulator and one driver, stepped the way the executive would: the emulator every 2 ms,
+// the driver once per 58.8 ms cycle (poll, then command).
+struct Rig {
+    explicit Rig(const EmulatorConfig& ec = EmulatorConfig{}) : link(unique_link()), emu(ec) {
+        EXPECT_TRUE(emu.open_pty(link.c_str())) << emu.error();
+        std::snprintf(cfg.port, sizeof cfg.port, "%s", link.c_str());
+        cfg.cycle_us = kCycleUs;
+    }
+    ~Rig() {
+        drv.reset();
+        unlink(link.c_str());
+    }
+    void start() {
+        drv = std::make_unique<P2osDriver>(cfg);
+        ASSERT_TRUE(drv->open(clk.now_us())) << drv->error();
+        next_cycle = clk.now_us();
+    }
+    // Runs until pred() holds after a driver cycle or max_us passes; returns whether it held.
+    template <typename Pred>
+    bool run_until(Micros max_us, Pred pred) {
+        const Micros end = clk.now_us() + max_us;
+        for (;;) {
+            const Micros now = clk.now_us();
+            emu.step(now);
+            if (drv && now >= next_cycle) {
+                status = drv->poll(st, now);
+                if (!drv->done()) drv->command(cmd, now);
+                ++cycles;
+                next_cycle += kCycleUs;
+                if (next_cycle < now) next_cycle = now + kCycleUs;
+                if (pred()) return true;
+            }
+            if (now >= end) return false;
+            clk.sleep_until_us(now + kEmuTickUs);
+        }
+    }
+    void run_for(Micros us) {
+        run_until(us, [] { return false; });
+    }
+    bool connect(Micros max_us = 1'500'000) {
+        return run_until(max_us, [&] { return drv->state() == LinkState::running; });
+    }
+    // A cycle never carries more than the baud allows.
+    void expect_budget_kept() const {
+        ASSERT_TRUE(drv);
+        EXPECT_LE(static_cast<std::int64_t>(drv->counters().max_tx_bytes_per_call),
+                  drv->cycle_budget_bytes());
+    }
+
+    std::string link;
+    PioneerEmulator emu;
+    P2osConfig cfg;
+    std::unique_ptr<P2osDriver> drv;
+    hal::MonotonicClock clk;
+    Micros next_cycle = 0;
+    BaseState st;
+    BaseStatus status = BaseStatus::link_down;
+    BaseCommand cmd;
+    int cycles = 0;
+};
+}  // namespace
+
+TEST(P2osDriverEmu, HandshakeOpensEnablesSilencesSonarAndResetsOdometry) {
+    Rig rig;
+    rig.start();
+    ASSERT_TRUE(rig.connect()) << link_state_name(rig.drv->state());
+    EXPECT_EQ(rig.status, BaseStatus::ok);
+    EXPECT_STREQ(rig.drv->identity().name, "emu-p2dx");
+    EXPECT_STREQ(rig.drv->identity().robot_class, "Pioneer");
+    EXPECT_STREQ(rig.drv->identity().subclass, "p2dx");
+    EXPECT_EQ(rig.emu.link(), EmuLink::connected);
+    EXPECT_TRUE(rig.emu.motors_enabled());
+    EXPECT_FALSE(rig.emu.sonar_on());
+    EXPECT_EQ(rig.emu.counters().cmd_count[kSetO], 1u);
+    // The order the robot saw: SYNC0 SYNC1 SYNC2 OPEN ENABLE SONAR SETO VEL RVEL (the zero
+    // motion commands before SYNC0 are ignored while it waits).
+    std::uint8_t h[PioneerEmulator::kHistory];
+    const std::size_t n = rig.emu.history(h, sizeof h);
+    const std::uint8_t want[] = {kSync0, kSync1, kSync2, kOpen, kEnable, kSonar, kSetO, kVel, kRVel};
+    std::size_t start = 0;
+    while (start < n && !(h[start] == kSync0 && start + 1 < n && h[start + 1] == kSync1)) ++start;
+    ASSERT_GE(n - start, sizeof want);
+    for (std::size_t i = 0; i < sizeof want; ++i) EXPECT_EQ(h[start + i], want[i]) << i;
+    ASSERT_TRUE(rig.run_until(300'000, [&] { return rig.st.link_ok && rig.st.motors_enabled; }));
+    EXPECT_NEAR(rig.st.battery_v, 13.0, 1e-4);
+    rig.expect_budget_kept();
+}
+
+TEST(P2osDriverEmu, RobotAlreadyStreamingIsClosedAndResynced) {
+    Rig rig;
+    {
+        // An earlier client left the robot connected and streaming.
+        SerialPort raw;
+        ASSERT_TRUE(raw.open(rig.link.c_str(), 9600, 0));
+        for (std::uint8_t c : {kSync0, kSync1, kSync2, kOpen}) {
+            std::uint8_t b[8];
+            raw.queue(b, encode_cmd(b, sizeof b, c));
+            raw.flush(0);
+            Micros t0 = rig.clk.now_us();
+            while (rig.clk.now_us() - t0 < 20'000) {
+                rig.emu.step(rig.clk.now_us());
+                usleep(1000);
+            }
+        }
+        ASSERT_EQ(rig.emu.link(), EmuLink::connected);
+    }
+    rig.run_for(250'000);  // SIPs are now queued on the line
+    rig.start();
+    ASSERT_TRUE(rig.connect(2'000'000)) << link_state_name(rig.drv->state());
+    EXPECT_GE(rig.drv->counters().streaming_closes, 1u);
+    EXPECT_GE(rig.emu.counters().cmd_count[kClose], 1u);
+    EXPECT_EQ(rig.drv->counters().connects, 1u);
+    rig.expect_budget_kept();
+}
+
+TEST(P2osDriverEmu, MotionAndOdometryRoundTrip) {
+    Rig rig;
+    rig.start();
+    ASSERT_TRUE(rig.connect());
+    rig.cmd = {300, 0};
+    rig.run_for(1'200'000);
+    EXPECT_EQ(rig.emu.trans_setpoint_mm_s(), 300);
+    EXPECT_NEAR(rig.emu.pose().trans_mm_s, 300, 1e-6);  // 1 s at 300 mm/s^2 reaches it
+    EXPECT_NEAR(rig.st.left_mm_s, 300, 1);
+    EXPECT_NEAR(rig.st.right_mm_s, 300, 1);
+    rig.cmd = {0, 45};
+    rig.run_for(1'000'000);
+    EXPECT_EQ(rig.emu.rot_setpoint_deg_s(), 45);
+    EXPECT_LT(rig.st.left_mm_s, 0);
+    EXPECT_GT(rig.st.right_mm_s, 0);
+    rig.cmd = {0, 0};
+    ASSERT_TRUE(rig.run_until(1'500'000, [&] {
+        return rig.emu.pose().trans_mm_s == 0 && rig.emu.pose().rot_deg_s == 0 &&
+               rig.st.left_mm_s == 0 && rig.st.right_mm_s == 0;
+    }));
+    rig.run_for(250'000);  // one more SIP of the resting robot
+    const EmulatorPose& p = rig.emu.pose();
+    EXPECT_GT(p.x_mm, 150);
+    EXPECT_GT(p.theta_rad, 0.3);
+    EXPECT_NEAR(rig.st.x_mm, p.x_mm, 1.0);   // 0.84 mm counter steps
+    EXPECT_NEAR(rig.st.y_mm, p.y_mm, 1.0);
+    EXPECT_NEAR(rig.st.theta_rad, p.theta_rad, 0.001);  // 0.0015 rad steps
+    EXPECT_EQ(rig.drv->counters().link_losses, 0u);
+    rig.expect_budget_kept();
+}
+
+TEST(P2osDriverEmu, Vel2CarriesBothWheels) {
+    Rig rig;
+    rig.cfg.use_vel2 = true;
+    rig.start();
+    ASSERT_TRUE(rig.connect());
+    rig.cmd = {200, 30};
+    rig.run_for(300'000);
+    EXPECT_NEAR(rig.emu.trans_setpoint_mm_s(), 200, 10.0);  // 20 mm/s per wheel unit
+    EXPECT_NEAR(rig.emu.rot_setpoint_deg_s(), 30, 3.3);    // 20 mm/s over a 357 mm track
+    EXPECT_GT(rig.emu.counters().cmd_count[kVel2], 0u);
+    EXPECT_EQ(rig.emu.counters().cmd_count[kVel], 0u);
+    rig.expect_budget_kept();
+}
+
+TEST(P2osDriverEmu, PulseFeedsTheWatchdogWhenNothingElseIsSent) {
+    EmulatorConfig ec;
+    ec.watchdog_us = 700'000;
+    Rig rig(ec);
+    rig.cfg.resend_period_us = 60'000'000;  // an unchanged command is not repeated...
+    rig.cfg.pulse_period_us = 300'000;      // ...so only PULSE keeps the robot awake
+    rig.start();
+    ASSERT_TRUE(rig.connect());
+    rig.run_for(1'600'000);
+    EXPECT_EQ(rig.emu.counters().watchdog_trips, 0u);
+    EXPECT_GE(rig.drv->counters().pulses_sent, 4u);
+    EXPECT_GT(rig.emu.counters().cmd_count[kPulse], 4u);
+    // Control: with the driver silent the same watchdog does fire.
+    const Micros t0 = rig.clk.now_us();
+    while (rig.clk.now_us() - t0 < 900'000) {
+        rig.emu.step(rig.clk.now_us());
+        usleep(2000);
+    }
+    EXPECT_EQ(rig.emu.counters().watchdog_trips, 1u);
+}
+
+TEST(P2osDriverEmu, LinkLossZeroesMotorsWithinOnePeriodAndReconnectsWithinOneSecond) {
+    Rig rig;
+    rig.cfg.link_timeout_us = 400'000;
+    rig.start();
+    ASSERT_TRUE(rig.connect());
+    rig.cmd = {300, 10};
+    rig.run_for(500'000);
+    ASSERT_EQ(rig.emu.trans_setpoint_mm_s(), 300);
+    rig.emu.faults().mute = true;  // the robot stops answering (its receive side still works)
+    const Micros t_mute = rig.clk.now_us();
+    Micros t_down = 0;
+    ASSERT_TRUE(rig.run_until(1'500'000, [&] {
+        if (rig.status != BaseStatus::link_down) return false;
+        t_down = rig.clk.now_us();
+        return true;
+    }));
+    EXPECT_FALSE(rig.st.link_ok);
+    EXPECT_EQ(rig.drv->counters().link_losses, 1u);
+    EXPECT_EQ(rig.drv->sent_command().trans_mm_s, 0);
+    // Declared after link_timeout without SIPs (the last SIP came up to 100 ms before mute).
+    EXPECT_GE(t_down - t_mute, rig.cfg.link_timeout_us - 100'000 - kCycleUs);
+    EXPECT_LE(t_down - t_mute, rig.cfg.link_timeout_us + kCycleUs + 5'000);
+    rig.run_for(kCycleUs);
+    // The robot was commanded to zero within one period of the loss being declared.
+    EXPECT_GE(rig.emu.last_zero_command_us(), t_mute);
+    EXPECT_LE(rig.emu.last_zero_command_us(), t_down + kCycleUs);
+    EXPECT_EQ(rig.emu.trans_setpoint_mm_s(), 0);
+    EXPECT_EQ(rig.emu.rot_setpoint_deg_s(), 0);
+    rig.run_for(300'000);
+    rig.emu.faults().mute = false;  // link returns
+    const Micros t_back = rig.clk.now_us();
+    ASSERT_TRUE(rig.connect(1'000'000)) << link_state_name(rig.drv->state());
+    EXPECT_LE(rig.clk.now_us() - t_back, 1'000'000);
+    EXPECT_EQ(rig.drv->counters().connects, 2u);
+    EXPECT_GE(rig.drv->counters().streaming_closes, 1u);
+    // The setpoint is sent again on the new connection.
+    ASSERT_TRUE(rig.run_until(300'000, [&] { return rig.emu.trans_setpoint_mm_s() == 300; }));
+    rig.expect_budget_kept();
+}
+
+TEST(P2osDriverEmu, ToleratesCorruptedAndDroppedBytesAndGarbage) {
+    Rig rig;
+    rig.start();
+    ASSERT_TRUE(rig.connect());
+    EmulatorFaults& f = rig.emu.faults();
+    f.corrupt_fraction = 0.01;
+    f.drop_fraction = 0.005;
+    f.garbage_period_us = 250'000;
+    f.garbage_bytes = 40;
+    rig.cmd = {200, 0};
+    const auto sips0 = rig.drv->counters().sips;
+    const auto intact0 = rig.emu.counters().sips_intact;
+    rig.run_for(2'500'000);
+    EXPECT_EQ(rig.drv->counters().link_losses, 0u);
+    EXPECT_EQ(rig.drv->state(), LinkState::running);
+    const RxCounters& rx = rig.drv->rx_counters();
+    EXPECT_GT(rx.bad_checksum + rx.bad_count + rx.preempted, 0u);
+    EXPECT_GT(rig.emu.counters().bytes_corrupted, 0u);
+    // Every SIP that left the robot intact is received (+-1 in flight at either end), however
+    // much garbage and how many broken packets surround it.
+    const auto intact = static_cast<std::int64_t>(rig.emu.counters().sips_intact - intact0);
+    const auto got = static_cast<std::int64_t>(rig.drv->counters().sips - sips0);
+    EXPECT_GE(intact, 10);
+    EXPECT_LT(intact, 25);  // the faults did hit SIPs
+    EXPECT_NEAR(got, intact, 1);
+    EXPECT_EQ(rig.emu.trans_setpoint_mm_s(), 200);
+    rig.expect_budget_kept();
+}
+
+TEST(P2osDriverEmu, DeviceVanishesAndComesBack) {
+    Rig rig;
+    rig.start();
+    ASSERT_TRUE(rig.connect());
+    rig.emu.vanish();
+    ASSERT_TRUE(rig.run_until(300'000, [&] { return rig.drv->state() == LinkState::port_closed; }));
+    EXPECT_EQ(rig.status, BaseStatus::link_down);
+    EXPECT_EQ(rig.drv->counters().port_losses, 1u);
+    rig.run_for(300'000);
+    ASSERT_TRUE(rig.emu.come_back());
+    const Micros t_back = rig.clk.now_us();
+    ASSERT_TRUE(rig.connect(1'000'000)) << link_state_name(rig.drv->state());
+    EXPECT_LE(rig.clk.now_us() - t_back, 1'000'000);
+    EXPECT_EQ(rig.drv->counters().connects, 2u);
+    rig.expect_budget_kept();
+}
+
+TEST(P2osDriverEmu, ShutdownSendsEnable0ThenClose) {
+    Rig rig;
+    rig.start();
+    ASSERT_TRUE(rig.connect());
+    rig.cmd = {100, 0};
+    rig.run_for(200'000);
+    rig.drv->begin_shutdown(rig.clk.now_us());
+    ASSERT_TRUE(rig.run_until(500'000, [&] { return rig.drv->done(); }));
+    rig.run_for(20'000);
+    EXPECT_EQ(rig.emu.link(), EmuLink::waiting);
+    EXPECT_FALSE(rig.emu.motors_enabled());
+    std::uint8_t h[PioneerEmulator::kHistory];
+    const std::size_t n = rig.emu.history(h, sizeof h);
+    ASSERT_GE(n, 4u);
+    EXPECT_EQ(h[n - 1], kClose);
+    EXPECT_EQ(h[n - 2], kEnable);
+    EXPECT_EQ(rig.emu.trans_setpoint_mm_s(), 0);
+}
+
+TEST(P2osDriverEmu, FindsTheRobotsBaudWhenAllowedToSearch) {
+    Rig rig;
+    rig.emu.faults().expect_baud = 38400;
+    rig.cfg.baud = 9600;
+    rig.cfg.sync_timeout_us = 200'000;
+    rig.start();
+    EXPECT_FALSE(rig.connect(500'000));  // garbage both ways at 9600
+    rig.drv.reset();
+    rig.cfg.try_other_bauds = true;
+    rig.start();
+    ASSERT_TRUE(rig.connect(2'500'000)) << link_state_name(rig.drv->state());
+    EXPECT_GE(rig.drv->counters().sync_timeouts, 2u);
+    rig.expect_budget_kept();
+}
