@@ -16,13 +16,18 @@ struct BehaviorConfig {
     std::int64_t forget_us = 0;        // a side older than this becomes unknown; 0 = never
     std::int64_t seed = 1;             // random turn side when no side was ever seen
 
-    // ---- ball in the gripper (camera only: a big blob at the bottom centre of the 80x60
-    // image); see ball_in_gripper() in memory.hpp. Tune these in simulation. ----
-    std::int64_t grip_min_area_px = 120;   // region area at least this (4800 px in the image)
+    // ---- ball in the gripper: the camera is the only sensor, so "held" is read from the image
+    // (ball_in_gripper() in memory.hpp). With the default CameraModel (lens 30 cm up, 15 cm ahead
+    // of the axle, tilt -25 deg) a 19 cm ball in the sim's fork pocket (centre 36.5 cm ahead of
+    // the axle) is a blob of ~1440 px, rows 30..59, columns 9..70; 2 cm further out its top is
+    // row 27, 8 cm out row 21 with about the same area, so the top row is what tells "held" from
+    // "nearly there" (docs/behaviors.md has the table). Tune these in simulation. ----
+    std::int64_t grip_min_area_px = 800;     // at least this (half the held blob: prongs may hide some)
+    std::int64_t grip_min_top_row_px = 28;   // top of the blob at or below this row: within ~1.5 cm
     std::int64_t grip_bottom_margin_px = 2;  // bounding box reaches within this of the last row
-    float grip_max_offset_px = 14.0f;      // centroid within this of the image's middle column
-    std::int64_t grip_hold_us = 400000;    // ball out of view: still held this long after the
-                                           // last in-gripper sighting (it can drop below the view)
+    float grip_max_offset_px = 8.0f;         // centroid within this of the image's middle column
+    std::int64_t grip_hold_us = 400000;      // ball out of view: still held this long after the
+                                             // last in-gripper sighting (a frame can miss it)
 
     // ---- finding ball / finding goal: turn on the spot toward the remembered side ----
     float ball_search_rot_deg_s = 50.0f;

@@ -25,7 +25,7 @@ Side side_of(float bearing_deg, float centre_band_deg) {
 bool ball_in_gripper(const vision::ObjectObservation& ball, const BehaviorConfig& cfg) {
     if (!ball.seen) return false;
     const float mid_x = 0.5f * static_cast<float>(vision::kWorkWidth - 1);
-    return ball.area_px >= cfg.grip_min_area_px &&
+    return ball.area_px >= cfg.grip_min_area_px && ball.y0 >= cfg.grip_min_top_row_px &&
            ball.y1 >= vision::kWorkHeight - 1 - cfg.grip_bottom_margin_px &&
            std::fabs(ball.cx - mid_x) <= cfg.grip_max_offset_px;
 }

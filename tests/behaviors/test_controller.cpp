@@ -44,19 +44,20 @@ vision::ObjectObservation object(float bearing_deg, float distance_cm) {
     return o;
 }
 
-// The ball as the gripper holds it: a large blob at the bottom centre of the 80x60 image.
+// The ball as the gripper holds it, as a ray cast of the default CameraModel sees a 19 cm ball in
+// the sim's fork pocket: a large blob at the bottom centre of the 80x60 image.
 vision::ObjectObservation held_ball() {
     vision::ObjectObservation o;
     o.seen = true;
-    o.area_px = 500;
+    o.area_px = 1444;
     o.cx = 39.5f;
-    o.cy = 54;
-    o.x0 = 25;
-    o.x1 = 54;
-    o.y0 = 48;
+    o.cy = 46.8f;
+    o.x0 = 9;
+    o.x1 = 70;
+    o.y0 = 30;
     o.y1 = 59;
     o.bearing_deg = 0;
-    o.distance_cm = 2;
+    o.distance_cm = 31;
     return o;
 }
 
@@ -155,6 +156,10 @@ TEST(Gripper, LargeBottomCentreBlobIsHeldOthersAreNot) {
     EXPECT_FALSE(ball_in_gripper(o, cfg));
     o = held_ball();
     o.cx = 39.5f + cfg.grip_max_offset_px + 1;
+    EXPECT_FALSE(ball_in_gripper(o, cfg));
+    o = held_ball();  // 6 cm short of the pocket: as large, but its top is higher
+    o.y0 = 22;
+    o.area_px = 1590;
     EXPECT_FALSE(ball_in_gripper(o, cfg));
     o = held_ball();
     o.seen = false;
