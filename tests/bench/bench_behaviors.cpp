@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&n, args.data());
     Reporter rep;
     benchmark::RunSpecifiedBenchmarks(&rep);
+    std::printf("\n");  // the console reporter leaves a colour-reset code at the line start
     for (const auto& m : rep.medians) {
         const char* name = m.first == "BM_ControllerStep" ? "behaviors.step_ns" : "behaviors.tree_classify_ns";
         std::printf("bench: %s %.1f ns\n", name, m.second);
