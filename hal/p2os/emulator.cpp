@@ -16,6 +16,7 @@
 #include <initializer_list>
 
 #include "hal/p2os/codec.hpp"
+#include "hal/sim/world.hpp"
 
 namespace hal::p2os {
 
@@ -261,6 +262,12 @@ void PioneerEmulator::handle(const PacketView& p, Micros now_us) {
             break;
         case kSetO:
             pose_.x_mm = pose_.y_mm = pose_.theta_rad = 0;
+            if (world_) {
+                const hal::sim::Pose2& o = world_->sample_at(now_us).odom;
+                origin_x_cm_ = o.x_cm;
+                origin_y_cm_ = o.y_cm;
+                origin_th_ = o.theta_rad;
+            }
             break;
         case kSetV:
             if (need_int()) max_trans_ = std::fmin(v, cfg_.max_trans_mm_s);
@@ -308,6 +315,30 @@ void PioneerEmulator::move(Micros now_us) {
     const bool drive = link_ == EmuLink::connected && motors_enabled_ && !watchdog_tripped_;
     const double vt = drive ? std::fmax(-max_trans_, std::fmin(max_trans_, set_trans_)) : 0;
     const double wt = drive ? std::fmax(-max_rot_, std::fmin(max_rot_, set_rot_)) : 0;
+    if (world_) {
+        // Re-command at least every 100 ms so the world's own watchdog never decides.
+        if (vt != world_v_ || wt != world_w_ || now_us - world_cmd_us_ >= 100'000) {
+            world_->command(vt / 10.0, wt * M_PI / 180.0, now_us);
+            world_v_ = vt;
+            world_w_ = wt;
+            world_cmd_us_ = now_us;
+        }
+        world_->advance_to(now_us);
+        const hal::sim::WorldSample& s = world_->sample_at(now_us);
+        const double dx = s.odom.x_cm - origin_x_cm_, dy = s.odom.y_cm - origin_y_cm_;
+        const double c = std::cos(origin_th_), sn = std::sin(origin_th_);
+        pose_.x_mm = 10.0 * (c * dx + sn * dy);
+        pose_.y_mm = 10.0 * (-sn * dx + c * dy);
+        pose_.theta_rad = std::remainder(s.odom.theta_rad - origin_th_, 2 * M_PI);
+        wheel_l_mm_s_ = 10.0 * s.left_cm_s;
+        wheel_r_mm_s_ = 10.0 * s.right_cm_s;
+        pose_.trans_mm_s = (wheel_l_mm_s_ + wheel_r_mm_s_) / 2;
+        pose_.rot_deg_s = (wheel_r_mm_s_ - wheel_l_mm_s_) / (10.0 * world_->config().robot.track_cm) *
+                          180.0 / M_PI;
+        stall_l_ = s.left_stall;
+        stall_r_ = s.right_stall;
+        return;
+    }
     pose_.trans_mm_s = approach(pose_.trans_mm_s, vt, cfg_.accel_mm_s2, cfg_.decel_mm_s2, dt);
     pose_.rot_deg_s =
         approach(pose_.rot_deg_s, wt, cfg_.rot_accel_deg_s2, cfg_.rot_accel_deg_s2, dt);
@@ -316,6 +347,8 @@ void PioneerEmulator::move(Micros now_us) {
     pose_.x_mm += pose_.trans_mm_s * std::cos(mid) * dt;
     pose_.y_mm += pose_.trans_mm_s * std::sin(mid) * dt;
     pose_.theta_rad = std::remainder(pose_.theta_rad + w * dt, 2 * M_PI);
+    wheel_l_mm_s_ = pose_.trans_mm_s - w * kHalfTrackMm;
+    wheel_r_mm_s_ = pose_.trans_mm_s + w * kHalfTrackMm;
 }
 
 void PioneerEmulator::send_sip() {
@@ -327,9 +360,9 @@ void PioneerEmulator::send_sip() {
     s.ypos = static_cast<std::uint16_t>(std::lround(pose_.y_mm / dc) & 0x7FFF);
     long th = std::lround(pose_.theta_rad / cfg_.params.angle_conv);
     s.theta = static_cast<std::int16_t>(th);
-    const double w = pose_.rot_deg_s * M_PI / 180.0;
-    s.left_vel = static_cast<std::int16_t>(std::lround(pose_.trans_mm_s - w * kHalfTrackMm));
-    s.right_vel = static_cast<std::int16_t>(std::lround(pose_.trans_mm_s + w * kHalfTrackMm));
+    s.left_vel = static_cast<std::int16_t>(std::lround(wheel_l_mm_s_));
+    s.right_vel = static_cast<std::int16_t>(std::lround(wheel_r_mm_s_));
+    s.stall_bumpers = static_cast<std::uint16_t>((stall_l_ ? 0x0001 : 0) | (stall_r_ ? 0x0100 : 0));
     s.battery_dv = cfg_.battery_dv;
     s.flags = static_cast<std::uint16_t>((motors_enabled_ ? 1 : 0) | (sonar_on_ ? 0x1E : 0));
     s.compass = 0;

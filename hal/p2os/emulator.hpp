@@ -12,6 +12,10 @@
 #include "hal/p2os/receiver.hpp"
 #include "hal/p2os/sip.hpp"
 
+namespace hal::sim {
+class World;
+}
+
 namespace hal::p2os {
 
 struct EmulatorFaults {
@@ -72,6 +76,12 @@ public:
 
     void step(Micros now_us);
 
+    // Moves the robot in the simulated field instead of the built-in kinematic model: the
+    // world's dynamics (accel limits, slip, walls, odometry error) and its encoders' odometry
+    // go into the SIPs. The emulator keeps its own P2OS watchdog, so give the world a long
+    // watchdog and no command latency (the serial line is the latency). Not owned.
+    void attach_world(hal::sim::World* world) { world_ = world; }
+
     // Fault: the device disappears (pty closed, link removed) and returns on a new pty. The
     // robot keeps its state, as when a USB adapter is pulled out and plugged back in.
     void vanish();
@@ -121,6 +131,12 @@ private:
     double set_trans_ = 0, set_rot_ = 0;
     double max_trans_, max_rot_;
     EmulatorPose pose_;
+    hal::sim::World* world_ = nullptr;
+    double world_v_ = 0, world_w_ = 0;
+    Micros world_cmd_us_ = -1;
+    double origin_x_cm_ = 0, origin_y_cm_ = 0, origin_th_ = 0;  // world odometry at SETO
+    bool stall_l_ = false, stall_r_ = false;
+    double wheel_l_mm_s_ = 0, wheel_r_mm_s_ = 0;
     Micros last_step_us_ = -1, next_sip_us_ = 0, last_cmd_us_ = 0, last_zero_us_ = -1;
     Micros next_garbage_us_ = 0;
     std::uint32_t rng_;

@@ -15,6 +15,7 @@
 #include "hal/p2os/codec.hpp"
 #include "hal/p2os/driver.hpp"
 #include "hal/p2os/emulator.hpp"
+#include "hal/sim/world.hpp"
 
 using namespace hal::p2os;
 using hal::BaseCommand;
@@ -329,5 +330,31 @@ TEST(P2osDriverEmu, FindsTheRobotsBaudWhenAllowedToSearch) {
     rig.start();
     ASSERT_TRUE(rig.connect(2'500'000)) << link_state_name(rig.drv->state());
     EXPECT_GE(rig.drv->counters().sync_timeouts, 2u);
+    rig.expect_budget_kept();
+}
+
+TEST(P2osDriverEmu, WorldBackedEmulatorDrivesTheSimulatedRobot) {
+    hal::sim::WorldConfig wc;
+    wc.robot.watchdog_us = 60'000'000;  // the emulator runs the P2OS watchdog itself
+    wc.robot.command_latency_us = 0;
+    hal::sim::World world(wc);
+    Rig rig;
+    world.reset(7, rig.clk.now_us());
+    rig.emu.attach_world(&world);
+    rig.start();
+    ASSERT_TRUE(rig.connect());
+    const double x0_cm = world.truth().robot.x_cm;
+    rig.cmd = {250, 0};
+    rig.run_for(900'000);
+    rig.cmd = {0, 0};
+    ASSERT_TRUE(rig.run_until(1'500'000, [&] {
+        return world.truth().trans_cm_s == 0 && rig.st.left_mm_s == 0 && rig.st.right_mm_s == 0;
+    }));
+    rig.run_for(250'000);
+    const double moved_mm = 10.0 * (world.truth().robot.x_cm - x0_cm);
+    EXPECT_GT(moved_mm, 80);
+    // The driver's odometry is the world's encoder odometry (since SETO), to the counter step.
+    EXPECT_NEAR(rig.st.x_mm, rig.emu.pose().x_mm, 1.0);
+    EXPECT_NEAR(rig.st.x_mm, moved_mm, 0.05 * moved_mm + 2.0);  // odometry error + slip
     rig.expect_budget_kept();
 }
