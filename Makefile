@@ -177,3 +177,33 @@ clean:
 	rm -rf build out
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
+
+# ==== fuzz: P2OS receiver + SIP parser (owner: hal/p2os) =========================================
+# libFuzzer with clang, ASan + UBSan. `make fuzz` runs FUZZ_SECONDS (default 60); `make fuzz-short`
+# is the bounded run for `make test` (FUZZ_RUNS inputs, default 200000, a few seconds). New
+# inputs go to build/<arch>-fuzz/corpus_p2os; the seeds in tests/fuzz/corpus_p2os stay untouched.
+FUZZ_CXX      ?= clang++
+FUZZ_BUILD    := build/$(ARCH)-fuzz
+FUZZ_CXXFLAGS := -std=c++17 -g -O1 -I. -DP2OS_FUZZ_MAIN -fno-omit-frame-pointer \
+                 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+FUZZ_P2OS_SRC := tests/fuzz/fuzz_p2os.cpp hal/p2os/codec.cpp hal/p2os/receiver.cpp hal/p2os/sip.cpp
+FUZZ_P2OS_BIN := $(FUZZ_BUILD)/fuzz_p2os
+FUZZ_SECONDS  ?= 60
+FUZZ_RUNS     ?= 200000
+
+$(FUZZ_P2OS_BIN): $(FUZZ_P2OS_SRC) $(wildcard hal/p2os/*.hpp)
+	@mkdir -p $(@D) $(FUZZ_BUILD)/corpus_p2os
+	@echo "  FUZZ-LD $@"
+	$(Q)$(FUZZ_CXX) $(FUZZ_CXXFLAGS) $(FUZZ_P2OS_SRC) -o $@
+
+.PHONY: fuzz-short
+fuzz: $(FUZZ_P2OS_BIN)
+	$(FUZZ_P2OS_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=1024 \
+	    -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus_p2os tests/fuzz/corpus_p2os
+
+fuzz-short: $(FUZZ_P2OS_BIN)
+	@$(FUZZ_P2OS_BIN) -runs=$(FUZZ_RUNS) -max_len=1024 -seed=1 -artifact_prefix=$(FUZZ_BUILD)/ \
+	    $(FUZZ_BUILD)/corpus_p2os tests/fuzz/corpus_p2os >$(FUZZ_BUILD)/fuzz-short.log 2>&1 || \
+	    { tail -40 $(FUZZ_BUILD)/fuzz-short.log; echo "fuzz_p2os: FAILED"; exit 1; }
+	@echo "fuzz_p2os: $(FUZZ_RUNS) runs, no crash"
+# ==== end fuzz (hal/p2os) ========================================================================
