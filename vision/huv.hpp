@@ -12,6 +12,10 @@ namespace vision {
 Huv8 rgb_to_huv(Rgb8 p);
 
 // Whole image; sizes of src and dst must agree (false otherwise, dst untouched).
+// Uses AVX2 where the CPU has it (identical results).
 bool rgb_to_huv(View<const Rgb8> src, View<Huv8> dst);
+
+// The portable code alone, for columns from_x.. of every row (tests compare it with AVX2).
+void rgb_to_huv_portable(View<const Rgb8> src, View<Huv8> dst, int from_x = 0);
 
 }  // namespace vision

@@ -1,18 +1,18 @@
 // Box down-sampling: a fast path for the 2x2 case the firmware runs, a general loop otherwise.
 #include "vision/resize.hpp"
 
+#include "vision/simd_x86.hpp"
+
 #include <cstdint>
 
 namespace vision {
 
-namespace {
-
-void resize2(View<const Rgb8> src, View<Rgb8> dst) {
+void resize2_portable(View<const Rgb8> src, View<Rgb8> dst, int from_x) {
     for (int y = 0; y < dst.height; ++y) {
         const Rgb8* a = src.row(2 * y);
         const Rgb8* b = src.row(2 * y + 1);
         Rgb8* o = dst.row(y);
-        for (int x = 0; x < dst.width; ++x) {
+        for (int x = from_x; x < dst.width; ++x) {
             const Rgb8* p = a + 2 * x;
             const Rgb8* q = b + 2 * x;
             // +2 rounds half up: the same as OpenCV's INTER_AREA on exact halves.
@@ -22,6 +22,8 @@ void resize2(View<const Rgb8> src, View<Rgb8> dst) {
         }
     }
 }
+
+namespace {
 
 void resize_n(View<const Rgb8> src, int f, View<Rgb8> dst) {
     const int n = f * f;
@@ -50,7 +52,7 @@ bool resize_box(View<const Rgb8> src, int factor, View<Rgb8> dst) {
     if (factor < 1 || dst.width != src.width / factor || dst.height != src.height / factor)
         return false;
     if (factor == 2) {
-        resize2(src, dst);
+        resize2_portable(src, dst, simd::resize2_avx2(src, dst));
     } else {
         resize_n(src, factor, dst);
     }

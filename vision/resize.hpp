@@ -8,6 +8,10 @@ namespace vision {
 // channel. dst must be exactly (src.width / factor) x (src.height / factor); leftover source
 // columns/rows (when the size is not a multiple) are ignored. Returns false (dst untouched) on a
 // size mismatch or factor < 1. factor 1 copies.
+// Factor 2 uses AVX2 where the CPU has it (identical results).
 bool resize_box(View<const Rgb8> src, int factor, View<Rgb8> dst);
+
+// The portable 2x2 code alone, for output columns from_x.. (tests compare it with AVX2).
+void resize2_portable(View<const Rgb8> src, View<Rgb8> dst, int from_x = 0);
 
 }  // namespace vision

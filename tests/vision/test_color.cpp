@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <vector>
 
 #include "vision/classifiers.hpp"
 #include "vision/huv.hpp"
@@ -55,6 +56,26 @@ TEST(Huv, EveryRgbColourWithinOneLevelOfTheFloatReference) {
     EXPECT_EQ(worst_h, 0);
     // U, V: integer coefficients (-43, -85, 128 vs -43.2, -84.8, 128) and rounding: < 1 level.
     EXPECT_LT(worst_uv, 1.0);
+}
+
+TEST(Huv, FastPathEqualsPortableCodeOnEveryColour) {
+    // All 2^24 colours as one 4096 x 4096 image; rows of 4096 exercise the 16-pixel blocks,
+    // a width of 4095 the scalar tail.
+    std::vector<Rgb8> all(1u << 24);
+    for (std::uint32_t i = 0; i < all.size(); ++i)
+        all[i] = Rgb8{static_cast<std::uint8_t>(i >> 16), static_cast<std::uint8_t>(i >> 8), static_cast<std::uint8_t>(i)};
+    std::vector<Huv8> fast(all.size()), slow(all.size());
+    for (int w : {4096, 4095}) {
+        const vision::View<const Rgb8> src{all.data(), w, 4096, 4096};
+        ASSERT_TRUE(vision::rgb_to_huv(src, vision::View<Huv8>{fast.data(), w, 4096, 4096}));
+        vision::rgb_to_huv_portable(src, vision::View<Huv8>{slow.data(), w, 4096, 4096});
+        for (std::uint32_t i = 0; i < all.size(); ++i) {
+            if (static_cast<int>(i % 4096) >= w) continue;
+            ASSERT_EQ(fast[i].h, slow[i].h) << i;
+            ASSERT_EQ(fast[i].u, slow[i].u) << i;
+            ASSERT_EQ(fast[i].v, slow[i].v) << i;
+        }
+    }
 }
 
 TEST(Huv, GreyHasHueZeroAndNeutralChroma) {
@@ -117,6 +138,25 @@ TEST(Resize, BoxMeanRoundedHalfUpForFactorsOneToFive) {
                 ASSERT_EQ(q.r, static_cast<int>(std::floor(s[0] / (f * f) + 0.5))) << f;
                 ASSERT_EQ(q.g, static_cast<int>(std::floor(s[1] / (f * f) + 0.5))) << f;
                 ASSERT_EQ(q.b, static_cast<int>(std::floor(s[2] / (f * f) + 0.5))) << f;
+            }
+    }
+}
+
+TEST(Resize, FastPathEqualsPortableCode) {
+    std::mt19937 rng(7);
+    static Image<Rgb8, 640, 480> src;
+    static Image<Rgb8, 320, 240> a, b;
+    for (int w : {160, 638, 100, 34}) {
+        fill_random(src, w, 480, rng);
+        a.set_size(w / 2, 240);
+        b.set_size(w / 2, 240);
+        ASSERT_TRUE(vision::resize_box(vision::view(static_cast<const decltype(src)&>(src)), 2, vision::view(a)));
+        vision::resize2_portable(vision::view(static_cast<const decltype(src)&>(src)), vision::view(b));
+        for (int y = 0; y < 240; ++y)
+            for (int x = 0; x < w / 2; ++x) {
+                ASSERT_EQ(a.at(x, y).r, b.at(x, y).r) << w << " " << x << "," << y;
+                ASSERT_EQ(a.at(x, y).g, b.at(x, y).g);
+                ASSERT_EQ(a.at(x, y).b, b.at(x, y).b);
             }
     }
 }

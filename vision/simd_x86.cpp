@@ -1,0 +1,175 @@
+// AVX2 resize and HUV: RGB is de-interleaved 16 pixels at a time with byte shuffles, worked on
+// as planes, and interleaved again. Hue uses float division, which is exact here (see huv.cpp).
+#include "vision/simd_x86.hpp"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+
+#define VISION_AVX2 __attribute__((target("avx2")))
+
+namespace vision {
+namespace simd {
+
+bool have_avx2() {
+    static const bool ok = __builtin_cpu_supports("avx2");
+    return ok;
+}
+
+namespace {
+
+// Shuffle masks: de-interleave 48 bytes (16 RGB pixels) into 16 R, 16 G, 16 B.
+VISION_AVX2 inline void deinterleave(const void* p, __m128i& r, __m128i& g, __m128i& b) {
+    const __m128i a = _mm_loadu_si128(static_cast<const __m128i*>(p));
+    const __m128i m = _mm_loadu_si128(static_cast<const __m128i*>(p) + 1);
+    const __m128i c = _mm_loadu_si128(static_cast<const __m128i*>(p) + 2);
+    const char z = -1;
+    r = _mm_or_si128(_mm_or_si128(
+            _mm_shuffle_epi8(a, _mm_setr_epi8(0, 3, 6, 9, 12, 15, z, z, z, z, z, z, z, z, z, z)),
+            _mm_shuffle_epi8(m, _mm_setr_epi8(z, z, z, z, z, z, 2, 5, 8, 11, 14, z, z, z, z, z))),
+            _mm_shuffle_epi8(c, _mm_setr_epi8(z, z, z, z, z, z, z, z, z, z, z, 1, 4, 7, 10, 13)));
+    g = _mm_or_si128(_mm_or_si128(
+            _mm_shuffle_epi8(a, _mm_setr_epi8(1, 4, 7, 10, 13, z, z, z, z, z, z, z, z, z, z, z)),
+            _mm_shuffle_epi8(m, _mm_setr_epi8(z, z, z, z, z, 0, 3, 6, 9, 12, 15, z, z, z, z, z))),
+            _mm_shuffle_epi8(c, _mm_setr_epi8(z, z, z, z, z, z, z, z, z, z, z, 2, 5, 8, 11, 14)));
+    b = _mm_or_si128(_mm_or_si128(
+            _mm_shuffle_epi8(a, _mm_setr_epi8(2, 5, 8, 11, 14, z, z, z, z, z, z, z, z, z, z, z)),
+            _mm_shuffle_epi8(m, _mm_setr_epi8(z, z, z, z, z, 1, 4, 7, 10, 13, z, z, z, z, z, z))),
+            _mm_shuffle_epi8(c, _mm_setr_epi8(z, z, z, z, z, z, z, z, z, z, 0, 3, 6, 9, 12, 15)));
+}
+
+// The inverse: three planes of 16 into 48 interleaved bytes.
+VISION_AVX2 inline void interleave(__m128i r, __m128i g, __m128i b, void* p) {
+    const char z = -1;
+    const __m128i o0 = _mm_or_si128(_mm_or_si128(
+            _mm_shuffle_epi8(r, _mm_setr_epi8(0, z, z, 1, z, z, 2, z, z, 3, z, z, 4, z, z, 5)),
+            _mm_shuffle_epi8(g, _mm_setr_epi8(z, 0, z, z, 1, z, z, 2, z, z, 3, z, z, 4, z, z))),
+            _mm_shuffle_epi8(b, _mm_setr_epi8(z, z, 0, z, z, 1, z, z, 2, z, z, 3, z, z, 4, z)));
+    const __m128i o1 = _mm_or_si128(_mm_or_si128(
+            _mm_shuffle_epi8(r, _mm_setr_epi8(z, z, 6, z, z, 7, z, z, 8, z, z, 9, z, z, 10, z)),
+            _mm_shuffle_epi8(g, _mm_setr_epi8(5, z, z, 6, z, z, 7, z, z, 8, z, z, 9, z, z, 10))),
+            _mm_shuffle_epi8(b, _mm_setr_epi8(z, 5, z, z, 6, z, z, 7, z, z, 8, z, z, 9, z, z)));
+    const __m128i o2 = _mm_or_si128(_mm_or_si128(
+            _mm_shuffle_epi8(r, _mm_setr_epi8(z, 11, z, z, 12, z, z, 13, z, z, 14, z, z, 15, z, z)),
+            _mm_shuffle_epi8(g, _mm_setr_epi8(z, z, 11, z, z, 12, z, z, 13, z, z, 14, z, z, 15, z))),
+            _mm_shuffle_epi8(b, _mm_setr_epi8(10, z, z, 11, z, z, 12, z, z, 13, z, z, 14, z, z, 15)));
+    _mm_storeu_si128(static_cast<__m128i*>(p), o0);
+    _mm_storeu_si128(static_cast<__m128i*>(p) + 1, o1);
+    _mm_storeu_si128(static_cast<__m128i*>(p) + 2, o2);
+}
+
+// 16 source pixels of two rows -> 8 box sums (u16) per channel.
+VISION_AVX2 inline void pair_sums(const Rgb8* a, const Rgb8* b, __m128i& sr, __m128i& sg, __m128i& sb) {
+    __m128i ra, ga, ba, rb, gb, bb;
+    deinterleave(a, ra, ga, ba);
+    deinterleave(b, rb, gb, bb);
+    const __m128i one = _mm_set1_epi8(1);
+    sr = _mm_add_epi16(_mm_maddubs_epi16(ra, one), _mm_maddubs_epi16(rb, one));
+    sg = _mm_add_epi16(_mm_maddubs_epi16(ga, one), _mm_maddubs_epi16(gb, one));
+    sb = _mm_add_epi16(_mm_maddubs_epi16(ba, one), _mm_maddubs_epi16(bb, one));
+}
+
+VISION_AVX2 inline __m128i mean4(__m128i lo, __m128i hi) {
+    const __m128i two = _mm_set1_epi16(2);
+    return _mm_packus_epi16(_mm_srli_epi16(_mm_add_epi16(lo, two), 2),
+                            _mm_srli_epi16(_mm_add_epi16(hi, two), 2));
+}
+
+// Two u8 halves of a 16 x i16 vector, saturated, in order.
+VISION_AVX2 inline __m128i pack16(__m256i v) {
+    return _mm_packus_epi16(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+}
+
+// floor((x + 128) / 256) for x in i16 range without overflow: floor((floor(x / 2) + 64) / 128).
+VISION_AVX2 inline __m256i round_shift8(__m256i x) {
+    return _mm256_srai_epi16(_mm256_add_epi16(_mm256_srai_epi16(x, 1), _mm256_set1_epi16(64)), 7);
+}
+
+VISION_AVX2 inline __m256 hue_quot(__m256i num32, __m256i d32) {
+    const __m256 a = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_slli_epi32(num32, 8),
+                                                         _mm256_mullo_epi32(d32, _mm256_set1_epi32(3))));
+    const __m256 den = _mm256_cvtepi32_ps(_mm256_mullo_epi32(d32, _mm256_set1_epi32(6)));
+    return _mm256_div_ps(a, den);
+}
+
+}  // namespace
+
+VISION_AVX2 int resize2_avx2(View<const Rgb8> src, View<Rgb8> dst) {
+    if (!have_avx2()) return 0;
+    const int blocks = dst.width / 16;
+    for (int y = 0; y < dst.height; ++y) {
+        const Rgb8* a = src.row(2 * y);
+        const Rgb8* b = src.row(2 * y + 1);
+        Rgb8* o = dst.row(y);
+        for (int k = 0; k < blocks; ++k) {
+            __m128i r0, g0, b0, r1, g1, b1;
+            pair_sums(a + 32 * k, b + 32 * k, r0, g0, b0);
+            pair_sums(a + 32 * k + 16, b + 32 * k + 16, r1, g1, b1);
+            interleave(mean4(r0, r1), mean4(g0, g1), mean4(b0, b1), o + 16 * k);
+        }
+    }
+    return blocks * 16;
+}
+
+VISION_AVX2 int huv_avx2(View<const Rgb8> src, View<Huv8> dst) {
+    if (!have_avx2()) return 0;
+    const int blocks = src.width / 16;
+    const __m256i c128 = _mm256_set1_epi16(128);
+    for (int y = 0; y < src.height; ++y) {
+        const Rgb8* s = src.row(y);
+        Huv8* o = dst.row(y);
+        for (int k = 0; k < blocks; ++k) {
+            __m128i r8, g8, b8;
+            deinterleave(s + 16 * k, r8, g8, b8);
+            const __m256i r = _mm256_cvtepu8_epi16(r8), g = _mm256_cvtepu8_epi16(g8), b = _mm256_cvtepu8_epi16(b8);
+            // U, V (the sums lie in [-32640, 32640]: no i16 overflow before the shift).
+            const __m256i ux = _mm256_add_epi16(_mm256_add_epi16(_mm256_mullo_epi16(r, _mm256_set1_epi16(-43)),
+                                                                 _mm256_mullo_epi16(g, _mm256_set1_epi16(-85))),
+                                                _mm256_slli_epi16(b, 7));
+            const __m256i vx = _mm256_add_epi16(_mm256_add_epi16(_mm256_slli_epi16(r, 7),
+                                                                 _mm256_mullo_epi16(g, _mm256_set1_epi16(-107))),
+                                                _mm256_mullo_epi16(b, _mm256_set1_epi16(-21)));
+            const __m128i u8 = pack16(_mm256_add_epi16(round_shift8(ux), c128));  // saturates 256 -> 255
+            const __m128i v8 = pack16(_mm256_add_epi16(round_shift8(vx), c128));
+            // Hue: sector by the maximum (red first, then green), offset in units of d.
+            const __m128i mx8 = _mm_max_epu8(r8, _mm_max_epu8(g8, b8));
+            const __m128i mn8 = _mm_min_epu8(r8, _mm_min_epu8(g8, b8));
+            const __m256i d = _mm256_cvtepu8_epi16(_mm_sub_epi8(mx8, mn8));
+            const __m256i is_r = _mm256_cvtepi8_epi16(_mm_cmpeq_epi8(mx8, r8));
+            const __m256i is_g = _mm256_cvtepi8_epi16(_mm_cmpeq_epi8(mx8, g8));
+            const __m256i gb = _mm256_sub_epi16(g, b);
+            const __m256i d6 = _mm256_mullo_epi16(d, _mm256_set1_epi16(6));
+            const __m256i num_r = _mm256_add_epi16(gb, _mm256_and_si256(_mm256_cmpgt_epi16(_mm256_setzero_si256(), gb), d6));
+            const __m256i num_g = _mm256_add_epi16(_mm256_slli_epi16(d, 1), _mm256_sub_epi16(b, r));
+            const __m256i num_b = _mm256_add_epi16(_mm256_slli_epi16(d, 2), _mm256_sub_epi16(r, g));
+            const __m256i num = _mm256_blendv_epi8(_mm256_blendv_epi8(num_b, num_g, is_g), num_r, is_r);
+            const __m256i num_lo = _mm256_cvtepi16_epi32(_mm256_castsi256_si128(num));
+            const __m256i num_hi = _mm256_cvtepi16_epi32(_mm256_extracti128_si256(num, 1));
+            const __m256i d_lo = _mm256_cvtepi16_epi32(_mm256_castsi256_si128(d));
+            const __m256i d_hi = _mm256_cvtepi16_epi32(_mm256_extracti128_si256(d, 1));
+            // Grey (d = 0) divides 0 by 0; the mask sets those lanes to 0.
+            const __m256i h_lo = _mm256_andnot_si256(_mm256_cmpeq_epi32(d_lo, _mm256_setzero_si256()),
+                                                     _mm256_cvttps_epi32(hue_quot(num_lo, d_lo)));
+            const __m256i h_hi = _mm256_andnot_si256(_mm256_cmpeq_epi32(d_hi, _mm256_setzero_si256()),
+                                                     _mm256_cvttps_epi32(hue_quot(num_hi, d_hi)));
+            const __m256i h16 = _mm256_and_si256(_mm256_permute4x64_epi64(_mm256_packus_epi32(h_lo, h_hi), 0xD8),
+                                                 _mm256_set1_epi16(255));  // 256 wraps to 0
+            interleave(pack16(h16), u8, v8, o + 16 * k);
+        }
+    }
+    return blocks * 16;
+}
+
+}  // namespace simd
+}  // namespace vision
+
+#else
+
+namespace vision {
+namespace simd {
+bool have_avx2() { return false; }
+int resize2_avx2(View<const Rgb8>, View<Rgb8>) { return 0; }
+int huv_avx2(View<const Rgb8>, View<Huv8>) { return 0; }
+}  // namespace simd
+}  // namespace vision
+
+#endif
