@@ -49,7 +49,7 @@ void AlifeClassifier::place(int w, int h) {
 
 void AlifeClassifier::turn(int i, View<const Rgb8> rgb, View<const Huv8> huv) {
     Agent& a = agents_[i];
-    auto cand = [&](int x, int y) { return sense_.classify_pixel(rgb.at(x, y), huv.at(x, y)) != 0; };
+    auto cand = [&](int x, int y) { return sense(x, y, rgb, huv) != 0; };
     a.plus = cand(a.x, a.y);
 
     // Look at the eight neighbours once: inside, occupant, candidate.
@@ -147,6 +147,10 @@ void AlifeClassifier::classify(View<const Rgb8> rgb, View<const Huv8> huv, View<
         return;
     }
     if (!placed_ || out.width != w_ || out.height != h_) place(out.width, out.height);
+    if (++frame_ == 0) {  // stamps wrapped: forget them all once every 65535 frames
+        for (int p = 0; p < w_ * h_; ++p) stamp_[p] = 0;
+        frame_ = 1;
+    }
     // The agent manager: turns in index order; moves update the occupancy at once, so two
     // agents never share a pixel.
     for (int s = 0; s < steps_; ++s)
@@ -155,7 +159,7 @@ void AlifeClassifier::classify(View<const Rgb8> rgb, View<const Huv8> huv, View<
         const Agent& a = agents_[i];
         if (!a.plus) continue;
         ++num_plus_;
-        out.at(a.x, a.y) = sense_.classify_pixel(rgb.at(a.x, a.y), huv.at(a.x, a.y));
+        out.at(a.x, a.y) = sense(a.x, a.y, rgb, huv);
     }
 }
 

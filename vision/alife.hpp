@@ -38,10 +38,23 @@ private:
     std::uint32_t rand_below(std::uint32_t n);
     void place(int w, int h);
     void turn(int i, View<const Rgb8> rgb, View<const Huv8> huv);
+    std::uint8_t sense(int x, int y, View<const Rgb8> rgb, View<const Huv8> huv) {
+        const int p = y * w_ + x;
+        if (stamp_[p] != frame_) {
+            stamp_[p] = frame_;
+            sensed_[p] = sense_.classify_pixel(rgb.at(x, y), huv.at(x, y));
+        }
+        return sensed_[p];
+    }
 
     BruceClassifier sense_;  // how an agent senses the colour under and around it
     Agent agents_[kMaxAgents] = {};
     std::int16_t occ_[kMaxPixels] = {};  // agent index on each pixel, -1 none
+    // What agents sensed this frame: a pixel's class mask is computed once per frame, when an
+    // agent first looks at it (stamp == frame_).
+    std::uint8_t sensed_[kMaxPixels] = {};
+    std::uint16_t stamp_[kMaxPixels] = {};
+    std::uint16_t frame_ = 0;
     std::uint64_t seed_ = 1;
     std::uint64_t rng_ = 1;
     int want_agents_ = kMaxAgents;
