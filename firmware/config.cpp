@@ -15,7 +15,7 @@
 namespace fw {
 namespace {
 
-enum class Type { i64, f32, boolean, text, choice };
+enum class Type { i64, i32, u64, f32, f64, boolean, text, choice, thresholds };
 
 struct Key {
     const char* section;
@@ -29,7 +29,11 @@ struct Key {
 
 #define FIELD(member) [](Config& c) -> void* { return &c.member; }
 #define I64(sec, key, member, lo, hi, help) {sec, key, Type::i64, FIELD(member), lo, hi, nullptr, help}
+#define I32(sec, key, member, lo, hi, help) {sec, key, Type::i32, FIELD(member), lo, hi, nullptr, help}
+#define U64(sec, key, member, lo, hi, help) {sec, key, Type::u64, FIELD(member), lo, hi, nullptr, help}
 #define F32(sec, key, member, lo, hi, help) {sec, key, Type::f32, FIELD(member), lo, hi, nullptr, help}
+#define F64(sec, key, member, lo, hi, help) {sec, key, Type::f64, FIELD(member), lo, hi, nullptr, help}
+#define THRESH(sec, key, member, help) {sec, key, Type::thresholds, FIELD(member), 0, 255, nullptr, help}
 #define BOOL(sec, key, member, help) {sec, key, Type::boolean, FIELD(member), 0, 1, nullptr, help}
 #define TEXT(sec, key, member, help) {sec, key, Type::text, FIELD(member), 0, 0, nullptr, help}
 #define CHOICE(sec, key, member, names, help) {sec, key, Type::choice, FIELD(member), 0, 0, names, help}
@@ -41,7 +45,7 @@ const Key kKeys[] = {
     BOOL("loop", "realtime", loop.realtime, "true: real monotonic clock; false: simulated clock"),
     I64("loop", "telemetry_every", loop.telemetry_every, 1, 100000, "telemetry stage rate divider"),
     // [camera] frame source and the camera's model and mount
-    CHOICE("camera", "source", camera.source, "sim|sim-odometry", "frame source: simulated camera, or rendered from the real base's odometry"),
+    CHOICE("camera", "source", camera.source, "sim", "frame source: the simulated field's camera"),
     F32("camera", "hfov_deg", camera.model.hfov_deg, 1, 170, "horizontal field of view"),
     F32("camera", "mount_x_cm", camera.model.mount_x_cm, -50, 50, "lens ahead of the rotation centre"),
     F32("camera", "mount_y_cm", camera.model.mount_y_cm, -50, 50, "lens to the left of the centre"),
@@ -49,14 +53,65 @@ const Key kKeys[] = {
     F32("camera", "tilt_deg", camera.model.tilt_deg, -90, 45, "tilt, negative = looking down"),
     F32("camera", "pan_deg", camera.model.pan_deg, -100, 100, "pan, positive = to the left"),
     // [robot] the base
-    CHOICE("robot", "port", robot.port, "sim|serial", "robot base: simulated, or P2OS over serial"),
-    TEXT("robot", "device", robot.device, "serial device (port=serial)"),
+    TEXT("robot", "port", robot.port, "sim, or the Pioneer's serial device (P2OS), e.g. /dev/ttyS0"),
     I64("robot", "baud", robot.baud, 9600, 115200, "9600, 19200, 38400, 57600 or 115200"),
+    I64("robot", "link_timeout_us", robot.link_timeout_us, 100000, 10000000, "no SIP this long: safe state"),
+    BOOL("robot", "use_vel2", robot.use_vel2, "VEL2 wheel speeds instead of VEL + RVEL"),
+    // [vision] classification and object filtering
+    CHOICE("vision", "classifier", vision.classifier, "linear|bruce|alife", "pixel classifier"),
+    THRESH("vision", "ball", vision.thresholds.cls[vision::kBallIndex],
+           "ball: R lo hi  G lo hi  B lo hi  H lo hi  U lo hi  V lo hi (tools/calibrate writes these)"),
+    THRESH("vision", "goal", vision.thresholds.cls[vision::kGoalIndex], "goal: 12 levels as for ball"),
+    THRESH("vision", "line", vision.thresholds.cls[vision::kLineIndex], "wall line: 12 levels as for ball"),
+    I32("vision", "min_area_ball", vision.min_area_px[vision::kBallIndex], 0, 4800, "smallest ball region, px"),
+    I32("vision", "min_area_goal", vision.min_area_px[vision::kGoalIndex], 0, 4800, "smallest goal region, px"),
+    I32("vision", "min_area_line", vision.min_area_px[vision::kLineIndex], 0, 4800, "smallest line region, px"),
+    F32("vision", "ball_radius_cm", vision.ball_radius_cm, 1, 50, "ball radius (centre height)"),
+    F32("vision", "line_height_cm", vision.line_height_cm, 1, 100, "height of the wall line's centre"),
+    U64("vision", "alife_seed", vision.alife_seed, 0, 1e18, "Artificial Life random seed"),
+    I32("vision", "alife_steps_per_frame", vision.alife_steps_per_frame, 1, 100, "agent turns per frame"),
+    // [behaviors] the control system
+    TEXT("behaviors", "avoid_model", behaviors.avoid_model, "avoid tree, Weka J48 text format"),
+    I64("behaviors", "seed", behaviors.params.seed, 0, 1e15, "random turn side when nothing was seen"),
+    F32("behaviors", "max_trans_mm_s", behaviors.params.max_trans_mm_s, 0, 2200, "forward speed limit"),
+    F32("behaviors", "max_rot_deg_s", behaviors.params.max_rot_deg_s, 0, 500, "turn rate limit"),
+    F32("behaviors", "ball_search_rot_deg_s", behaviors.params.ball_search_rot_deg_s, 0, 500, "finding ball turn"),
+    F32("behaviors", "goal_search_rot_deg_s", behaviors.params.goal_search_rot_deg_s, 0, 500, "finding goal turn"),
+    F32("behaviors", "approach_max_mm_s", behaviors.params.approach_max_mm_s, 0, 2200, "approaching ball, far"),
+    F32("behaviors", "approach_min_mm_s", behaviors.params.approach_min_mm_s, 0, 2200, "approaching ball, at it"),
+    F32("behaviors", "short_shot_max_goal_cm", behaviors.params.short_shot_max_goal_cm, 0, 500,
+        "goal at most this far: short shot (thesis: 65)"),
+    F32("behaviors", "short_shot_mm_s", behaviors.params.short_shot_mm_s, 0, 2200, "short shot speed"),
+    I64("behaviors", "short_shot_us", behaviors.params.short_shot_us, 0, 10000000, "short shot duration"),
+    F32("behaviors", "long_shot_mm_s", behaviors.params.long_shot_mm_s, 0, 2200, "long shot speed"),
+    I64("behaviors", "long_shot_us", behaviors.params.long_shot_us, 0, 10000000, "long shot duration"),
+    F32("behaviors", "avoid_back_mm_s", behaviors.params.avoid_back_mm_s, 0, 2200, "avoiding: reverse speed"),
+    I64("behaviors", "avoid_back_us", behaviors.params.avoid_back_us, 0, 10000000, "avoiding: reverse time"),
+    F32("behaviors", "avoid_turn_deg_s", behaviors.params.avoid_turn_deg_s, 0, 500, "avoiding: turn rate"),
+    I64("behaviors", "avoid_turn_us", behaviors.params.avoid_turn_us, 0, 10000000, "avoiding: turn time"),
+    // [sim] the simulated field (camera effects, robot and world)
+    U64("sim", "seed", sim.world.seed, 0, 1e18, "world seed (slip, odometry noise)"),
+    U64("sim", "camera_seed", sim.camera.seed, 0, 1e18, "camera noise seed"),
+    F64("sim", "gain", sim.camera.gain, 0.05, 20, "lighting / exposure gain"),
+    BOOL("sim", "gain_drift", sim.camera.gain_drift, "slow lighting drift"),
+    BOOL("sim", "vignetting", sim.camera.vignetting, "lens fall-off"),
+    BOOL("sim", "noise", sim.camera.noise, "sensor noise"),
+    F64("sim", "read_noise_dn", sim.camera.read_noise_dn, 0, 100, "Gaussian read noise sigma, 8-bit units"),
+    BOOL("sim", "yuyv_chroma", sim.camera.yuyv_chroma, "4:2:2 chroma artefact"),
+    BOOL("sim", "motion_blur", sim.camera.motion_blur, "average sub-frames over the exposure"),
+    I64("sim", "latency_us", sim.camera.latency_us, 0, 1000000, "frame latency, mid-exposure to delivery"),
+    I64("sim", "command_latency_us", sim.world.robot.command_latency_us, 0, 1000000, "setpoint latency"),
+    F64("sim", "slip_sigma", sim.world.robot.slip_sigma, 0, 1, "wheel slip fraction sigma"),
+    F64("sim", "odom_error", sim.world.robot.odom_error, 0, 1, "odometry error per m and per rad"),
 };
 
 #undef FIELD
 #undef I64
+#undef I32
+#undef U64
 #undef F32
+#undef F64
+#undef THRESH
 #undef BOOL
 #undef TEXT
 #undef CHOICE
@@ -123,6 +178,50 @@ bool set_value(Parse& p, const Key& k, const char* value) {
             *static_cast<std::int64_t*>(f) = x;
             return true;
         }
+        case Type::i32:
+        case Type::u64: {
+            errno = 0;
+            char* end = nullptr;
+            const long long x = std::strtoll(value, &end, 10);
+            if (v.empty() || *end != '\0' || errno == ERANGE) return bad("not an integer");
+            if (x < k.min || x > k.max) {
+                std::ostringstream os;
+                os << "out of range [" << static_cast<long long>(k.min) << ", "
+                   << static_cast<long long>(k.max) << "]";
+                return bad(os.str());
+            }
+            if (k.type == Type::i32)
+                *static_cast<std::int32_t*>(f) = static_cast<std::int32_t>(x);
+            else
+                *static_cast<std::uint64_t*>(f) = static_cast<std::uint64_t>(x);
+            return true;
+        }
+        case Type::thresholds: {
+            // Twelve levels: lo hi for R, G, B, H, U, V.
+            int lv[12];
+            const char* c = value;
+            for (int i = 0; i < 12; ++i) {
+                char* end = nullptr;
+                errno = 0;
+                const long x = std::strtol(c, &end, 10);
+                if (end == c || errno == ERANGE) return bad("needs 12 levels (lo hi for R G B H U V)");
+                if (x < 0 || x > 255) return bad("level " + std::to_string(x) + " out of range [0, 255]");
+                lv[i] = static_cast<int>(x);
+                c = end;
+            }
+            while (*c == ' ' || *c == '\t') ++c;
+            if (*c) return bad("more than 12 levels (lo hi for R G B H U V)");
+            static const char* kCh[6] = {"R", "G", "B", "H", "U", "V"};
+            auto* t = static_cast<vision::ClassThresholds*>(f);
+            for (int ch = 0; ch < 6; ++ch) {
+                if (lv[2 * ch] > lv[2 * ch + 1]) return bad(std::string(kCh[ch]) + " lo > hi");
+                t->lo[ch] = static_cast<std::uint8_t>(lv[2 * ch]);
+                t->hi[ch] = static_cast<std::uint8_t>(lv[2 * ch + 1]);
+            }
+            t->enabled = true;
+            return true;
+        }
+        case Type::f64:
         case Type::f32: {
             errno = 0;
             char* end = nullptr;
@@ -134,7 +233,10 @@ bool set_value(Parse& p, const Key& k, const char* value) {
                 os << "out of range [" << k.min << ", " << k.max << "]";
                 return bad(os.str());
             }
-            *static_cast<float*>(f) = static_cast<float>(x);
+            if (k.type == Type::f32)
+                *static_cast<float*>(f) = static_cast<float>(x);
+            else
+                *static_cast<double*>(f) = x;
             return true;
         }
         case Type::boolean:
@@ -238,9 +340,26 @@ void print_config_reference(std::FILE* out, const Config& defaults) {
                 std::fprintf(out, "%s = %lld", k.name, static_cast<long long>(*static_cast<std::int64_t*>(f)));
                 std::fprintf(out, "   ; %s [%g, %g]\n", k.help, k.min, k.max);
                 break;
-            case Type::f32:
-                std::fprintf(out, "%s = %g   ; %s [%g, %g]\n", k.name, *static_cast<float*>(f), k.help, k.min, k.max);
+            case Type::i32:
+                std::fprintf(out, "%s = %d   ; %s [%g, %g]\n", k.name, *static_cast<std::int32_t*>(f), k.help, k.min, k.max);
                 break;
+            case Type::u64:
+                std::fprintf(out, "%s = %llu   ; %s [%g, %g]\n", k.name,
+                             static_cast<unsigned long long>(*static_cast<std::uint64_t*>(f)), k.help, k.min, k.max);
+                break;
+            case Type::f32:
+                std::fprintf(out, "%s = %.9g   ; %s [%g, %g]\n", k.name, *static_cast<float*>(f), k.help, k.min, k.max);
+                break;
+            case Type::f64:
+                std::fprintf(out, "%s = %.17g   ; %s [%g, %g]\n", k.name, *static_cast<double*>(f), k.help, k.min, k.max);
+                break;
+            case Type::thresholds: {
+                const auto* t = static_cast<const vision::ClassThresholds*>(f);
+                std::fprintf(out, "%s =", k.name);
+                for (int ch = 0; ch < 6; ++ch) std::fprintf(out, " %d %d", t->lo[ch], t->hi[ch]);
+                std::fprintf(out, "   ; %s\n", k.help);
+                break;
+            }
             case Type::boolean:
                 std::fprintf(out, "%s = %s   ; %s\n", k.name, *static_cast<bool*>(f) ? "true" : "false", k.help);
                 break;

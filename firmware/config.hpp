@@ -5,7 +5,10 @@
 #include <cstdio>
 #include <string>
 
+#include "behaviors/config.hpp"
+#include "hal/sim/config.hpp"
 #include "vision/camera_model.hpp"
+#include "vision/vision_config.hpp"
 
 namespace fw {
 
@@ -16,23 +19,37 @@ struct LoopConfig {
     std::int64_t telemetry_every = 17;  // telemetry stage rate divider (once a second at 17 Hz)
 };
 
-enum class CameraSource : std::int32_t { sim = 0, sim_odometry = 1 };
+enum class CameraSource : std::int32_t { sim = 0 };
 struct CameraConfig {
     CameraSource source = CameraSource::sim;
     vision::CameraModel model;
 };
 
-enum class RobotPort : std::int32_t { sim = 0, serial = 1 };
 struct RobotConfig {
-    RobotPort port = RobotPort::sim;
-    std::string device = "/dev/ttyS0";
+    std::string port = "sim";          // "sim", or the serial device of the Pioneer (P2OS)
     std::int64_t baud = 9600;
+    std::int64_t link_timeout_us = 500000;  // no SIP for this long: safe state, reconnect
+    bool use_vel2 = false;             // VEL2 wheel speeds instead of VEL + RVEL
+    bool simulated() const { return port == "sim"; }
+};
+
+struct BehaviorsSection {
+    behaviors::BehaviorConfig params;
+    std::string avoid_model = "models/avoid-thesis.j48";  // Weka J48 text, read at start-up
 };
 
 struct Config {
     LoopConfig loop;
     CameraConfig camera;
     RobotConfig robot;
+    vision::VisionConfig vision;
+    BehaviorsSection behaviors;
+    hal::sim::SimConfig sim;
+    // The one camera model, copied into vision and the simulated camera so they always agree.
+    void apply_camera_model() {
+        vision.camera = camera.model;
+        sim.camera.model = camera.model;
+    }
 };
 
 // Reads path into cfg (which holds the defaults on entry). On any error returns false and puts

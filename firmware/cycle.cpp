@@ -5,14 +5,61 @@
 
 namespace fw {
 
-StageResult stage_telemetry(Blackboard& bb) {
-    bb.telemetry.t_us = bb.clock->now_us();
-    ++bb.telemetry.lines;
-    if (bb.telemetry.print)
-        std::printf("t=%.3f s\n", static_cast<double>(bb.telemetry.t_us) * 1e-6);
+StageResult stage_capture(Blackboard& bb) {
+    const hal::CaptureStatus s = bb.camera->capture(bb.frame, bb.clock->now_us());
+    if (s == hal::CaptureStatus::ok) return StageResult::ok;
+    ++bb.faults.capture[static_cast<int>(s)];
+    return StageResult::fault;
+}
+
+StageResult stage_classify(Blackboard& bb) {
+    if (bb.vision.classify(vision::view(bb.frame.image))) return StageResult::ok;
+    ++bb.faults.bad_frames;
+    return StageResult::fault;
+}
+
+StageResult stage_segment(Blackboard& bb) {
+    bb.vision.segment(bb.frame.t_capture_us, bb.percept);
     return StageResult::ok;
 }
 
-void safe_state(Blackboard&) {}
+StageResult stage_arbitrate(Blackboard& bb) {
+    bb.command = bb.controller.step(bb.percept, bb.clock->now_us());
+    return StageResult::ok;
+}
+
+StageResult stage_actuate(Blackboard& bb) {
+    const Micros now = bb.clock->now_us();
+    bb.sent.trans_mm_s = bb.command.trans_mm_s;
+    bb.sent.rot_deg_s = bb.command.rot_deg_s;
+    hal::BaseStatus s = bb.base->command(bb.sent, now);
+    if (s == hal::BaseStatus::ok) s = bb.base->poll(bb.base_state, now);
+    if (s == hal::BaseStatus::ok) return StageResult::ok;
+    if (s == hal::BaseStatus::link_down)
+        ++bb.faults.base_link_down;
+    else
+        ++bb.faults.base_fault;
+    return StageResult::fault;
+}
+
+StageResult stage_telemetry(Blackboard& bb) {
+    bb.telemetry.t_us = bb.clock->now_us();
+    ++bb.telemetry.lines;
+    if (bb.telemetry.print) {
+        const vision::Percept& p = bb.percept;
+        std::printf("t=%8.3f s  %-16s v=%5d mm/s w=%4d deg/s  ball %s%6.1f deg %6.1f cm  goal %s%6.1f deg %6.1f cm  line %s\n",
+                    static_cast<double>(bb.telemetry.t_us) * 1e-6, behaviors::behaviour_name(bb.command.active),
+                    bb.command.trans_mm_s, bb.command.rot_deg_s, p.ball.seen ? "+" : "-", p.ball.bearing_deg,
+                    p.ball.distance_cm, p.goal.seen ? "+" : "-", p.goal.bearing_deg, p.goal.distance_cm,
+                    p.line_seen ? "+" : "-");
+    }
+    return StageResult::ok;
+}
+
+void safe_state(Blackboard& bb) {
+    bb.command = behaviors::MotionCommand{};
+    bb.sent = hal::BaseCommand{};
+    if (bb.base) bb.base->stop(bb.clock ? bb.clock->now_us() : 0);
+}
 
 }  // namespace fw

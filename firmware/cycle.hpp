@@ -1,12 +1,26 @@
-// The firmware's blackboard (every struct the stages pass, owned here, allocated once) and the
-// cycle table: stage, budget, rate, inputs, outputs.
+// The firmware's blackboard (every struct the stages pass, owned here, built once) and the cycle
+// table: stage, budget, rate, required, inputs, outputs. This table is the whole cycle.
 #pragma once
 #include <cstdint>
 
-#include "firmware/config.hpp"
+#include "behaviors/j48.hpp"
+#include "behaviors/motion.hpp"
+#include "behaviors/subsumption.hpp"
 #include "firmware/executive.hpp"
+#include "hal/frame_source.hpp"
+#include "hal/robot_base.hpp"
+#include "vision/percept.hpp"
+#include "vision/pipeline.hpp"
 
 namespace fw {
+
+// Counts of what went wrong, by kind (the stats table shows which stage; these say why).
+struct FaultCounts {
+    std::uint64_t capture[6] = {};  // by hal::CaptureStatus
+    std::uint64_t bad_frames = 0;   // frame the vision pipeline could not use
+    std::uint64_t base_link_down = 0;
+    std::uint64_t base_fault = 0;
+};
 
 struct Telemetry {
     Micros t_us = 0;
@@ -15,17 +29,41 @@ struct Telemetry {
 };
 
 struct Blackboard {
-    hal::Clock* clock = nullptr;  // the schedule clock: stages stamp their outputs with it
+    hal::Clock* clock = nullptr;        // schedule clock: stages stamp their outputs with it
+    hal::FrameSource* camera = nullptr;
+    hal::RobotBase* base = nullptr;
+
+    hal::CameraFrame frame;             // capture   -> classify
+    vision::Pipeline vision;            // classify  -> segment (its class map)
+    vision::Percept percept;            // segment   -> arbitrate
+    behaviors::J48Tree avoid_tree;
+    behaviors::Controller controller;
+    behaviors::MotionCommand command;   // arbitrate -> actuate
+    hal::BaseState base_state;          // actuate (poll) -> telemetry
+    hal::BaseCommand sent;              // what actuate last commanded
+    FaultCounts faults;
     Telemetry telemetry;
 };
 
+StageResult stage_capture(Blackboard& bb);
+StageResult stage_classify(Blackboard& bb);
+StageResult stage_segment(Blackboard& bb);
+StageResult stage_arbitrate(Blackboard& bb);
+StageResult stage_actuate(Blackboard& bb);
 StageResult stage_telemetry(Blackboard& bb);
+// Motors to zero, through the base, now.
 void safe_state(Blackboard& bb);
 
-// The cycle, in order. Budgets add up to well under the 58,824 us period (see docs/architecture.md).
+// The cycle, in order. Budgets are what each stage may take on the onboard computer; together
+// they use a fraction of the 58,824 us period (docs/architecture.md gives the measured figures).
 inline constexpr Stage<Blackboard> kCycle[] = {
-    // name        function          budget_us  every  required  inputs                outputs
-    {"telemetry", stage_telemetry, 500, 17, false, "stats", "log line"},
+    // name        function          budget  every  required  inputs                      outputs
+    {"capture",   stage_capture,     3000,   1,     true,     "camera",                   "frame"},
+    {"classify",  stage_classify,    2000,   1,     true,     "frame",                    "class map"},
+    {"segment",   stage_segment,     2000,   1,     true,     "class map",                "percept"},
+    {"arbitrate", stage_arbitrate,   1000,   1,     true,     "percept",                  "motion command"},
+    {"actuate",   stage_actuate,     2000,   1,     true,     "motion command",           "base command, base state"},
+    {"telemetry", stage_telemetry,   500,    17,    false,    "percept, command, state",  "status line"},
 };
 inline constexpr std::size_t kCycleStages = sizeof(kCycle) / sizeof(kCycle[0]);
 

@@ -1,15 +1,38 @@
-// Builds the firmware from its config: picks the HAL implementations and wires the blackboard.
+// Builds the firmware from its config: vision pipeline, avoid tree, controller, executive.
 #include "firmware/firmware.hpp"
 
 #include <new>
 
+#include "behaviors/line_schema.hpp"
+
 namespace fw {
 
-bool Firmware::init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, std::string& error) {
+bool Firmware::init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, hal::FrameSource& camera,
+                    hal::RobotBase& base, std::string& error) {
     cfg_ = cfg;
+    cfg_.apply_camera_model();
     bb_.clock = &schedule;
-    ex_ = new (ex_storage_) Executive<Blackboard>(kCycle, kCycleStages, cfg.loop.period_us, schedule,
-                                                  meter, safe_state);
+    bb_.camera = &camera;
+    bb_.base = &base;
+    bb_.percept = vision::Percept{};
+    bb_.command = behaviors::MotionCommand{};
+    bb_.faults = FaultCounts{};
+    bb_.telemetry = Telemetry{};
+
+    const char* verr = nullptr;
+    if (!bb_.vision.init(cfg_.vision, &verr)) {
+        error = std::string("vision: ") + (verr ? verr : "cannot initialise");
+        return false;
+    }
+    if (!bb_.avoid_tree.load(cfg_.behaviors.avoid_model.c_str(), behaviors::line_feature_schema(), error))
+        return false;
+    if (!bb_.controller.init(cfg_.behaviors.params, bb_.avoid_tree, error)) {
+        error = "behaviors: " + error;
+        return false;
+    }
+    if (ex_) ex_->~Executive<Blackboard>();
+    ex_ = new (ex_storage_) Executive<Blackboard>(kCycle, kCycleStages, cfg_.loop.period_us, schedule, meter,
+                                                  safe_state);
     if (!ex_->valid()) {
         error = "invalid cycle table or period";
         return false;
@@ -20,7 +43,10 @@ bool Firmware::init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, 
 void Firmware::run(std::uint64_t cycles, const volatile std::sig_atomic_t* stop) { ex_->run(bb_, cycles, stop); }
 
 void Firmware::stop() {
-    if (ex_) ex_->enter_safe_state(bb_);
+    if (ex_)
+        ex_->enter_safe_state(bb_);
+    else
+        safe_state(bb_);
 }
 
 }  // namespace fw

@@ -1,5 +1,6 @@
-// The firmware assembled: config -> HAL instances -> blackboard -> executive. Everything is built
-// in init(); after it returns, running cycles allocates nothing.
+// The firmware assembled: config -> vision, behaviours, the avoid model -> blackboard ->
+// executive over a frame source and a robot base. Everything is built in init(); after it
+// returns, running cycles allocates nothing.
 #pragma once
 #include <csignal>
 #include <string>
@@ -13,14 +14,21 @@ namespace fw {
 class Firmware {
 public:
     // schedule decides when cycles start; meter measures stage times (the same clock for real
-    // runs; the real clock under a simulated schedule). Returns false with a message on error.
-    bool init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, std::string& error);
+    // runs; the real clock under a simulated schedule). camera and base must outlive the
+    // firmware. Returns false with "FILE:LINE: message" or a plain message on error. May be
+    // called again to start afresh (a new trial).
+    bool init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, hal::FrameSource& camera,
+              hal::RobotBase& base, std::string& error);
     void run(std::uint64_t cycles, const volatile std::sig_atomic_t* stop);
+    void run_cycle() { ex_->run_cycle(bb_); }
     // Motors to zero; called on exit and by the executive on any required-stage fault.
     void stop();
 
     Executive<Blackboard>& executive() { return *ex_; }
+    const Executive<Blackboard>& executive() const { return *ex_; }
     Blackboard& blackboard() { return bb_; }
+    const Blackboard& blackboard() const { return bb_; }
+    const Config& config() const { return cfg_; }
 
 private:
     Config cfg_;

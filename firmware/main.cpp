@@ -16,6 +16,7 @@
 #include "firmware/cycle.hpp"
 #include "firmware/executive.hpp"
 #include "firmware/firmware.hpp"
+#include "firmware/hal_setup.hpp"
 #include "hal/clock.hpp"
 
 namespace {
@@ -25,12 +26,13 @@ void on_signal(int) { g_stop = 1; }
 
 void usage(std::FILE* out) {
     std::fprintf(out,
-                 "usage: soccer [--config FILE] [--cycles N] [--realtime] [--stats] [--print-config]\n"
+                 "usage: soccer [--config FILE] [--cycles N] [--realtime] [--stats] [--status] [--print-config]\n"
                  "  --config FILE   INI configuration (default: built-in defaults)\n"
                  "  --cycles N      stop after N cycles (0 = until SIGINT/SIGTERM)\n"
                  "  --realtime      real monotonic clock instead of the simulated one\n"
                  "  --stats         print the cycle table before running\n"
-                 "  --print-config  print every key with its value and range, then exit\n");
+                 "  --print-config  print every key with its value and range, then exit\n"
+                 "  --status        print a status line once a second (the telemetry stage)\n");
 }
 
 // Real-time set-up, once, before the first cycle (as cyclictest does): lock memory, ask for
@@ -64,13 +66,14 @@ int main(int argc, char** argv) {
                                 {"realtime", no_argument, nullptr, 'r'},
                                 {"stats", no_argument, nullptr, 's'},
                                 {"print-config", no_argument, nullptr, 'p'},
+                                {"status", no_argument, nullptr, 'v'},
                                 {"help", no_argument, nullptr, 'h'},
                                 {nullptr, 0, nullptr, 0}};
     const char* config_path = nullptr;
     std::int64_t cycles = -1;
-    bool realtime = false, show_table = false, print_config = false;
+    bool realtime = false, show_table = false, print_config = false, print_status = false;
     int opt;
-    while ((opt = getopt_long(argc, argv, "c:n:rsph", long_opts, nullptr)) != -1) {
+    while ((opt = getopt_long(argc, argv, "c:n:rspvh", long_opts, nullptr)) != -1) {
         switch (opt) {
             case 'c': config_path = optarg; break;
             case 'n':
@@ -82,6 +85,7 @@ int main(int argc, char** argv) {
             case 'r': realtime = true; break;
             case 's': show_table = true; break;
             case 'p': print_config = true; break;
+            case 'v': print_status = true; break;
             case 'h': usage(stdout); return 0;
             default: usage(stderr); return 2;
         }
@@ -112,12 +116,15 @@ int main(int argc, char** argv) {
     hal::SimClock sim_clock;
     hal::Clock& schedule = cfg.loop.realtime ? static_cast<hal::Clock&>(real_clock) : sim_clock;
 
-    static fw::Firmware firmware;  // static: built once, never on the heap
+    static fw::HalSet hal_set;     // static: built once, never rebuilt while cycles run
+    static fw::Firmware firmware;
     std::string err;
-    if (!firmware.init(cfg, schedule, real_clock, err)) {
+    if (!hal_set.init(cfg, schedule.now_us(), err) ||
+        !firmware.init(cfg, schedule, real_clock, hal_set.camera(), hal_set.base(), err)) {
         std::fprintf(stderr, "soccer: %s\n", err.c_str());
         return 2;
     }
+    firmware.blackboard().telemetry.print = print_status;
     if (show_table) {
         std::printf("%-10s %9s %6s %-9s %-24s %s\n", "STAGE", "BUDGET_US", "EVERY", "REQUIRED", "INPUTS", "OUTPUTS");
         for (std::size_t i = 0; i < fw::kCycleStages; ++i) {
@@ -134,6 +141,14 @@ int main(int argc, char** argv) {
                 static_cast<long long>(cfg.loop.period_us), static_cast<long long>(cfg.loop.cycles));
     firmware.run(static_cast<std::uint64_t>(cfg.loop.cycles), &g_stop);
     firmware.stop();
+    hal_set.shutdown(schedule, 500000);
     fw::print_stats(firmware.executive(), stdout);
+    if (hal::sim::World* w = hal_set.world()) {
+        const hal::sim::TrueState& t = w->truth();
+        std::printf("simulated field: %.1f s, goals %u (first at %.1f s), ball held %s, robot %s\n",
+                    static_cast<double>(t.t_us) * 1e-6, t.goals,
+                    t.first_goal_us >= 0 ? static_cast<double>(t.first_goal_us) * 1e-6 : -1.0,
+                    t.ball_held ? "yes" : "no", t.stuck ? "stuck" : "free");
+    }
     return 0;
 }

@@ -1,10 +1,12 @@
-// The static-memory rule, checked: after init, the firmware's cycle allocates nothing.
+// The static-memory rule, checked: after init, the firmware's whole cycle (simulated camera,
+// vision, behaviours, simulated base) allocates nothing.
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
 #include "firmware/firmware.hpp"
+#include "firmware/hal_setup.hpp"
 #include "tests/alloc/alloc_counter.hpp"
 
 namespace {
@@ -18,22 +20,38 @@ TEST(AllocCounter, SeesAnAllocation) {
     EXPECT_GE(n, 2);
 }
 
-TEST(StaticMemory, FirmwareRuns10000CyclesWithoutAllocating) {
+void run_firmware_without_allocating(vision::ClassifierKind kind, int cycles) {
+    static fw::HalSet hal_set;
     static fw::Firmware firmware;
     hal::SimClock clock;
     fw::Config cfg;
+    cfg.vision.classifier = kind;
     std::string err;
-    ASSERT_TRUE(firmware.init(cfg, clock, clock, err)) << err;
+    ASSERT_TRUE(hal_set.init(cfg, clock.now_us(), err)) << err;
+    ASSERT_TRUE(firmware.init(cfg, clock, clock, hal_set.camera(), hal_set.base(), err)) << err;
     firmware.run(10, nullptr);  // warm-up cycles are part of init
     long allocations = 0;
     {
         alloc_counter::Scope scope;
-        firmware.run(10000, nullptr);
+        firmware.run(static_cast<std::uint64_t>(cycles), nullptr);
         allocations = scope.count();
     }
     EXPECT_EQ(allocations, 0);
-    EXPECT_EQ(firmware.executive().loop_stats().cycles, 10010u);
+    EXPECT_EQ(firmware.executive().loop_stats().cycles, static_cast<std::uint64_t>(cycles + 10));
+    // Every required stage really ran each cycle (a skipped pipeline would allocate nothing too).
+    for (std::size_t i = 0; i + 1 < fw::kCycleStages; ++i)
+        EXPECT_EQ(firmware.executive().stage_stats(i).time.n, static_cast<std::uint64_t>(cycles + 10))
+            << fw::kCycle[i].name;
     EXPECT_TRUE(firmware.executive().canary_intact());
+}
+
+TEST(StaticMemory, FirmwareRuns10000CyclesWithoutAllocating) {
+    run_firmware_without_allocating(vision::ClassifierKind::bruce, 10000);
+}
+
+TEST(StaticMemory, EveryClassifierRunsWithoutAllocating) {
+    run_firmware_without_allocating(vision::ClassifierKind::linear, 500);
+    run_firmware_without_allocating(vision::ClassifierKind::alife, 500);
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ TEST(Config, DefaultsAre17HzSimulatedWorld) {
     EXPECT_EQ(c.loop.period_us, 58824);
     EXPECT_FALSE(c.loop.realtime);
     EXPECT_EQ(c.camera.source, fw::CameraSource::sim);
-    EXPECT_EQ(c.robot.port, fw::RobotPort::sim);
+    EXPECT_TRUE(c.robot.simulated());
     EXPECT_EQ(c.robot.baud, 9600);
 }
 
@@ -35,17 +35,18 @@ TEST(Config, ReadsEveryKindOfValue) {
         "period_us = 50000\n"
         "realtime = yes   ; inline comment\n"
         "[camera]\n"
-        "source = sim-odometry\n"
+        "source = sim\n"
         "tilt_deg = -20.5\n"
         "[robot]\n"
-        "port = serial\n"
+        "port = /dev/ttyUSB0\n"
         "baud = 38400\n");
     ASSERT_TRUE(r.ok) << r.error;
     EXPECT_EQ(r.cfg.loop.period_us, 50000);
     EXPECT_TRUE(r.cfg.loop.realtime);
-    EXPECT_EQ(r.cfg.camera.source, fw::CameraSource::sim_odometry);
+    EXPECT_EQ(r.cfg.camera.source, fw::CameraSource::sim);
     EXPECT_FLOAT_EQ(r.cfg.camera.model.tilt_deg, -20.5f);
-    EXPECT_EQ(r.cfg.robot.port, fw::RobotPort::serial);
+    EXPECT_EQ(r.cfg.robot.port, "/dev/ttyUSB0");
+    EXPECT_FALSE(r.cfg.robot.simulated());
     EXPECT_EQ(r.cfg.robot.baud, 38400);
 }
 
@@ -75,14 +76,37 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"[camera]\ntilt_deg = -95\n", "test.ini:2: [camera] tilt_deg = \"-95\": out of range [-90, 45]"},
         BadCase{"[loop]\nrealtime = maybe\n",
                 "test.ini:2: [loop] realtime = \"maybe\": not a boolean (true/false, 1/0, yes/no, on/off)"},
-        BadCase{"[camera]\nsource = usb\n", "test.ini:2: [camera] source = \"usb\": not one of sim|sim-odometry"},
+        BadCase{"[camera]\nsource = usb\n", "test.ini:2: [camera] source = \"usb\": not one of sim"},
         BadCase{"[robot]\nbaud = 14400\n",
                 "test.ini:2: [robot] baud = \"14400\": not a supported baud rate (9600, 19200, 38400, 57600, 115200)"},
         BadCase{"[loop]\ncycles = 1\ncycles = 2\n", "test.ini:3: [loop] cycles given twice"},
         BadCase{"[loop]\n\nthis line has no equals sign\n",
                 "test.ini:3: syntax error (expected [section], key = value or ; comment)"},
         BadCase{"[loop\n", "test.ini:1: syntax error (expected [section], key = value or ; comment)"},
-        BadCase{"[robot]\ndevice =\n", "test.ini:2: [robot] device = \"\": empty"}));
+        BadCase{"[robot]\nport =\n", "test.ini:2: [robot] port = \"\": empty"},
+        BadCase{"[vision]\nball = 1 2 3\n",
+                "test.ini:2: [vision] ball = \"1 2 3\": needs 12 levels (lo hi for R G B H U V)"},
+        BadCase{"[vision]\nball = 0 255 0 255 0 255 0 255 0 255 0 256\n",
+                "test.ini:2: [vision] ball = \"0 255 0 255 0 255 0 255 0 255 0 256\": level 256 out of range [0, 255]"},
+        BadCase{"[vision]\ngoal = 0 255 9 8 0 255 0 255 0 255 0 255\n",
+                "test.ini:2: [vision] goal = \"0 255 9 8 0 255 0 255 0 255 0 255\": G lo > hi"},
+        BadCase{"[vision]\nline = 0 255 0 255 0 255 0 255 0 255 0 255 7\n",
+                "test.ini:2: [vision] line = \"0 255 0 255 0 255 0 255 0 255 0 255 7\": more than 12 levels (lo hi for R G B H U V)"},
+        BadCase{"[vision]\nclassifier = svm\n",
+                "test.ini:2: [vision] classifier = \"svm\": not one of linear|bruce|alife"},
+        BadCase{"[sim]\ngain = 0\n", "test.ini:2: [sim] gain = \"0\": out of range [0.05, 20]"}));
+
+TEST(Config, ThresholdsAreReadAsTwelveLevels) {
+    const Result r = load("[vision]\nball = 150 255 20 160 0 90 0 25 60 120 150 230\nclassifier = linear\n");
+    ASSERT_TRUE(r.ok) << r.error;
+    const auto& t = r.cfg.vision.thresholds.cls[vision::kBallIndex];
+    EXPECT_TRUE(t.enabled);
+    EXPECT_EQ(t.lo[0], 150);
+    EXPECT_EQ(t.hi[0], 255);
+    EXPECT_EQ(t.lo[5], 150);
+    EXPECT_EQ(t.hi[5], 230);
+    EXPECT_EQ(r.cfg.vision.classifier, vision::ClassifierKind::linear);
+}
 
 TEST(Config, FirstErrorWinsEvenWhenASyntaxErrorComesFirst) {
     const Result r = load("[loop]\nno equals here\nperiod_us = x\n");
@@ -108,15 +132,18 @@ TEST(Config, ReferenceOutputReadsBack) {
     // The printed reference is itself a valid config giving the same values.
     fw::Config c;
     c.loop.period_us = 40000;
-    c.camera.source = fw::CameraSource::sim_odometry;
-    char buf[16384] = {};
+    c.vision.thresholds.cls[vision::kGoalIndex].lo[4] = 77;
+    c.sim.camera.gain = 1.25;
+    static char buf[65536] = {};
     std::FILE* f = fmemopen(buf, sizeof buf, "w");
     fw::print_config_reference(f, c);
     std::fclose(f);
     const Result r = load(buf);
     ASSERT_TRUE(r.ok) << r.error;
     EXPECT_EQ(r.cfg.loop.period_us, 40000);
-    EXPECT_EQ(r.cfg.camera.source, fw::CameraSource::sim_odometry);
+    EXPECT_EQ(r.cfg.vision.thresholds.cls[vision::kGoalIndex].lo[4], 77);
+    EXPECT_DOUBLE_EQ(r.cfg.sim.camera.gain, 1.25);
+    EXPECT_EQ(r.cfg.behaviors.avoid_model, c.behaviors.avoid_model);
 }
 
 }  // namespace
