@@ -349,8 +349,6 @@ void P2osDriver::pump(Micros now_us) {
             rx_.reset();
             enter(LinkState::sync0, now_us);
             pump(now_us);
-        } else if (now_us - last_tx_us_ >= cfg_.pulse_period_us) {
-            if (send_cmd(kPulse)) ++counters_.pulses_sent;
         }
     }
 }
@@ -391,6 +389,9 @@ BaseStatus P2osDriver::command(const BaseCommand& cmd, Micros now_us) {
     want_.rot_deg_s = clamp(cmd.rot_deg_s, cfg_.max_rot_deg_s);
     if (state_ == LinkState::running) {
         service_motion(now_us);
+        // Keep-alive here rather than in poll(): a resend due this cycle already feeds the
+        // watchdog, and an executive that stops commanding should let the watchdog stop the robot.
+        if (now_us - last_tx_us_ >= cfg_.pulse_period_us && send_cmd(kPulse)) ++counters_.pulses_sent;
         flush(now_us);
     }
     if (static_cast<std::uint64_t>(call_tx_bytes_) > counters_.max_tx_bytes_per_call)
