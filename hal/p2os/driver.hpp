@@ -69,6 +69,7 @@ public:
     bool done() const { return state_ == LinkState::off; }
 
     LinkState state() const { return state_; }
+    int baud() const { return port_.baud(); }  // the line speed in use (after any search)
     const RobotIdentity& identity() const { return identity_; }
     const DriverCounters& counters() const { return counters_; }
     const RxCounters& rx_counters() const { return rx_.counters(); }

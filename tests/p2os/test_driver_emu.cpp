@@ -4,6 +4,10 @@
 // a vanishing device, shutdown order, baud search, and the per-cycle byte budget.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -330,6 +334,7 @@ TEST(P2osDriverEmu, FindsTheRobotsBaudWhenAllowedToSearch) {
     rig.start();
     ASSERT_TRUE(rig.connect(2'500'000)) << link_state_name(rig.drv->state());
     EXPECT_GE(rig.drv->counters().sync_timeouts, 2u);
+    EXPECT_EQ(rig.drv->baud(), 38400);
     rig.expect_budget_kept();
 }
 
@@ -357,4 +362,37 @@ TEST(P2osDriverEmu, WorldBackedEmulatorDrivesTheSimulatedRobot) {
     EXPECT_NEAR(rig.st.x_mm, rig.emu.pose().x_mm, 1.0);
     EXPECT_NEAR(rig.st.x_mm, moved_mm, 0.05 * moved_mm + 2.0);  // odometry error + slip
     rig.expect_budget_kept();
+}
+
+TEST(P2osDriverEmu, EmulatorAnswersOnTcpLikeMobileSim) {
+    Rig rig;
+    const int port = 18101 + getpid() % 1000;
+    ASSERT_TRUE(rig.emu.listen_tcp(port)) << rig.emu.error();
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    std::uint8_t b[16];
+    const std::size_t n = encode_cmd(b, sizeof b, kSync0);
+    ASSERT_EQ(write(fd, b, n), static_cast<ssize_t>(n));
+    Receiver rx;
+    int echoes = 0;
+    const Micros end = rig.clk.now_us() + 500'000;
+    while (echoes == 0 && rig.clk.now_us() < end) {
+        rig.emu.step(rig.clk.now_us());
+        pollfd p{fd, POLLIN, 0};
+        if (poll(&p, 1, 2) == 1) {
+            std::uint8_t in[64];
+            const ssize_t r = read(fd, in, sizeof in);
+            if (r > 0)
+                rx.feed(in, static_cast<std::size_t>(r), [&](const PacketView& pk) {
+                    if (pk.n == 1 && pk.data[0] == kSync0) ++echoes;
+                });
+        }
+    }
+    close(fd);
+    EXPECT_EQ(echoes, 1);
+    EXPECT_EQ(rig.emu.counters().tcp_clients, 1u);
 }

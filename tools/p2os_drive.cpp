@@ -1,0 +1,131 @@
+// p2os_drive: bring-up check for a Pioneer (or pioneer_emu) over the real serial driver at the
+// firmware's 17 Hz: connect, print identity and odometry, drive one setpoint for a while, then
+// zero, ENABLE 0 and CLOSE. Ctrl-C stops the robot at once. Usage: p2os_drive --help.
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "hal/clock.hpp"
+#include "hal/p2os/driver.hpp"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+[[noreturn]] void bad(const char* opt, const char* val, const char* why) {
+    std::fprintf(stderr, "p2os_drive: %s %s: %s\n", opt, val ? val : "(missing)", why);
+    std::exit(2);
+}
+
+long num(const char* opt, const char* val, long lo, long hi) {
+    if (!val) bad(opt, val, "needs a value");
+    char* end = nullptr;
+    const long v = std::strtol(val, &end, 10);
+    if (end == val || *end != 0) bad(opt, val, "not an integer");
+    if (v < lo || v > hi) bad(opt, val, "out of range");
+    return v;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    using hal::Micros;
+    hal::p2os::P2osConfig cfg;
+    hal::BaseCommand cmd;
+    long seconds = 2;
+    for (int i = 1; i < argc; ++i) {
+        const char* a = argv[i];
+        const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+        if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h")) {
+            std::printf(
+                "usage: p2os_drive --port DEV [--baud B] [--try-bauds] [--vel2]\n"
+                "                  [--trans MM_S] [--rot DEG_S] [--seconds S]\n"
+                "  defaults: --baud 9600 --trans 0 --rot 0 --seconds 2 (lift the wheels first)\n");
+            return 0;
+        } else if (!std::strcmp(a, "--port")) {
+            if (!v || std::strlen(v) >= sizeof cfg.port) bad(a, v, "needs a device path");
+            std::snprintf(cfg.port, sizeof cfg.port, "%s", v);
+            ++i;
+        } else if (!std::strcmp(a, "--baud")) {
+            cfg.baud = static_cast<int>(num(a, v, 1, 10'000'000));
+            ++i;
+        } else if (!std::strcmp(a, "--try-bauds")) {
+            cfg.try_other_bauds = true;
+        } else if (!std::strcmp(a, "--vel2")) {
+            cfg.use_vel2 = true;
+        } else if (!std::strcmp(a, "--trans")) {
+            cmd.trans_mm_s = static_cast<std::int32_t>(num(a, v, -750, 750));
+            ++i;
+        } else if (!std::strcmp(a, "--rot")) {
+            cmd.rot_deg_s = static_cast<std::int32_t>(num(a, v, -100, 100));
+            ++i;
+        } else if (!std::strcmp(a, "--seconds")) {
+            seconds = num(a, v, 0, 600);
+            ++i;
+        } else {
+            std::fprintf(stderr, "p2os_drive: unknown option %s (see --help)\n", a);
+            return 2;
+        }
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    hal::MonotonicClock clock;
+    hal::p2os::P2osDriver drv(cfg);
+    Micros t = clock.now_us();
+    if (!drv.open(t)) {
+        std::fprintf(stderr, "p2os_drive: %s\n", drv.error());
+        return 2;
+    }
+    const Micros period = cfg.cycle_us;
+    const Micros connect_deadline = t + 5'000'000;
+    Micros drive_until = -1, next_print = t;
+    hal::BaseState st;
+    int rc = 0;
+    for (;; t += period) {
+        clock.sleep_until_us(t);
+        const Micros now = clock.now_us();
+        const hal::BaseStatus s = drv.poll(st, now);
+        if (g_stop) break;
+        if (drive_until < 0) {
+            if (s == hal::BaseStatus::ok) {
+                const auto& id = drv.identity();
+                std::printf("connected: name=%s class=%s subclass=%s baud=%d\n", id.name,
+                            id.robot_class, id.subclass, drv.baud());
+                drive_until = now + seconds * 1'000'000;
+            } else if (now > connect_deadline) {
+                std::fprintf(stderr, "p2os_drive: no connection in 5 s (state %s): %s\n",
+                             hal::p2os::link_state_name(drv.state()),
+                             drv.error()[0] ? drv.error() : "no answer to SYNC0");
+                rc = 1;
+                break;
+            }
+            drv.command(hal::BaseCommand{}, now);
+            continue;
+        }
+        if (now >= drive_until) break;
+        drv.command(cmd, now);
+        if (now >= next_print) {
+            std::printf("t=%.2f link=%s x=%.0f y=%.0f th=%.3f L=%d R=%d batt=%.1f stall=%d%d\n",
+                        (now - (drive_until - seconds * 1'000'000)) * 1e-6,
+                        hal::base_status_name(s), st.x_mm, st.y_mm, st.theta_rad, st.left_mm_s,
+                        st.right_mm_s, st.battery_v, st.left_stall, st.right_stall);
+            next_print = now + 500'000;
+        }
+    }
+    const Micros t_end = clock.now_us();
+    drv.stop(t_end);
+    drv.begin_shutdown(t_end);
+    while (!drv.done() && clock.now_us() - t_end < 1'000'000) {
+        clock.sleep_until_us(clock.now_us() + 10'000);
+        drv.poll(st, clock.now_us());
+    }
+    const auto& c = drv.counters();
+    const auto& r = drv.rx_counters();
+    std::printf("sips=%llu bad_checksum=%llu bad_count=%llu link_losses=%llu max_bytes_per_cycle=%llu "
+                "(budget %lld)\n",
+                static_cast<unsigned long long>(c.sips), static_cast<unsigned long long>(r.bad_checksum),
+                static_cast<unsigned long long>(r.bad_count), static_cast<unsigned long long>(c.link_losses),
+                static_cast<unsigned long long>(c.max_tx_bytes_per_call),
+                static_cast<long long>(drv.cycle_budget_bytes()));
+    return rc;
+}
