@@ -147,7 +147,7 @@ deps:
 RUN_ARGS ?=
 run: check-deps
 	@$(MAKE) --no-print-directory all
-	$(BUILD)/bin/soccer --config config/soccer.ini $(RUN_ARGS)
+	$(BUILD)/bin/experiments --thesis --config config/soccer.ini --out out/run $(RUN_ARGS)
 
 test: check-deps
 	@$(MAKE) --no-print-directory all tests

@@ -1,0 +1,153 @@
+// Experiment trials in the simulated field: placement from the thesis's cells, the stop rules,
+// time per behaviour, avoiding situations and corner regains.
+#include "firmware/trial.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "firmware/firmware.hpp"
+#include "firmware/hal_setup.hpp"
+
+namespace fw {
+
+const char* outcome_name(Outcome o) {
+    switch (o) {
+        case Outcome::goal: return "goal";
+        case Outcome::stuck: return "stuck";
+        case Outcome::timeout: return "timeout";
+        case Outcome::ball_out: return "ball out";
+        case Outcome::setup_error: return "setup error";
+    }
+    return "?";
+}
+
+bool is_corner_cell(int c) { return c == 1 || c == 4 || c == 21 || c == 24; }
+
+namespace {
+
+constexpr double kSituationCm = 10.0;  // front this close to a wall: an avoiding situation
+constexpr double kClearCm = 18.0;      // ...that ends when it is this far again
+constexpr double kTouchCm = 0.75;      // closer than this: touching the wall
+
+// Distance from a field point to the nearest wall; the goal mouth is open (no wall there).
+double wall_distance(const hal::sim::FieldConfig& f, double x, double y) {
+    const double hx = f.length_cm / 2, hy = f.width_cm / 2;
+    double d = std::min({x + hx, hy - y, y + hy});
+    if (std::fabs(y) > f.goal_width_cm / 2) d = std::min(d, hx - x);
+    return d;
+}
+
+// Nearest approach of the robot's front (bumper corners, fork tips) to a wall.
+double front_wall_distance(const hal::sim::WorldConfig& w, const hal::sim::Pose2& p) {
+    const hal::sim::RobotConfig& r = w.robot;
+    const double bumper = r.body_offset_cm + r.body_length_cm / 2;
+    const double tip = bumper + r.fork_pad_cm + r.fork_length_cm;
+    const double tip_y = r.fork_slot_cm / 2 + r.fork_thickness_cm + r.fork_flare_cm;
+    const double pts[4][2] = {{bumper, r.body_width_cm / 2}, {bumper, -r.body_width_cm / 2}, {tip, tip_y}, {tip, -tip_y}};
+    const double c = std::cos(p.theta_rad), s = std::sin(p.theta_rad);
+    double d = 1e9;
+    for (const auto& q : pts) d = std::min(d, wall_distance(w.field, p.x_cm + c * q[0] - s * q[1], p.y_cm + s * q[0] + c * q[1]));
+    return d;
+}
+
+}  // namespace
+
+void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) {
+    out = TrialResult{};
+    out.spec = spec;
+    out.corner = is_corner_cell(spec.triplet.ball_cell);
+
+    Config cfg = base_cfg;
+    cfg.sim.world.seed = spec.seed;
+    cfg.sim.camera.seed = spec.seed * 7919 + 17;
+    cfg.behaviors.params.seed = static_cast<std::int64_t>(spec.seed);
+    cfg.sim.camera.gain = spec.gain;
+    if (spec.read_noise_dn >= 0) cfg.sim.camera.read_noise_dn = spec.read_noise_dn;
+    if (spec.latency_us >= 0) cfg.sim.camera.latency_us = spec.latency_us;
+    cfg.apply_camera_model();
+
+    hal::sim::InitialPoses poses;
+    if (!hal::sim::initial_poses(spec.triplet, cfg.sim.world, poses, out.error, sizeof out.error)) return;
+
+    static HalSet hal_set;  // static: the firmware and the field are big, and built per trial
+    static Firmware firmware;
+    hal::SimClock clock;
+    hal::MonotonicClock meter;
+    std::string err;
+    if (!hal_set.init(cfg, clock.now_us(), err) ||
+        !firmware.init(cfg, clock, meter, hal_set.camera(), hal_set.base(), err)) {
+        std::snprintf(out.error, sizeof out.error, "%s", err.c_str());
+        return;
+    }
+    hal::sim::World& world = *hal_set.world();
+    if (!world.place_robot(poses.robot) || !world.place_ball(poses.ball_x_cm, poses.ball_y_cm)) {
+        std::snprintf(out.error, sizeof out.error, "trial %d: placement does not fit the field", spec.index);
+        return;
+    }
+    out.start_robot_x_cm = poses.robot.x_cm;
+    out.start_robot_y_cm = poses.robot.y_cm;
+    out.start_robot_theta_rad = poses.robot.theta_rad;
+    out.start_ball_x_cm = poses.ball_x_cm;
+    out.start_ball_y_cm = poses.ball_y_cm;
+
+    const double period_s = static_cast<double>(cfg.loop.period_us) * 1e-6;
+    const std::uint64_t max_cycles = static_cast<std::uint64_t>(spec.timeout_us / cfg.loop.period_us);
+    bool in_situation = false, touched = false;
+    out.outcome = Outcome::timeout;
+    for (std::uint64_t c = 0; c < max_cycles; ++c) {
+        firmware.run_cycle();
+        const hal::sim::TrueState& t = world.truth();
+        const behaviors::Behaviour active = firmware.blackboard().command.active;
+        out.behaviour_s[static_cast<int>(active)] += period_s;
+        out.cycles = c + 1;
+        if (t.ball_held) out.ball_ever_held = true;
+
+        const double d = front_wall_distance(cfg.sim.world, t.robot);
+        const bool shooting = active == behaviors::Behaviour::shooting;
+        if (!in_situation && d < kSituationCm && !shooting) {
+            in_situation = true;
+            touched = false;
+            ++out.avoid_situations;
+        }
+        if (in_situation) {
+            if (d < kTouchCm) touched = true;
+            if (d > kClearCm) {
+                in_situation = false;
+                if (!touched) ++out.avoided;
+            }
+        }
+        if (c % 3 == 0 && out.path_n < TrialResult::kMaxPath) {
+            PathPoint& p = out.path[out.path_n++];
+            p.t_s = static_cast<float>(static_cast<double>(t.t_us) * 1e-6);
+            p.robot_x_cm = static_cast<float>(t.robot.x_cm);
+            p.robot_y_cm = static_cast<float>(t.robot.y_cm);
+            p.robot_theta_rad = static_cast<float>(t.robot.theta_rad);
+            p.ball_x_cm = static_cast<float>(t.ball_x_cm);
+            p.ball_y_cm = static_cast<float>(t.ball_y_cm);
+            p.active = active;
+        }
+        if (t.goals > 0) {
+            out.outcome = Outcome::goal;
+            break;
+        }
+        if (t.stuck) {
+            out.outcome = Outcome::stuck;
+            break;
+        }
+        if (!t.ball_in_play) {
+            out.outcome = Outcome::ball_out;
+            break;
+        }
+    }
+    // A situation still open at the end counts as avoided only if it never touched and the trial
+    // did not end stuck against the wall.
+    if (in_situation && !touched && out.outcome != Outcome::stuck) ++out.avoided;
+    out.regained = out.corner && out.ball_ever_held;
+    out.duration_s = static_cast<double>(out.cycles) * period_s;
+    out.safe_states = firmware.executive().loop_stats().safe_states;
+    firmware.stop();
+}
+
+}  // namespace fw

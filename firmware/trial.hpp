@@ -1,0 +1,62 @@
+// One experiment trial of thesis section 4.3 in the simulated field: place robot and ball from a
+// (ball cell, robot cell, orientation) triplet, run the whole firmware on the simulated clock
+// until a goal, a stuck robot, the ball out of play or the 120 s timeout, and account for it.
+#pragma once
+#include <cstdint>
+
+#include "behaviors/motion.hpp"
+#include "firmware/config.hpp"
+#include "hal/sim/cells.hpp"
+
+namespace fw {
+
+enum class Outcome : std::uint8_t { goal, stuck, timeout, ball_out, setup_error };
+const char* outcome_name(Outcome o);
+
+struct TrialSpec {
+    int index = 0;                    // 1-based trial number in its run
+    hal::sim::Triplet triplet;
+    std::uint64_t seed = 1;           // world, camera and behaviour seeds derive from it
+    double gain = 1.0;                // lighting gain of the simulated camera
+    double read_noise_dn = -1;        // sensor noise sigma; < 0 keeps the config's
+    std::int64_t latency_us = -1;     // frame latency; < 0 keeps the config's
+    std::int64_t timeout_us = 120000000;
+};
+
+struct PathPoint {
+    float t_s;
+    float robot_x_cm, robot_y_cm, robot_theta_rad;
+    float ball_x_cm, ball_y_cm;
+    behaviors::Behaviour active;
+};
+
+struct TrialResult {
+    static constexpr int kMaxPath = 2600;  // one point every 3 cycles over 120 s at 17 Hz
+
+    TrialSpec spec;
+    Outcome outcome = Outcome::setup_error;
+    double duration_s = 0;
+    double behaviour_s[static_cast<int>(behaviors::Behaviour::count)] = {};
+    // Avoiding situations: the robot's front came within situation_cm of a wall (the goal mouth
+    // excepted) while not carrying the ball to a shot; avoided = it left again without touching.
+    int avoid_situations = 0;
+    int avoided = 0;
+    bool corner = false;              // the ball started in a corner cell
+    bool regained = false;            // corner trial: the robot got the ball into its gripper
+    bool ball_ever_held = false;
+    std::uint64_t cycles = 0;
+    std::uint64_t safe_states = 0;
+    double start_robot_x_cm = 0, start_robot_y_cm = 0, start_robot_theta_rad = 0;
+    double start_ball_x_cm = 0, start_ball_y_cm = 0;
+    int path_n = 0;
+    PathPoint path[kMaxPath];
+    char error[160] = {};
+};
+
+// Corner cells of the 6 x 4 ball grid (docs/sim.md numbering).
+bool is_corner_cell(int ball_cell);
+
+// Runs one trial with cfg (the simulated field must be selected). Deterministic for a spec.
+void run_trial(const Config& cfg, const TrialSpec& spec, TrialResult& out);
+
+}  // namespace fw
