@@ -53,8 +53,11 @@ void Controller::reset() {
     stats_ = ControllerStats{};
     search_drawn_ = Side::unknown;
     search_source_ = -1;
-    shot_start_us_ = shot_end_us_ = -1;
+    shot_start_us_ = shot_kick_end_us_ = shot_end_us_ = -1;
     shot_mm_s_ = 0;
+    shot_goal_cm_ = 0;
+    last_step_us_ = -1;
+    last_trans_mm_s_ = 0;
     avoid_start_us_ = avoid_turn_at_us_ = avoid_end_us_ = -1;
     avoid_rot_deg_s_ = 0;
 }
@@ -143,7 +146,7 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us) {
             ++stats_.avoid_triggers;
             // A shot that the manoeuvre interrupts is over: resuming it 1.6 s later, from
             // wherever the robot then points, would not be a shot at the goal.
-            if (shot_running(now_us)) shot_end_us_ = now_us;
+            if (shot_running(now_us)) shot_end_us_ = shot_kick_end_us_ = now_us;
         }
     }
 
@@ -156,11 +159,19 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us) {
         // Start a shot: its length and speed from the goal distance, fixed for the whole shot.
         const bool long_shot = memory_.goal.distance_cm > cfg_.short_shot_max_goal_cm;
         shot_start_us_ = now_us;
-        shot_end_us_ = now_us + (long_shot ? cfg_.long_shot_us : cfg_.short_shot_us);
+        shot_kick_end_us_ = now_us + (long_shot ? cfg_.long_shot_us : cfg_.short_shot_us);
+        shot_end_us_ = shot_kick_end_us_ + cfg_.shot_brake_us;
         shot_mm_s_ = long_shot ? cfg_.long_shot_mm_s : cfg_.short_shot_mm_s;
+        shot_goal_cm_ = memory_.goal.distance_cm;
         r.shot_long = long_shot;
         ++(long_shot ? stats_.long_shots : stats_.short_shots);
         memory_.release();
+    }
+    // The kick ends once the goal looks shot_release_fraction of its starting distance away.
+    if (shot_running(now_us) && now_us < shot_kick_end_us_ && goal_seen && cfg_.shot_release_fraction > 0 &&
+        memory_.goal.distance_cm <= cfg_.shot_release_fraction * shot_goal_cm_) {
+        shot_kick_end_us_ = now_us;
+        shot_end_us_ = now_us + cfg_.shot_brake_us;
     }
     std::uint8_t active = bit(Behaviour::finding_ball);  // the bottom level always has an output
     if (memory_.ball.seen_now && !memory_.ball_held) active |= bit(Behaviour::approaching_ball);
@@ -197,7 +208,8 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us) {
         case Behaviour::approaching_ball: command_servo(false, out); break;
         case Behaviour::approaching_goal: command_servo(true, out); break;  // on its suppressing input
         case Behaviour::shooting:
-            out.trans_mm_s = static_cast<std::int32_t>(std::lround(shot_mm_s_));
+            out.trans_mm_s = static_cast<std::int32_t>(
+                std::lround(now_us < shot_kick_end_us_ ? shot_mm_s_ : cfg_.shot_brake_mm_s));
             out.rot_deg_s = 0;
             break;
         case Behaviour::avoiding:
@@ -215,6 +227,17 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us) {
     if (winner != Behaviour::finding_ball && winner != Behaviour::finding_goal) search_source_ = -1;
     out.trans_mm_s = static_cast<std::int32_t>(clampf(static_cast<float>(out.trans_mm_s), cfg_.max_trans_mm_s));
     out.rot_deg_s = static_cast<std::int32_t>(clampf(static_cast<float>(out.rot_deg_s), cfg_.max_rot_deg_s));
+    // Carrying the ball, the speed comes down no faster than the fork's lip can hold it (the
+    // shot's stop and the avoid manoeuvre are meant to be abrupt).
+    if (memory_.ball_held && winner != Behaviour::shooting && winner != Behaviour::avoiding &&
+        last_step_us_ >= 0 && last_trans_mm_s_ > 0) {
+        const double dt_s = static_cast<double>(now_us - last_step_us_) * 1e-6;
+        const auto floor_mm_s = static_cast<std::int32_t>(
+            std::ceil(last_trans_mm_s_ - cfg_.hold_decel_mm_s2 * dt_s));
+        if (out.trans_mm_s < floor_mm_s) out.trans_mm_s = floor_mm_s;
+    }
+    last_step_us_ = now_us;
+    last_trans_mm_s_ = out.trans_mm_s;
     out.active = winner;
 
     r.winner = winner;

@@ -116,9 +116,13 @@ private:
     // search module: the random side drawn for the current search, kept until it ends
     Side search_drawn_ = Side::unknown;
     int search_source_ = -1;  // 0 ball, 1 goal: a new source draws a new side
-    // shot timer
-    std::int64_t shot_start_us_ = -1, shot_end_us_ = -1;
+    // shot timers: kick until shot_kick_end_us_, then brake until shot_end_us_
+    std::int64_t shot_start_us_ = -1, shot_kick_end_us_ = -1, shot_end_us_ = -1;
     float shot_mm_s_ = 0;
+    float shot_goal_cm_ = 0;  // goal distance when the shot started
+    // the last command, for ramping the speed down gently while the ball is held
+    std::int64_t last_step_us_ = -1;
+    std::int32_t last_trans_mm_s_ = 0;
     // avoid manoeuvre timers: back off until avoid_turn_at_us_, then turn until avoid_end_us_
     std::int64_t avoid_start_us_ = -1, avoid_turn_at_us_ = -1, avoid_end_us_ = -1;
     float avoid_rot_deg_s_ = 0;

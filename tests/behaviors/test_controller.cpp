@@ -246,10 +246,35 @@ TEST(FindingGoal, TurnsWithTheBallTowardTheGoalsLastSide) {
     MotionCommand m = r.step(holding(false));
     EXPECT_EQ(m.active, Behaviour::finding_goal);
     EXPECT_EQ(m.rot_deg_s, -static_cast<int>(cfg.goal_search_rot_deg_s));
-    EXPECT_EQ(m.trans_mm_s, 0);
+    EXPECT_GT(m.trans_mm_s, 0);  // still ramping down from the approach (see CarryingTheBall)
     // finding goal runs the search module on its own input: finding ball is suppressed.
     EXPECT_TRUE(r.c.report().suppressed & bit(Behaviour::finding_ball));
     EXPECT_TRUE(r.c.report().active & bit(Behaviour::finding_ball));
+}
+
+TEST(CarryingTheBall, SpeedFallsNoFasterThanHoldDecel) {
+    BehaviorConfig cfg;
+    Rig r(cfg);
+    const MotionCommand approach = r.step(ball_at(0, 200));
+    ASSERT_EQ(approach.trans_mm_s, static_cast<int>(cfg.approach_max_mm_s));
+    // Caught: finding goal wants 0 mm/s, the command ramps down at hold_decel_mm_s2.
+    int prev = approach.trans_mm_s, cycles = 0;
+    while (true) {
+        const MotionCommand m = r.step(holding(false));
+        ASSERT_EQ(m.active, Behaviour::finding_goal);
+        EXPECT_LE(m.trans_mm_s, prev);
+        EXPECT_GE(m.trans_mm_s, prev - static_cast<int>(cfg.hold_decel_mm_s2 * kPeriodUs * 1e-6) - 1);
+        prev = m.trans_mm_s;
+        ++cycles;
+        if (m.trans_mm_s == 0) break;
+        ASSERT_LT(cycles, 100);
+    }
+    const double want_s = cfg.approach_max_mm_s / cfg.hold_decel_mm_s2;
+    EXPECT_NEAR(cycles * kPeriodUs * 1e-6, want_s, 2 * kPeriodUs * 1e-6);
+    // Without the ball there is no ramp: losing it stops the robot at once.
+    Rig free_robot(cfg);
+    free_robot.step(ball_at(0, 200));
+    EXPECT_EQ(free_robot.step(nothing()).trans_mm_s, 0);
 }
 
 TEST(ApproachingGoal, TurnsUntilTheGoalIsCentredThenShoots) {
@@ -269,8 +294,9 @@ TEST(ApproachingGoal, TurnsUntilTheGoalIsCentredThenShoots) {
     EXPECT_EQ(m.active, Behaviour::shooting);
 }
 
-TEST(Shooting, ShortShotUpTo65cmLongShotBeyondEachForItsTime) {
+TEST(Shooting, ShortShotUpTo65cmLongShotBeyondEachKicksThenStops) {
     BehaviorConfig cfg;
+    auto cycles_for = [](std::int64_t us) { return static_cast<int>((us + kPeriodUs - 1) / kPeriodUs); };
     struct Case { float goal_cm; bool long_shot; };
     for (const Case c : {Case{40, false}, Case{65, false}, Case{65.5f, true}, Case{150, true}}) {
         Rig r(cfg);
@@ -279,16 +305,47 @@ TEST(Shooting, ShortShotUpTo65cmLongShotBeyondEachForItsTime) {
         EXPECT_EQ(r.c.report().shot_long, c.long_shot) << c.goal_cm;
         EXPECT_EQ(first.trans_mm_s, static_cast<int>(c.long_shot ? cfg.long_shot_mm_s : cfg.short_shot_mm_s));
         EXPECT_EQ(first.rot_deg_s, 0);
-        const std::int64_t dur = c.long_shot ? cfg.long_shot_us : cfg.short_shot_us;
-        // The ball leaves: nothing in view, the shot goes on for its set time, then stops.
-        int shot_cycles = 1;
-        while (r.step(nothing()).active == Behaviour::shooting) ++shot_cycles;
-        EXPECT_EQ(shot_cycles, static_cast<int>((dur + kPeriodUs - 1) / kPeriodUs)) << c.goal_cm;
+        // The ball leaves: nothing in view; the kick goes on for its set time, then a stop.
+        int kick = 1, brake = 0;
+        while (true) {
+            const MotionCommand m = r.step(nothing());
+            if (m.active != Behaviour::shooting) break;
+            if (m.trans_mm_s > 0) {
+                EXPECT_EQ(brake, 0) << "kicked again after stopping";
+                ++kick;
+            } else {
+                EXPECT_EQ(m.trans_mm_s, static_cast<int>(cfg.shot_brake_mm_s));
+                ++brake;
+            }
+        }
+        EXPECT_EQ(kick, cycles_for(c.long_shot ? cfg.long_shot_us : cfg.short_shot_us)) << c.goal_cm;
+        EXPECT_EQ(kick + brake, cycles_for((c.long_shot ? cfg.long_shot_us : cfg.short_shot_us) + cfg.shot_brake_us));
         EXPECT_EQ(r.c.stats().long_shots, c.long_shot ? 1u : 0u);
         EXPECT_EQ(r.c.stats().short_shots, c.long_shot ? 0u : 1u);
     }
     // The abrupt increase: the shot's speed is above everything the approach behaviours command.
     EXPECT_GT(cfg.short_shot_mm_s, cfg.approach_max_mm_s);
+}
+
+TEST(Shooting, KickEndsWhenTheGoalHasComeReleaseFractionCloser) {
+    BehaviorConfig cfg;
+    Rig r(cfg);
+    const float start_cm = 150;
+    ASSERT_EQ(r.step(holding(true, 0, start_cm)).active, Behaviour::shooting);
+    EXPECT_GT(r.step(holding(true, 0, cfg.shot_release_fraction * start_cm + 1)).trans_mm_s, 0);
+    const MotionCommand close = r.step(holding(true, 0, cfg.shot_release_fraction * start_cm - 1));
+    EXPECT_EQ(close.active, Behaviour::shooting);
+    EXPECT_EQ(close.trans_mm_s, static_cast<int>(cfg.shot_brake_mm_s));
+    int brake = 1;
+    while (r.step(nothing()).active == Behaviour::shooting) ++brake;
+    EXPECT_EQ(brake, static_cast<int>((cfg.shot_brake_us + kPeriodUs - 1) / kPeriodUs));
+    // With the fraction at 0 the kick lasts its whole time whatever the goal distance does.
+    cfg.shot_release_fraction = 0;
+    Rig full(cfg);
+    ASSERT_EQ(full.step(holding(true, 0, 60)).active, Behaviour::shooting);
+    int kick = 1;
+    while (full.step(holding(true, 0, 10)).trans_mm_s > 0) ++kick;
+    EXPECT_EQ(kick, static_cast<int>((cfg.short_shot_us + kPeriodUs - 1) / kPeriodUs));
 }
 
 TEST(Avoiding, CollisionOverridesEveryOtherBehaviourForItsManoeuvre) {
