@@ -2,6 +2,8 @@
 // inih-driven reader that turns any bad input into "FILE:LINE: message".
 #include "firmware/config.hpp"
 
+#include "vision/config_text.hpp"
+
 #include <ini.h>
 
 #include <cerrno>
@@ -15,7 +17,7 @@
 namespace fw {
 namespace {
 
-enum class Type { i64, i32, u64, f32, f64, boolean, text, choice, thresholds };
+enum class Type { i64, i32, u64, f32, f64, boolean, text, choice };
 
 struct Key {
     const char* section;
@@ -33,7 +35,6 @@ struct Key {
 #define U64(sec, key, member, lo, hi, help) {sec, key, Type::u64, FIELD(member), lo, hi, nullptr, help}
 #define F32(sec, key, member, lo, hi, help) {sec, key, Type::f32, FIELD(member), lo, hi, nullptr, help}
 #define F64(sec, key, member, lo, hi, help) {sec, key, Type::f64, FIELD(member), lo, hi, nullptr, help}
-#define THRESH(sec, key, member, help) {sec, key, Type::thresholds, FIELD(member), 0, 255, nullptr, help}
 #define BOOL(sec, key, member, help) {sec, key, Type::boolean, FIELD(member), 0, 1, nullptr, help}
 #define TEXT(sec, key, member, help) {sec, key, Type::text, FIELD(member), 0, 0, nullptr, help}
 #define CHOICE(sec, key, member, names, help) {sec, key, Type::choice, FIELD(member), 0, 0, names, help}
@@ -57,19 +58,6 @@ const Key kKeys[] = {
     I64("robot", "baud", robot.baud, 9600, 115200, "9600, 19200, 38400, 57600 or 115200"),
     I64("robot", "link_timeout_us", robot.link_timeout_us, 100000, 10000000, "no SIP this long: safe state"),
     BOOL("robot", "use_vel2", robot.use_vel2, "VEL2 wheel speeds instead of VEL + RVEL"),
-    // [vision] classification and object filtering
-    CHOICE("vision", "classifier", vision.classifier, "linear|bruce|alife", "pixel classifier"),
-    THRESH("vision", "ball", vision.thresholds.cls[vision::kBallIndex],
-           "ball: R lo hi  G lo hi  B lo hi  H lo hi  U lo hi  V lo hi (tools/calibrate writes these)"),
-    THRESH("vision", "goal", vision.thresholds.cls[vision::kGoalIndex], "goal: 12 levels as for ball"),
-    THRESH("vision", "line", vision.thresholds.cls[vision::kLineIndex], "wall line: 12 levels as for ball"),
-    I32("vision", "min_area_ball", vision.min_area_px[vision::kBallIndex], 0, 4800, "smallest ball region, px"),
-    I32("vision", "min_area_goal", vision.min_area_px[vision::kGoalIndex], 0, 4800, "smallest goal region, px"),
-    I32("vision", "min_area_line", vision.min_area_px[vision::kLineIndex], 0, 4800, "smallest line region, px"),
-    F32("vision", "ball_radius_cm", vision.ball_radius_cm, 1, 50, "ball radius (centre height)"),
-    F32("vision", "line_height_cm", vision.line_height_cm, 1, 100, "height of the wall line's centre"),
-    U64("vision", "alife_seed", vision.alife_seed, 0, 1e18, "Artificial Life random seed"),
-    I32("vision", "alife_steps_per_frame", vision.alife_steps_per_frame, 1, 100, "agent turns per frame"),
     // [behaviors] the control system
     TEXT("behaviors", "avoid_model", behaviors.avoid_model, "avoid tree, Weka J48 text format"),
     I64("behaviors", "seed", behaviors.params.seed, 0, 1e15, "random turn side when nothing was seen"),
@@ -111,7 +99,6 @@ const Key kKeys[] = {
 #undef U64
 #undef F32
 #undef F64
-#undef THRESH
 #undef BOOL
 #undef TEXT
 #undef CHOICE
@@ -196,31 +183,6 @@ bool set_value(Parse& p, const Key& k, const char* value) {
                 *static_cast<std::uint64_t*>(f) = static_cast<std::uint64_t>(x);
             return true;
         }
-        case Type::thresholds: {
-            // Twelve levels: lo hi for R, G, B, H, U, V.
-            int lv[12];
-            const char* c = value;
-            for (int i = 0; i < 12; ++i) {
-                char* end = nullptr;
-                errno = 0;
-                const long x = std::strtol(c, &end, 10);
-                if (end == c || errno == ERANGE) return bad("needs 12 levels (lo hi for R G B H U V)");
-                if (x < 0 || x > 255) return bad("level " + std::to_string(x) + " out of range [0, 255]");
-                lv[i] = static_cast<int>(x);
-                c = end;
-            }
-            while (*c == ' ' || *c == '\t') ++c;
-            if (*c) return bad("more than 12 levels (lo hi for R G B H U V)");
-            static const char* kCh[6] = {"R", "G", "B", "H", "U", "V"};
-            auto* t = static_cast<vision::ClassThresholds*>(f);
-            for (int ch = 0; ch < 6; ++ch) {
-                if (lv[2 * ch] > lv[2 * ch + 1]) return bad(std::string(kCh[ch]) + " lo > hi");
-                t->lo[ch] = static_cast<std::uint8_t>(lv[2 * ch]);
-                t->hi[ch] = static_cast<std::uint8_t>(lv[2 * ch + 1]);
-            }
-            t->enabled = true;
-            return true;
-        }
         case Type::f64:
         case Type::f32: {
             errno = 0;
@@ -275,6 +237,17 @@ bool set_value(Parse& p, const Key& k, const char* value) {
 
 int on_key(void* user, const char* section, const char* name, const char* value) {
     Parse& p = *static_cast<Parse*>(user);
+    if (std::strcmp(section, "vision") == 0) {
+        // The vision layer owns its keys (vision/config_text.hpp); this reader only routes them.
+        if (!p.seen.insert(std::string("vision.") + name).second) {
+            p.fail(std::string("[vision] ") + name + " given twice");
+            return 0;
+        }
+        const char* verr = nullptr;
+        if (vision::set_vision_key(p.cfg->vision, name, value, &verr)) return 1;
+        p.fail(std::string("[vision] ") + name + " = \"" + value + "\": " + (verr ? verr : "rejected"));
+        return 0;
+    }
     bool section_known = false;
     for (const Key& k : kKeys) {
         if (std::strcmp(k.section, section) != 0) continue;
@@ -329,6 +302,8 @@ bool load_config(const char* path, Config& cfg, std::string& error) {
 void print_config_reference(std::FILE* out, const Config& defaults) {
     Config c = defaults;
     const char* section = "";
+    std::fprintf(out, "\n");
+    vision::write_vision_section(out, c.vision);
     for (const Key& k : kKeys) {
         if (std::strcmp(section, k.section) != 0) {
             section = k.section;
@@ -353,13 +328,6 @@ void print_config_reference(std::FILE* out, const Config& defaults) {
             case Type::f64:
                 std::fprintf(out, "%s = %.17g   ; %s [%g, %g]\n", k.name, *static_cast<double*>(f), k.help, k.min, k.max);
                 break;
-            case Type::thresholds: {
-                const auto* t = static_cast<const vision::ClassThresholds*>(f);
-                std::fprintf(out, "%s =", k.name);
-                for (int ch = 0; ch < 6; ++ch) std::fprintf(out, " %d %d", t->lo[ch], t->hi[ch]);
-                std::fprintf(out, "   ; %s\n", k.help);
-                break;
-            }
             case Type::boolean:
                 std::fprintf(out, "%s = %s   ; %s\n", k.name, *static_cast<bool*>(f) ? "true" : "false", k.help);
                 break;

@@ -84,20 +84,13 @@ INSTANTIATE_TEST_SUITE_P(
                 "test.ini:3: syntax error (expected [section], key = value or ; comment)"},
         BadCase{"[loop\n", "test.ini:1: syntax error (expected [section], key = value or ; comment)"},
         BadCase{"[robot]\nport =\n", "test.ini:2: [robot] port = \"\": empty"},
-        BadCase{"[vision]\nball = 1 2 3\n",
-                "test.ini:2: [vision] ball = \"1 2 3\": needs 12 levels (lo hi for R G B H U V)"},
-        BadCase{"[vision]\nball = 0 255 0 255 0 255 0 255 0 255 0 256\n",
-                "test.ini:2: [vision] ball = \"0 255 0 255 0 255 0 255 0 255 0 256\": level 256 out of range [0, 255]"},
-        BadCase{"[vision]\ngoal = 0 255 9 8 0 255 0 255 0 255 0 255\n",
-                "test.ini:2: [vision] goal = \"0 255 9 8 0 255 0 255 0 255 0 255\": G lo > hi"},
-        BadCase{"[vision]\nline = 0 255 0 255 0 255 0 255 0 255 0 255 7\n",
-                "test.ini:2: [vision] line = \"0 255 0 255 0 255 0 255 0 255 0 255 7\": more than 12 levels (lo hi for R G B H U V)"},
-        BadCase{"[vision]\nclassifier = svm\n",
-                "test.ini:2: [vision] classifier = \"svm\": not one of linear|bruce|alife"},
+        BadCase{"[vision]\nball_lo = 1 2 3\n", "test.ini:2: [vision] ball_lo = \"1 2 3\": expected six levels 0..255: R G B H U V"},
+        BadCase{"[vision]\nclassifier = linear\nclassifier = bruce\n", "test.ini:3: [vision] classifier given twice"},
+        BadCase{"[vision]\nbogus = 1\n", "test.ini:2: [vision] bogus = \"1\": unknown [vision] key"},
         BadCase{"[sim]\ngain = 0\n", "test.ini:2: [sim] gain = \"0\": out of range [0.05, 20]"}));
 
-TEST(Config, ThresholdsAreReadAsTwelveLevels) {
-    const Result r = load("[vision]\nball = 150 255 20 160 0 90 0 25 60 120 150 230\nclassifier = linear\n");
+TEST(Config, VisionSectionIsReadByTheVisionLayer) {
+    const Result r = load("[vision]\nball_lo = 150 20 0 0 60 150\nball_hi = 255 160 90 25 120 230\nclassifier = linear\n");
     ASSERT_TRUE(r.ok) << r.error;
     const auto& t = r.cfg.vision.thresholds.cls[vision::kBallIndex];
     EXPECT_TRUE(t.enabled);
