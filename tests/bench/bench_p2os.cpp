@@ -120,6 +120,8 @@ void BM_EncodeVelRvel(benchmark::State& state) {
 // Collects the medians for the summary lines.
 class Collector : public benchmark::ConsoleReporter {
 public:
+    // No colour codes, so the summary lines start at the beginning of a line.
+    Collector() : benchmark::ConsoleReporter(OO_Tabular) {}
     std::map<std::string, benchmark::BenchmarkReporter::Run> median;
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& r : runs)
