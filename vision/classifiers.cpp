@@ -1,6 +1,8 @@
 // Linear-threshold and Bruce LUT-AND classifiers.
 #include "vision/classifiers.hpp"
 
+#include "vision/simd_x86.hpp"
+
 namespace vision {
 
 void LinearClassifier::configure(const Thresholds& t) {
@@ -46,11 +48,16 @@ void BruceClassifier::configure(const Thresholds& t) {
 
 void BruceClassifier::classify(View<const Rgb8> rgb, View<const Huv8> huv,
                                View<std::uint8_t> out) {
+    classify_portable(rgb, huv, out, simd_ ? simd::bruce_avx512(lut_, rgb, huv, out) : 0);
+}
+
+void BruceClassifier::classify_portable(View<const Rgb8> rgb, View<const Huv8> huv,
+                                        View<std::uint8_t> out, int from_x) const {
     for (int y = 0; y < out.height; ++y) {
         const Rgb8* p = rgb.row(y);
         const Huv8* q = huv.row(y);
         std::uint8_t* o = out.row(y);
-        for (int x = 0; x < out.width; ++x) o[x] = classify_pixel(p[x], q[x]);
+        for (int x = from_x; x < out.width; ++x) o[x] = classify_pixel(p[x], q[x]);
     }
 }
 

@@ -37,6 +37,13 @@ public:
     void configure(const Thresholds& t) override;
     void classify(View<const Rgb8> rgb, View<const Huv8> huv, View<std::uint8_t> out) override;
 
+    // The table lookups alone, for columns from_x.. (classify() uses AVX-512 VBMI permutes as
+    // the lookup where the CPU has them; tests compare both).
+    void classify_portable(View<const Rgb8> rgb, View<const Huv8> huv, View<std::uint8_t> out,
+                           int from_x = 0) const;
+    // false: never use the vector lookups (tests, and CPUs where they are slower).
+    void set_simd(bool on) { simd_ = on; }
+
     std::uint8_t classify_pixel(Rgb8 p, Huv8 q) const {
         const std::uint8_t rgb = static_cast<std::uint8_t>(lut_[kR][p.r] & lut_[kG][p.g] & lut_[kB][p.b]);
         const std::uint8_t huv = static_cast<std::uint8_t>(lut_[kH][q.h] & lut_[kU][q.u] & lut_[kV][q.v]);
@@ -45,6 +52,7 @@ public:
 
 private:
     std::uint8_t lut_[kNumChannels][256] = {};
+    bool simd_ = true;
 };
 
 }  // namespace vision

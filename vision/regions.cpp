@@ -1,6 +1,8 @@
 // Run-length encoding, union-find and region statistics (CMVision's scheme, 4-connected).
 #include "vision/regions.hpp"
 
+#include <cstring>
+
 namespace vision {
 
 namespace {
@@ -41,6 +43,15 @@ bool RegionFinder::encode(View<const std::uint8_t> map) {
         int x = 0;
         const int w = map.width;
         while (x < w) {
+            // Most of a frame is background: step over eight empty pixels at a time.
+            while (x + 8 <= w) {
+                std::uint64_t word;
+                std::memcpy(&word, p + x, 8);
+                if (word != 0) break;
+                x += 8;
+            }
+            while (x < w && p[x] == 0) ++x;
+            if (x == w) break;
             const int c = kResolve.c[p[x]];
             int e = x + 1;
             while (e < w && kResolve.c[p[e]] == c) ++e;

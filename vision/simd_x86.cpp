@@ -159,6 +159,82 @@ VISION_AVX2 int huv_avx2(View<const Rgb8> src, View<Huv8> dst) {
     return blocks * 16;
 }
 
+#define VISION_VBMI __attribute__((target("avx2,avx512f,avx512bw,avx512vl,avx512vbmi")))
+
+bool have_avx512vbmi() {
+    static const bool ok = __builtin_cpu_supports("avx512vbmi") && __builtin_cpu_supports("avx512bw");
+    return ok;
+}
+
+namespace {
+
+// One 256-entry table as four 64-byte registers; lookup = two 128-entry permutes, bit 7 picks.
+struct Lut512 {
+    __m512i q0, q1, q2, q3;
+};
+
+VISION_VBMI inline Lut512 load_lut(const std::uint8_t* t) {
+    return Lut512{_mm512_loadu_si512(t), _mm512_loadu_si512(t + 64), _mm512_loadu_si512(t + 128),
+                  _mm512_loadu_si512(t + 192)};
+}
+
+VISION_VBMI inline __m512i lookup(const Lut512& t, __m512i idx) {
+    const __m512i lo = _mm512_permutex2var_epi8(t.q0, idx, t.q1);
+    const __m512i hi = _mm512_permutex2var_epi8(t.q2, idx, t.q3);
+    return _mm512_mask_blend_epi8(_mm512_movepi8_mask(idx), lo, hi);
+}
+
+VISION_VBMI inline __m512i join4(const __m128i* v) {
+    __m512i r = _mm512_zextsi128_si512(v[0]);
+    r = _mm512_inserti32x4(r, v[1], 1);
+    r = _mm512_inserti32x4(r, v[2], 2);
+    return _mm512_inserti32x4(r, v[3], 3);
+}
+
+VISION_VBMI inline __m512i widen(__m128i a) { return _mm512_zextsi128_si512(a); }
+
+// 64 pixels of an AoS row as three 64-byte planes.
+VISION_VBMI inline void planes64(const void* p, __m512i& a, __m512i& b, __m512i& c) {
+    __m128i x[4], y[4], z[4];
+    for (int k = 0; k < 4; ++k) deinterleave(static_cast<const std::uint8_t*>(p) + 48 * k, x[k], y[k], z[k]);
+    a = join4(x);
+    b = join4(y);
+    c = join4(z);
+}
+
+}  // namespace
+
+VISION_VBMI int bruce_avx512(const std::uint8_t (*lut)[256], View<const Rgb8> rgb, View<const Huv8> huv,
+                             View<std::uint8_t> out) {
+    if (!have_avx512vbmi()) return 0;
+    const Lut512 tr = load_lut(lut[0]), tg = load_lut(lut[1]), tb = load_lut(lut[2]);
+    const Lut512 th = load_lut(lut[3]), tu = load_lut(lut[4]), tv = load_lut(lut[5]);
+    const int w64 = out.width / 64 * 64;
+    const int w16 = out.width / 16 * 16;
+    for (int y = 0; y < out.height; ++y) {
+        const Rgb8* p = rgb.row(y);
+        const Huv8* q = huv.row(y);
+        std::uint8_t* o = out.row(y);
+        for (int x = 0; x < w64; x += 64) {
+            __m512i r, g, b, h, u, v;
+            planes64(p + x, r, g, b);
+            planes64(q + x, h, u, v);
+            const __m512i m1 = _mm512_and_si512(_mm512_and_si512(lookup(tr, r), lookup(tg, g)), lookup(tb, b));
+            const __m512i m2 = _mm512_and_si512(_mm512_and_si512(lookup(th, h), lookup(tu, u)), lookup(tv, v));
+            _mm512_storeu_si512(o + x, _mm512_and_si512(m1, m2));
+        }
+        for (int x = w64; x < w16; x += 16) {
+            __m128i r, g, b, h, u, v;
+            deinterleave(p + x, r, g, b);
+            deinterleave(q + x, h, u, v);
+            const __m512i m1 = _mm512_and_si512(_mm512_and_si512(lookup(tr, widen(r)), lookup(tg, widen(g))), lookup(tb, widen(b)));
+            const __m512i m2 = _mm512_and_si512(_mm512_and_si512(lookup(th, widen(h)), lookup(tu, widen(u))), lookup(tv, widen(v)));
+            _mm512_mask_storeu_epi8(o + x, 0xFFFF, _mm512_and_si512(m1, m2));  // the low 16 bytes
+        }
+    }
+    return w16;
+}
+
 }  // namespace simd
 }  // namespace vision
 
@@ -169,6 +245,8 @@ namespace simd {
 bool have_avx2() { return false; }
 int resize2_avx2(View<const Rgb8>, View<Rgb8>) { return 0; }
 int huv_avx2(View<const Rgb8>, View<Huv8>) { return 0; }
+bool have_avx512vbmi() { return false; }
+int bruce_avx512(const std::uint8_t (*)[256], View<const Rgb8>, View<const Huv8>, View<std::uint8_t>) { return 0; }
 }  // namespace simd
 }  // namespace vision
 

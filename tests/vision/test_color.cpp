@@ -108,6 +108,11 @@ TEST(Huv, AgreesWithOpenCVHsvFullAndYCrCb) {
 }
 
 template <int W, int H>
+vision::View<const Rgb8> rgb_view(const Image<Rgb8, W, H>& im) {
+    return vision::view(im);
+}
+
+template <int W, int H>
 void fill_random(Image<Rgb8, W, H>& im, int w, int h, std::mt19937& rng) {
     im.set_size(w, h);
     for (int y = 0; y < h; ++y)
@@ -233,6 +238,32 @@ TEST(Classifiers, LinearAndBruceGiveIdenticalMaps) {
             }
     }
     EXPECT_GT(nonzero, 10000);  // the comparison is not between two empty maps
+}
+
+TEST(Classifiers, BruceVectorLookupEqualsTableLookup) {
+    std::mt19937 rng(8);
+    static Image<Rgb8, 160, 120> rgb;
+    static Image<Huv8, 160, 120> huv;
+    static Image<std::uint8_t, 160, 120> a, b;
+    vision::BruceClassifier bru;
+    long nonzero = 0;
+    for (int it = 0; it < 200; ++it) {
+        const int w = 1 + static_cast<int>(rng() % 160);
+        fill_random(rgb, w, 120, rng);
+        huv.set_size(w, 120);
+        a.set_size(w, 120);
+        b.set_size(w, 120);
+        ASSERT_TRUE(vision::rgb_to_huv(rgb_view(rgb), vision::view(huv)));
+        bru.configure(random_thresholds(rng));
+        bru.classify(rgb_view(rgb), vision::view(static_cast<const decltype(huv)&>(huv)), vision::view(a));
+        bru.classify_portable(rgb_view(rgb), vision::view(static_cast<const decltype(huv)&>(huv)), vision::view(b));
+        for (int y = 0; y < 120; ++y)
+            for (int x = 0; x < w; ++x) {
+                ASSERT_EQ(a.at(x, y), b.at(x, y)) << it << " w " << w << " at " << x << "," << y;
+                nonzero += a.at(x, y) != 0;
+            }
+    }
+    EXPECT_GT(nonzero, 10000);
 }
 
 TEST(Classifiers, DefaultThresholdsSeparateTheFieldColours) {
