@@ -52,7 +52,9 @@ bool resize_box(View<const Rgb8> src, int factor, View<Rgb8> dst) {
     if (factor < 1 || dst.width != src.width / factor || dst.height != src.height / factor)
         return false;
     if (factor == 2) {
-        resize2_portable(src, dst, simd::resize2_avx2(src, dst));
+        int done = simd::resize2_avx512(src, dst);
+        if (done == 0) done = simd::resize2_avx2(src, dst);
+        resize2_portable(src, dst, done);
     } else {
         resize_n(src, factor, dst);
     }

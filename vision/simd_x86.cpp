@@ -204,6 +204,40 @@ VISION_VBMI inline void planes64(const void* p, __m512i& a, __m512i& b, __m512i&
 
 }  // namespace
 
+VISION_VBMI int resize2_avx512(View<const Rgb8> src, View<Rgb8> dst) {
+    if (!have_avx512vbmi()) return 0;
+    // Output byte j (j = 3 x + c of a 10-pixel step) averages source bytes 6x + c and 6x + 3 + c
+    // of two rows: the permute puts each such pair side by side, maddubs adds it.
+    alignas(64) std::uint8_t idx[64];
+    for (int j = 0; j < 32; ++j) {
+        const int jj = j < 30 ? j : 29;
+        idx[2 * j] = static_cast<std::uint8_t>(6 * (jj / 3) + jj % 3);
+        idx[2 * j + 1] = static_cast<std::uint8_t>(6 * (jj / 3) + jj % 3 + 3);
+    }
+    const __m512i perm = _mm512_load_si512(idx);
+    const __m512i one = _mm512_set1_epi8(1);
+    const __m512i two = _mm512_set1_epi16(2);
+    const __m512i zero = _mm512_setzero_si512();
+    const __mmask64 in60 = (~0ULL) >> 4;   // 20 source pixels = 60 bytes: never read past them
+    const __mmask32 out30 = (~0U) >> 2;    // 10 output pixels = 30 bytes
+    const int steps = dst.width / 10;
+    for (int y = 0; y < dst.height; ++y) {
+        const std::uint8_t* a = reinterpret_cast<const std::uint8_t*>(src.row(2 * y));
+        const std::uint8_t* b = reinterpret_cast<const std::uint8_t*>(src.row(2 * y + 1));
+        std::uint8_t* o = reinterpret_cast<std::uint8_t*>(dst.row(y));
+        for (int k = 0; k < steps; ++k) {
+            // (The masked forms with an explicit zero source keep GCC 12's headers warning-free.)
+            const __m512i ra = _mm512_mask_permutexvar_epi8(zero, ~0ULL, perm, _mm512_maskz_loadu_epi8(in60, a + 60 * k));
+            const __m512i rb = _mm512_mask_permutexvar_epi8(zero, ~0ULL, perm, _mm512_maskz_loadu_epi8(in60, b + 60 * k));
+            const __m512i sum = _mm512_add_epi16(_mm512_maddubs_epi16(ra, one), _mm512_maddubs_epi16(rb, one));
+            const __m256i mean = _mm512_mask_cvtepi16_epi8(_mm256_setzero_si256(), ~0U,
+                                                           _mm512_srli_epi16(_mm512_add_epi16(sum, two), 2));
+            _mm256_mask_storeu_epi8(o + 30 * k, out30, mean);
+        }
+    }
+    return steps * 10;
+}
+
 VISION_VBMI int bruce_avx512(const std::uint8_t (*lut)[256], View<const Rgb8> rgb, View<const Huv8> huv,
                              View<std::uint8_t> out) {
     if (!have_avx512vbmi()) return 0;
@@ -247,6 +281,7 @@ int resize2_avx2(View<const Rgb8>, View<Rgb8>) { return 0; }
 int huv_avx2(View<const Rgb8>, View<Huv8>) { return 0; }
 bool have_avx512vbmi() { return false; }
 int bruce_avx512(const std::uint8_t (*)[256], View<const Rgb8>, View<const Huv8>, View<std::uint8_t>) { return 0; }
+int resize2_avx512(View<const Rgb8>, View<Rgb8>) { return 0; }
 }  // namespace simd
 }  // namespace vision
 

@@ -10,6 +10,7 @@
 #include "vision/classifiers.hpp"
 #include "vision/huv.hpp"
 #include "vision/resize.hpp"
+#include "vision/simd_x86.hpp"
 #include "vision/vision_config.hpp"
 
 namespace {
@@ -150,18 +151,25 @@ TEST(Resize, BoxMeanRoundedHalfUpForFactorsOneToFive) {
 TEST(Resize, FastPathEqualsPortableCode) {
     std::mt19937 rng(7);
     static Image<Rgb8, 640, 480> src;
-    static Image<Rgb8, 320, 240> a, b;
+    static Image<Rgb8, 320, 240> a, b, c;
     for (int w : {160, 638, 100, 34}) {
         fill_random(src, w, 480, rng);
         a.set_size(w / 2, 240);
         b.set_size(w / 2, 240);
         ASSERT_TRUE(vision::resize_box(vision::view(static_cast<const decltype(src)&>(src)), 2, vision::view(a)));
         vision::resize2_portable(vision::view(static_cast<const decltype(src)&>(src)), vision::view(b));
+        // The AVX2 variant too (resize_box prefers AVX-512 where present).
+        c.set_size(w / 2, 240);
+        const auto cs = vision::view(static_cast<const decltype(src)&>(src));
+        vision::resize2_portable(cs, vision::view(c), vision::simd::resize2_avx2(cs, vision::view(c)));
         for (int y = 0; y < 240; ++y)
             for (int x = 0; x < w / 2; ++x) {
                 ASSERT_EQ(a.at(x, y).r, b.at(x, y).r) << w << " " << x << "," << y;
                 ASSERT_EQ(a.at(x, y).g, b.at(x, y).g);
                 ASSERT_EQ(a.at(x, y).b, b.at(x, y).b);
+                ASSERT_EQ(c.at(x, y).r, b.at(x, y).r) << w << " " << x << "," << y;
+                ASSERT_EQ(c.at(x, y).g, b.at(x, y).g);
+                ASSERT_EQ(c.at(x, y).b, b.at(x, y).b);
             }
     }
 }
