@@ -250,6 +250,9 @@ TEST(P2osDriverEmu, LinkLossZeroesMotorsWithinOnePeriodAndReconnectsWithinOneSec
     const Micros t_back = rig.clk.now_us();
     ASSERT_TRUE(rig.connect(1'000'000)) << link_state_name(rig.drv->state());
     EXPECT_LE(rig.clk.now_us() - t_back, 1'000'000);
+    std::printf("link loss declared %lld ms after mute; running again %lld ms after unmute\n",
+                static_cast<long long>((t_down - t_mute) / 1000),
+                static_cast<long long>((rig.clk.now_us() - t_back) / 1000));
     EXPECT_EQ(rig.drv->counters().connects, 2u);
     EXPECT_GE(rig.drv->counters().streaming_closes, 1u);
     // The setpoint is sent again on the new connection.
@@ -299,6 +302,8 @@ TEST(P2osDriverEmu, DeviceVanishesAndComesBack) {
     const Micros t_back = rig.clk.now_us();
     ASSERT_TRUE(rig.connect(1'000'000)) << link_state_name(rig.drv->state());
     EXPECT_LE(rig.clk.now_us() - t_back, 1'000'000);
+    std::printf("running again %lld ms after the device came back\n",
+                static_cast<long long>((rig.clk.now_us() - t_back) / 1000));
     EXPECT_EQ(rig.drv->counters().connects, 2u);
     rig.expect_budget_kept();
 }
