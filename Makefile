@@ -151,7 +151,7 @@ run: check-deps
 
 test: check-deps
 	@$(MAKE) --no-print-directory all tests
-	@sh tests/run_tests.sh $(BUILD) $(TEST_BINS)
+	@sh tests/run_tests.sh $(BUILD) $(TEST_BINS) -- "$(MAKE) --no-print-directory fuzz-short"
 
 check-san: check-deps
 	@$(MAKE) --no-print-directory SAN=1 all tests

@@ -1,10 +1,12 @@
 #!/bin/sh
-# Runs every GoogleTest binary given, then prints one summary line: "tests: N passed, N failed".
-# Usage: run_tests.sh BUILD_DIR TEST_BIN... ; exit status non-zero when anything failed.
+# Runs every GoogleTest binary given, then each extra check command (after "--", counted as one
+# test each), and prints one summary line: "tests: N passed, N failed".
+# Usage: run_tests.sh BUILD_DIR TEST_BIN... [-- CHECK_COMMAND...]; non-zero exit on any failure.
 build=$1; shift
 passed=0; failed=0; broken=""
 log=${TMPDIR:-/tmp}/soccer-tests.$$
-for t in "$@"; do
+while [ $# -gt 0 ] && [ "$1" != "--" ]; do
+  t=$1; shift
   name=$(basename "$t")
   "$t" --gtest_brief=1 >"$log" 2>&1
   rc=$?
@@ -18,6 +20,14 @@ for t in "$@"; do
   [ "$f" -ne 0 ] && cat "$log"
   echo "$name: $p passed, $f failed"
   passed=$((passed + p)); failed=$((failed + f))
+done
+[ "$1" = "--" ] && shift
+for check in "$@"; do
+  if sh -c "$check" >"$log" 2>&1; then
+    passed=$((passed + 1)); tail -n 1 "$log"
+  else
+    failed=$((failed + 1)); cat "$log"; echo "check failed: $check"
+  fi
 done
 rm -f "$log"
 [ -n "$broken" ] && echo "crashed or no summary:$broken"
