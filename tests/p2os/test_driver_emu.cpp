@@ -401,3 +401,25 @@ TEST(P2osDriverEmu, EmulatorAnswersOnTcpLikeMobileSim) {
     EXPECT_EQ(echoes, 1);
     EXPECT_EQ(rig.emu.counters().tcp_clients, 1u);
 }
+
+// In-process rehearsal as the firmware could run it: the emulator stepped by the executive
+// right before the base's poll, once per 17 Hz cycle, on the real clock.
+TEST(P2osDriverEmu, EmulatorSteppedOncePerCycleKeepsTheLink) {
+    Rig rig;
+    rig.start();
+    hal::MonotonicClock& clk = rig.clk;
+    Micros t = clk.now_us();
+    int running_cycles = 0;
+    for (int i = 0; i < 34; ++i, t += kCycleUs) {  // 2 s
+        clk.sleep_until_us(t);
+        const Micros now = clk.now_us();
+        rig.emu.step(now);
+        rig.drv->poll(rig.st, now);
+        rig.drv->command(BaseCommand{150, 0}, now);
+        if (rig.drv->state() == LinkState::running) ++running_cycles;
+    }
+    EXPECT_GE(running_cycles, 25);
+    EXPECT_EQ(rig.drv->counters().link_losses, 0u);
+    EXPECT_EQ(rig.emu.trans_setpoint_mm_s(), 150);
+    EXPECT_GT(rig.st.x_mm, 20);
+}
