@@ -41,7 +41,13 @@ Huv8 rgb_to_huv(Rgb8 p) { return convert(p.r, p.g, p.b); }
 
 bool rgb_to_huv(View<const Rgb8> src, View<Huv8> dst) {
     if (src.width != dst.width || src.height != dst.height) return false;
-    const int done = simd::huv_avx2(src, dst);
+    // AVX-512 takes blocks of 32, AVX2 the next blocks of 16, the portable code the rest.
+    int done = simd::huv_avx512(src, dst);
+    if (done < src.width) {
+        const View<const Rgb8> s2{src.data + done, src.width - done, src.height, src.stride};
+        const View<Huv8> d2{dst.data + done, dst.width - done, dst.height, dst.stride};
+        done += simd::huv_avx2(s2, d2);
+    }
     rgb_to_huv_portable(src, dst, done);
     return true;
 }

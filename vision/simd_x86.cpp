@@ -3,6 +3,9 @@
 #include "vision/simd_x86.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__)
+// GCC 12's AVX-512 intrinsic headers pass _mm512_undefined_*() values as merge sources, which
+// -Wmaybe-uninitialized reports inside the headers once inlined; the values are never used.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
 
 #define VISION_AVX2 __attribute__((target("avx2")))
@@ -204,6 +207,89 @@ VISION_VBMI inline void planes64(const void* p, __m512i& a, __m512i& b, __m512i&
 
 }  // namespace
 
+namespace {
+
+VISION_VBMI inline __m512i round_shift8_512(__m512i x) {
+    return _mm512_srai_epi16(_mm512_add_epi16(_mm512_srai_epi16(x, 1), _mm512_set1_epi16(64)), 7);
+}
+
+// floor((256 num + 3 d) / 6 d) for 16 lanes of i32; 0 where d = 0.
+VISION_VBMI inline __m512i hue16(__m512i num, __m512i d) {
+    const __m512 a = _mm512_cvtepi32_ps(_mm512_add_epi32(_mm512_slli_epi32(num, 8), _mm512_mullo_epi32(d, _mm512_set1_epi32(3))));
+    const __m512 den = _mm512_cvtepi32_ps(_mm512_mullo_epi32(d, _mm512_set1_epi32(6)));
+    const __mmask16 grey = _mm512_cmpeq_epi32_mask(d, _mm512_setzero_si512());
+    return _mm512_mask_blend_epi32(grey, _mm512_cvttps_epi32(_mm512_div_ps(a, den)), _mm512_setzero_si512());
+}
+
+}  // namespace
+
+VISION_VBMI int huv_avx512(View<const Rgb8> src, View<Huv8> dst) {
+    if (!have_avx512vbmi()) return 0;
+    alignas(64) std::uint8_t ir[64], ig[64], ib[64], io0[64], io1[64];
+    for (int i = 0; i < 64; ++i) {
+        const int px = i < 32 ? i : 31;  // upper half unused
+        ir[i] = static_cast<std::uint8_t>(3 * px);
+        ig[i] = static_cast<std::uint8_t>(3 * px + 1);
+        ib[i] = static_cast<std::uint8_t>(3 * px + 2);
+        // Interleave from [h0..h31 u0..u31] (0..63) and [v0..v31] (64..95).
+        const int j0 = i, j1 = 64 + (i < 32 ? i : 31);
+        io0[i] = static_cast<std::uint8_t>((j0 % 3 == 0 ? 0 : j0 % 3 == 1 ? 32 : 64) + j0 / 3);
+        io1[i] = static_cast<std::uint8_t>((j1 % 3 == 0 ? 0 : j1 % 3 == 1 ? 32 : 64) + j1 / 3);
+    }
+    const __m512i pr = _mm512_load_si512(ir), pg = _mm512_load_si512(ig), pb = _mm512_load_si512(ib);
+    const __m512i po0 = _mm512_load_si512(io0), po1 = _mm512_load_si512(io1);
+    const __m512i c128 = _mm512_set1_epi16(128);
+    const __m512i zero = _mm512_setzero_si512();
+    const __mmask64 tail32 = (~0ULL) >> 32;
+    const int blocks = src.width / 32;
+    for (int y = 0; y < src.height; ++y) {
+        const std::uint8_t* s = reinterpret_cast<const std::uint8_t*>(src.row(y));
+        std::uint8_t* o = reinterpret_cast<std::uint8_t*>(dst.row(y));
+        for (int k = 0; k < blocks; ++k) {
+            const __m512i lo = _mm512_loadu_si512(s + 96 * k);
+            const __m512i hi = _mm512_maskz_loadu_epi8(tail32, s + 96 * k + 64);
+            const __m256i r8 = _mm512_castsi512_si256(_mm512_permutex2var_epi8(lo, pr, hi));
+            const __m256i g8 = _mm512_castsi512_si256(_mm512_permutex2var_epi8(lo, pg, hi));
+            const __m256i b8 = _mm512_castsi512_si256(_mm512_permutex2var_epi8(lo, pb, hi));
+            const __m512i r = _mm512_cvtepu8_epi16(r8), g = _mm512_cvtepu8_epi16(g8), b = _mm512_cvtepu8_epi16(b8);
+            const __m512i ux = _mm512_add_epi16(_mm512_add_epi16(_mm512_mullo_epi16(r, _mm512_set1_epi16(-43)),
+                                                                 _mm512_mullo_epi16(g, _mm512_set1_epi16(-85))),
+                                                _mm512_slli_epi16(b, 7));
+            const __m512i vx = _mm512_add_epi16(_mm512_add_epi16(_mm512_slli_epi16(r, 7),
+                                                                 _mm512_mullo_epi16(g, _mm512_set1_epi16(-107))),
+                                                _mm512_mullo_epi16(b, _mm512_set1_epi16(-21)));
+            const __m512i u = _mm512_min_epi16(_mm512_add_epi16(round_shift8_512(ux), c128), _mm512_set1_epi16(255));
+            const __m512i v = _mm512_min_epi16(_mm512_add_epi16(round_shift8_512(vx), c128), _mm512_set1_epi16(255));
+            const __m512i mx = _mm512_max_epi16(r, _mm512_max_epi16(g, b));
+            const __m512i mn = _mm512_min_epi16(r, _mm512_min_epi16(g, b));
+            const __m512i d = _mm512_sub_epi16(mx, mn);
+            const __mmask32 is_r = _mm512_cmpeq_epi16_mask(mx, r);
+            const __mmask32 is_g = _mm512_cmpeq_epi16_mask(mx, g);
+            const __m512i gb = _mm512_sub_epi16(g, b);
+            const __m512i num_r = _mm512_mask_add_epi16(gb, _mm512_cmplt_epi16_mask(gb, zero), gb,
+                                                        _mm512_mullo_epi16(d, _mm512_set1_epi16(6)));
+            const __m512i num_g = _mm512_add_epi16(_mm512_slli_epi16(d, 1), _mm512_sub_epi16(b, r));
+            const __m512i num_b = _mm512_add_epi16(_mm512_slli_epi16(d, 2), _mm512_sub_epi16(r, g));
+            const __m512i num = _mm512_mask_blend_epi16(is_r, _mm512_mask_blend_epi16(is_g, num_b, num_g), num_r);
+            const __m512i h_lo = hue16(_mm512_cvtepi16_epi32(_mm512_castsi512_si256(num)),
+                                       _mm512_cvtepi16_epi32(_mm512_castsi512_si256(d)));
+            const __m512i h_hi = hue16(_mm512_cvtepi16_epi32(_mm512_extracti64x4_epi64(num, 1)),
+                                       _mm512_cvtepi16_epi32(_mm512_extracti64x4_epi64(d, 1)));
+            // 256 (just below 360 degrees) wraps to 0: keep the low byte.
+            const __m128i h8a = _mm512_mask_cvtepi32_epi8(_mm_setzero_si128(), 0xFFFF, h_lo);
+            const __m128i h8b = _mm512_mask_cvtepi32_epi8(_mm_setzero_si128(), 0xFFFF, h_hi);
+            const __m256i u8 = _mm512_mask_cvtepi16_epi8(_mm256_setzero_si256(), ~0U, u);
+            const __m256i v8 = _mm512_mask_cvtepi16_epi8(_mm256_setzero_si256(), ~0U, v);
+            const __m256i h8 = _mm256_inserti128_si256(_mm256_castsi128_si256(h8a), h8b, 1);
+            const __m512i hu = _mm512_inserti64x4(_mm512_zextsi256_si512(h8), u8, 1);
+            const __m512i vv = _mm512_zextsi256_si512(v8);
+            _mm512_storeu_si512(o + 96 * k, _mm512_permutex2var_epi8(hu, po0, vv));
+            _mm512_mask_storeu_epi8(o + 96 * k + 64, tail32, _mm512_permutex2var_epi8(hu, po1, vv));
+        }
+    }
+    return blocks * 32;
+}
+
 VISION_VBMI int resize2_avx512(View<const Rgb8> src, View<Rgb8> dst) {
     if (!have_avx512vbmi()) return 0;
     // Output byte j (j = 3 x + c of a 10-pixel step) averages source bytes 6x + c and 6x + 3 + c
@@ -282,6 +368,7 @@ int huv_avx2(View<const Rgb8>, View<Huv8>) { return 0; }
 bool have_avx512vbmi() { return false; }
 int bruce_avx512(const std::uint8_t (*)[256], View<const Rgb8>, View<const Huv8>, View<std::uint8_t>) { return 0; }
 int resize2_avx512(View<const Rgb8>, View<Rgb8>) { return 0; }
+int huv_avx512(View<const Rgb8>, View<Huv8>) { return 0; }
 }  // namespace simd
 }  // namespace vision
 

@@ -19,6 +19,8 @@ int huv_avx2(View<const Rgb8> src, View<Huv8> dst);
 // permutes as the table lookup. lut is [6][256] in channel order R G B H U V. Same return
 // convention; 0 when the CPU lacks AVX-512 VBMI.
 bool have_avx512vbmi();
+// HUV 32 pixels a step (same arithmetic as huv_avx2 on twice the lanes).
+int huv_avx512(View<const Rgb8> src, View<Huv8> dst);
 // 2x2 resize with byte permutes straight from the interleaved rows, 10 output pixels a step.
 int resize2_avx512(View<const Rgb8> src, View<Rgb8> dst);
 int bruce_avx512(const std::uint8_t (*lut)[256], View<const Rgb8> rgb, View<const Huv8> huv,

@@ -65,16 +65,21 @@ TEST(Huv, FastPathEqualsPortableCodeOnEveryColour) {
     std::vector<Rgb8> all(1u << 24);
     for (std::uint32_t i = 0; i < all.size(); ++i)
         all[i] = Rgb8{static_cast<std::uint8_t>(i >> 16), static_cast<std::uint8_t>(i >> 8), static_cast<std::uint8_t>(i)};
-    std::vector<Huv8> fast(all.size()), slow(all.size());
-    for (int w : {4096, 4095}) {
+    std::vector<Huv8> fast(all.size()), avx2(all.size()), slow(all.size());
+    for (int w : {4096, 4095, 4080}) {
         const vision::View<const Rgb8> src{all.data(), w, 4096, 4096};
         ASSERT_TRUE(vision::rgb_to_huv(src, vision::View<Huv8>{fast.data(), w, 4096, 4096}));
         vision::rgb_to_huv_portable(src, vision::View<Huv8>{slow.data(), w, 4096, 4096});
+        const vision::View<Huv8> a2{avx2.data(), w, 4096, 4096};
+        vision::rgb_to_huv_portable(src, a2, vision::simd::huv_avx2(src, a2));
         for (std::uint32_t i = 0; i < all.size(); ++i) {
             if (static_cast<int>(i % 4096) >= w) continue;
             ASSERT_EQ(fast[i].h, slow[i].h) << i;
             ASSERT_EQ(fast[i].u, slow[i].u) << i;
             ASSERT_EQ(fast[i].v, slow[i].v) << i;
+            ASSERT_EQ(avx2[i].h, slow[i].h) << i;
+            ASSERT_EQ(avx2[i].u, slow[i].u) << i;
+            ASSERT_EQ(avx2[i].v, slow[i].v) << i;
         }
     }
 }
