@@ -208,11 +208,11 @@ void P2osDriver::on_packet(const PacketView& p, Micros now_us) {
                 enter(LinkState::closing, now_us);
                 return;
             }
-            if (state_ == LinkState::sync0 && type == kSync0 && open_step_ > 0) {
+            if (state_ == LinkState::sync0 && type == kSync0 && open_step_ == 2) {
                 enter(LinkState::sync1, now_us);
-            } else if (state_ == LinkState::sync1 && type == kSync1 && open_step_ > 0) {
+            } else if (state_ == LinkState::sync1 && type == kSync1 && open_step_ == 2) {
                 enter(LinkState::sync2, now_us);
-            } else if (state_ == LinkState::sync2 && type == kSync2 && open_step_ > 0) {
+            } else if (state_ == LinkState::sync2 && type == kSync2 && open_step_ == 2) {
                 parse_identity(p.data, p.n, identity_);
                 sync_failures_ = 0;
                 enter(LinkState::opening, now_us);
@@ -263,18 +263,23 @@ void P2osDriver::pump(Micros now_us) {
         case LinkState::sync0:
         case LinkState::sync1:
         case LinkState::sync2:
+            // Steps: 0 nothing sent, 1 zero motion sent (before SYNC0 only), 2 SYNCk sent.
             if (open_step_ == 0) {
+                // Before SYNC0 a zero motion command: a robot that is still connected takes
+                // SYNC0 as PULSE and would resume its last setpoint after a watchdog stop.
+                // Once per attempt, so a SYNC0 waiting for budget is not starved by repeats.
+                if (state_ == LinkState::sync0) go_safe(now_us);
+                open_step_ = 1;
+            }
+            if (open_step_ == 1) {
                 const std::uint8_t cmd = state_ == LinkState::sync0   ? kSync0
                                          : state_ == LinkState::sync1 ? kSync1
                                                                       : kSync2;
-                // Before SYNC0 a zero motion command: a robot that is still connected takes
-                // SYNC0 as PULSE and would resume its last setpoint after a watchdog stop.
-                if (cmd == kSync0) go_safe(now_us);
                 if (send_cmd(cmd)) {
-                    open_step_ = 1;
+                    open_step_ = 2;
                     state_since_us_ = now_us;
                 }
-            } else if (in_state >= cfg_.sync_timeout_us) {
+            } else if (in_state >= cfg_.sync_timeout_us) {  // step 2: waiting for the echo
                 ++counters_.sync_timeouts;
                 if (cfg_.try_other_bauds && ++sync_failures_ >= kSyncFailuresPerBaud) {
                     sync_failures_ = 0;
