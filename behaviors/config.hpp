@@ -69,10 +69,20 @@ struct BehaviorConfig {
     // ---- avoiding: when the tree says collision, back off then turn, for set times ----
     std::string avoid_collision_label = "1";  // the tree's class meaning "collision" (Fig. 4.1)
     float avoid_back_mm_s = 200.0f;            // reversing speed (commanded negative)
-    std::int64_t avoid_back_us = 700000;
+    std::int64_t avoid_back_us = 1200000;      // ~20 cm at the base's 300 mm/s^2
     float avoid_turn_deg_s = 60.0f;
     std::int64_t avoid_turn_us = 900000;
     float avoid_line_side_deg = 8.0f;  // line centroid beyond this bearing: turn away from it
+    // The same manoeuvre when the base reports its wheels stalled (P2OS stall bits) for this
+    // long while commanded to move: the fork or a body corner is against a wall the camera
+    // cannot see (e.g. turning on the spot next to it). Its turn goes against the blocked one.
+    // 0 = ignore stalls (the thesis's camera-only robot).
+    std::int64_t stall_escape_after_us = 300000;
+    // Camera-only stall sign: commanded to move, yet every object in view (a held ball aside)
+    // stays put in the image, frame after frame, for this long: same escape. 0 = off.
+    std::int64_t visual_stall_us = 1000000;
+    float visual_stall_px = 1.0f;          // centroid moves no more than this per frame
+    float visual_stall_area_frac = 0.03f;  // area changes no more than this fraction per frame
 };
 
 }  // namespace behaviors

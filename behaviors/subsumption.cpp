@@ -3,6 +3,7 @@
 #include "behaviors/subsumption.hpp"
 
 #include <cmath>
+#include <cstdlib>
 
 #include "behaviors/line_schema.hpp"
 
@@ -58,8 +59,16 @@ void Controller::reset() {
     shot_goal_cm_ = 0;
     last_step_us_ = -1;
     last_trans_mm_s_ = 0;
+    last_rot_deg_s_ = 0;
+    stalled_since_us_ = -1;
+    escape_ = false;
+    prev_ball_ = prev_goal_ = prev_line_ = vision::ObjectObservation{};
+    prev_valid_ = false;
+    static_since_us_ = -1;
     avoid_start_us_ = avoid_turn_at_us_ = avoid_end_us_ = -1;
     avoid_rot_deg_s_ = 0;
+    avoid_trans_sign_ = -1;
+    avoid_flips_ = 0;
 }
 
 // Search module: turn on the spot toward its input side. A centred last sighting means "it was
@@ -116,11 +125,96 @@ void Controller::command_servo(bool goal_input, MotionCommand& out) {
     out.rot_deg_s = static_cast<std::int32_t>(std::lround(rot));
 }
 
-MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us) {
+// True when this frame shows the same objects as the last one, none of them moved, and at
+// least one is in view (a held ball does not count: it moves with the robot).
+bool Controller::image_static(const vision::Percept& p) const {
+    if (!prev_valid_) return false;
+    int compared = 0;
+    auto same = [&](const vision::ObjectObservation& a, const vision::ObjectObservation& b, bool skip) {
+        if (a.seen != b.seen) return false;
+        if (!a.seen || skip) return true;
+        ++compared;
+        const float da = std::fabs(static_cast<float>(a.area_px - b.area_px));
+        const float lim = cfg_.visual_stall_area_frac * static_cast<float>(b.area_px > 0 ? b.area_px : 1);
+        return std::fabs(a.cx - b.cx) <= cfg_.visual_stall_px && std::fabs(a.cy - b.cy) <= cfg_.visual_stall_px &&
+               (da <= lim || da <= 1.0f);
+    };
+    const bool ok = same(p.ball, prev_ball_, memory_.ball_held) && same(p.goal, prev_goal_, false) &&
+                    same(p.line, prev_line_, false);
+    return ok && compared > 0;
+}
+
+void Controller::start_manoeuvre(std::int64_t now_us, Side turn_to, bool escape) {
+    avoid_start_us_ = now_us;
+    avoid_turn_at_us_ = now_us + cfg_.avoid_back_us;
+    avoid_end_us_ = avoid_turn_at_us_ + cfg_.avoid_turn_us;
+    avoid_rot_deg_s_ = turn_sign(turn_to) * cfg_.avoid_turn_deg_s;
+    // Back off, unless this is an escape from being blocked while reversing: then go forward.
+    avoid_trans_sign_ = escape && last_trans_mm_s_ < 0 ? 1 : -1;
+    avoid_flips_ = 0;
+    escape_ = escape;
+    ++(escape ? stats_.stall_escapes : stats_.avoid_triggers);
+    // A shot that the manoeuvre interrupts is over: resuming it 1.6 s later, from wherever the
+    // robot then points, would not be a shot at the goal.
+    if (shot_running(now_us)) shot_end_us_ = shot_kick_end_us_ = now_us;
+}
+
+MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bool base_stalled) {
     memory_.update(p, now_us, cfg_);
     ArbiterReport r;
     r.t_us = p.t_us;
     r.shot_long = report_.shot_long;
+
+    // ---- wheel stalls while commanded to move: how long they have lasted ----
+    const bool moving = last_trans_mm_s_ != 0 || last_rot_deg_s_ != 0;
+    if (base_stalled && moving && cfg_.stall_escape_after_us > 0) {
+        if (stalled_since_us_ < 0) stalled_since_us_ = now_us;
+    } else {
+        stalled_since_us_ = -1;
+    }
+    bool stall_due = stalled_since_us_ >= 0 && now_us - stalled_since_us_ >= cfg_.stall_escape_after_us;
+    // The camera's view of it: commanded to move, and nothing in view moves.
+    const bool commanded = std::abs(last_rot_deg_s_) >= 5 || std::abs(last_trans_mm_s_) >= 30;
+    if (cfg_.visual_stall_us > 0 && commanded && image_static(p)) {
+        if (static_since_us_ < 0) static_since_us_ = last_step_us_;  // unchanged since then
+        if (now_us - static_since_us_ >= cfg_.visual_stall_us) {
+            if (!stall_due) ++stats_.visual_stalls;
+            stall_due = true;
+        }
+    } else {
+        static_since_us_ = -1;
+    }
+    prev_ball_ = p.ball;
+    prev_goal_ = p.goal;
+    prev_line_ = p.line;
+    prev_valid_ = true;
+    if (stall_due) {
+        stalled_since_us_ = -1;
+        static_since_us_ = -1;
+        if (!avoid_running(now_us)) {
+            // Blocked while turning: turn the other way; else toward the current target's side.
+            Side turn_to = Side::unknown;
+            if (last_rot_deg_s_ != 0) turn_to = last_rot_deg_s_ > 0 ? Side::right : Side::left;
+            if (turn_to == Side::unknown) turn_to = (memory_.ball_held ? memory_.goal : memory_.ball).lateral;
+            if (turn_to == Side::unknown) turn_to = rng_.next_side();
+            start_manoeuvre(now_us, turn_to, true);
+        } else if (now_us < avoid_turn_at_us_ && !(avoid_flips_ & 1)) {
+            // Blocked in the straight phase: go the other way for the whole phase, once.
+            avoid_trans_sign_ = -avoid_trans_sign_;
+            avoid_flips_ |= 1;
+            avoid_turn_at_us_ = now_us + cfg_.avoid_back_us;
+            avoid_end_us_ = avoid_turn_at_us_ + cfg_.avoid_turn_us;
+        } else if (now_us < avoid_turn_at_us_) {
+            avoid_end_us_ = now_us + cfg_.avoid_turn_us;  // both ways blocked: turn now
+            avoid_turn_at_us_ = now_us;
+        } else if (!(avoid_flips_ & 2)) {
+            avoid_rot_deg_s_ = -avoid_rot_deg_s_;  // the turn is blocked: the other way, once
+            avoid_flips_ |= 2;
+            avoid_end_us_ = now_us + cfg_.avoid_turn_us;
+        } else {
+            avoid_end_us_ = now_us;  // nothing moves: give the behaviours back their turn
+        }
+    }
 
     // ---- avoiding (horizontal layer): the tree on the line region, then a timed manoeuvre ----
     if (p.line_seen && tree_ && !avoid_running(now_us)) {
@@ -139,14 +233,7 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us) {
                 away = target.lateral;
             }
             if (away == Side::unknown) away = rng_.next_side();
-            avoid_start_us_ = now_us;
-            avoid_turn_at_us_ = now_us + cfg_.avoid_back_us;
-            avoid_end_us_ = avoid_turn_at_us_ + cfg_.avoid_turn_us;
-            avoid_rot_deg_s_ = turn_sign(away) * cfg_.avoid_turn_deg_s;
-            ++stats_.avoid_triggers;
-            // A shot that the manoeuvre interrupts is over: resuming it 1.6 s later, from
-            // wherever the robot then points, would not be a shot at the goal.
-            if (shot_running(now_us)) shot_end_us_ = shot_kick_end_us_ = now_us;
+            start_manoeuvre(now_us, away, false);
         }
     }
 
@@ -214,7 +301,7 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us) {
             break;
         case Behaviour::avoiding:
             if (now_us < avoid_turn_at_us_) {
-                out.trans_mm_s = static_cast<std::int32_t>(std::lround(-cfg_.avoid_back_mm_s));
+                out.trans_mm_s = static_cast<std::int32_t>(std::lround(avoid_trans_sign_ * cfg_.avoid_back_mm_s));
                 out.rot_deg_s = 0;
             } else {
                 out.trans_mm_s = 0;
@@ -238,8 +325,10 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us) {
     }
     last_step_us_ = now_us;
     last_trans_mm_s_ = out.trans_mm_s;
+    last_rot_deg_s_ = out.rot_deg_s;
     out.active = winner;
 
+    r.stall_escape = avoiding && escape_;
     r.winner = winner;
     r.active = active;
     r.suppressed = suppressed;

@@ -61,12 +61,15 @@ struct ArbiterReport {
     std::uint8_t suppressed = 0;  // levels whose input a higher level replaced
     std::int8_t tree_class = -1;  // avoid tree's answer on this percept; -1: not asked or missing
     bool shot_long = false;       // the running (or last) shot is a long one
+    bool stall_escape = false;    // the running avoid manoeuvre was started by a wheel stall
 };
 
 struct ControllerStats {
     std::uint64_t cycles = 0;
     std::uint64_t cycles_in[kBehaviourCount] = {};  // cycles each behaviour won
-    std::uint64_t avoid_triggers = 0;   // back-off manoeuvres started
+    std::uint64_t avoid_triggers = 0;   // back-off manoeuvres started by the tree
+    std::uint64_t stall_escapes = 0;    // back-off manoeuvres started by a wheel stall
+    std::uint64_t visual_stalls = 0;    // ... of them by an image that stopped moving
     std::uint64_t tree_queries = 0;
     std::uint64_t tree_missing = 0;     // line features the tree could not route (NaN)
     std::uint64_t short_shots = 0;
@@ -91,8 +94,9 @@ public:
     // Back to the state right after init (a new trial), the random source re-seeded.
     void reset();
 
-    // One cycle: memory, behaviours, arbitration. now_us is the cycle time.
-    MotionCommand step(const vision::Percept& p, std::int64_t now_us);
+    // One cycle: memory, behaviours, arbitration. now_us is the cycle time; base_stalled is the
+    // base's newest stall report (either wheel), false when the caller has none.
+    MotionCommand step(const vision::Percept& p, std::int64_t now_us, bool base_stalled = false);
 
     const ArbiterReport& report() const { return report_; }
     const Memory& memory() const { return memory_; }
@@ -123,9 +127,19 @@ private:
     // the last command, for ramping the speed down gently while the ball is held
     std::int64_t last_step_us_ = -1;
     std::int32_t last_trans_mm_s_ = 0;
+    std::int32_t last_rot_deg_s_ = 0;
+    std::int64_t stalled_since_us_ = -1;  // start of the current run of stall reports
+    bool escape_ = false;                 // the running manoeuvre is a stall escape
+    vision::ObjectObservation prev_ball_, prev_goal_, prev_line_;  // last frame's objects
+    bool prev_valid_ = false;
+    std::int64_t static_since_us_ = -1;   // start of the current run of unchanged frames
+    bool image_static(const vision::Percept& p) const;
+    void start_manoeuvre(std::int64_t now_us, Side turn_to, bool escape);
     // avoid manoeuvre timers: back off until avoid_turn_at_us_, then turn until avoid_end_us_
     std::int64_t avoid_start_us_ = -1, avoid_turn_at_us_ = -1, avoid_end_us_ = -1;
     float avoid_rot_deg_s_ = 0;
+    float avoid_trans_sign_ = -1;  // straight phase: -1 back off, +1 forward (escape from reversing)
+    int avoid_flips_ = 0;          // bit 0: straight phase reversed, bit 1: turn reversed
 };
 
 }  // namespace behaviors

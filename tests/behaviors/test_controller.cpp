@@ -77,10 +77,18 @@ vision::LineFeatures clear_line() {
     return f;
 }
 
+// Scripted percepts repeat exactly, which is what a stalled robot sees; the tests of the other
+// behaviours switch the camera-only stall rule off (StallEscape tests it).
+BehaviorConfig scripted() {
+    BehaviorConfig cfg;
+    cfg.visual_stall_us = 0;
+    return cfg;
+}
+
 struct Rig {
     Controller c;
     std::int64_t now_us = 0;
-    explicit Rig(const BehaviorConfig& cfg = BehaviorConfig{}) {
+    explicit Rig(const BehaviorConfig& cfg = scripted()) {
         std::string err;
         EXPECT_TRUE(c.init(cfg, avoid_tree(), err)) << err;
     }
@@ -114,7 +122,7 @@ vision::Percept with_line(vision::Percept p, const vision::LineFeatures& f, floa
 }  // namespace
 
 TEST(Memory, RemembersSideAndAgeOfBallAndGoal) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     Memory m;
     vision::Percept p;
     p.ball = object(20, 100);
@@ -135,7 +143,7 @@ TEST(Memory, RemembersSideAndAgeOfBallAndGoal) {
 }
 
 TEST(Memory, ForgetsAfterForgetUsOnlyWhenSet) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     Memory m;
     m.update(ball_at(20, 100), 0, cfg);
     m.update(nothing(), 100000000, cfg);
@@ -146,7 +154,7 @@ TEST(Memory, ForgetsAfterForgetUsOnlyWhenSet) {
 }
 
 TEST(Gripper, LargeBottomCentreBlobIsHeldOthersAreNot) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     EXPECT_TRUE(ball_in_gripper(held_ball(), cfg));
     vision::ObjectObservation o = held_ball();
     o.area_px = static_cast<std::int32_t>(cfg.grip_min_area_px - 1);
@@ -167,7 +175,7 @@ TEST(Gripper, LargeBottomCentreBlobIsHeldOthersAreNot) {
 }
 
 TEST(Gripper, HeldStateBridgesShortDropoutsOnly) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     Memory m;
     m.update(holding(false), 0, cfg);
     EXPECT_TRUE(m.ball_held);
@@ -198,7 +206,7 @@ TEST(FindingBall, TurnsTowardTheSideLastSeen) {
 TEST(FindingBall, UnknownSideIsASeededRandomSideKeptForTheSearch) {
     int left = 0, right = 0;
     for (int seed = 1; seed <= 40; ++seed) {
-        BehaviorConfig cfg;
+        BehaviorConfig cfg = scripted();
         cfg.seed = seed;
         Rig a(cfg), b(cfg);
         const int first = a.step(nothing()).rot_deg_s;
@@ -212,7 +220,7 @@ TEST(FindingBall, UnknownSideIsASeededRandomSideKeptForTheSearch) {
 }
 
 TEST(ApproachingBall, CentresAndDrivesSlowingNearTheBall) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     Rig r(cfg);
     MotionCommand far_left = r.step(ball_at(10, 200));
     EXPECT_EQ(far_left.active, Behaviour::approaching_ball);
@@ -238,7 +246,7 @@ TEST(ApproachingBall, EndsWhenTheBallIsInTheGripper) {
 }
 
 TEST(FindingGoal, TurnsWithTheBallTowardTheGoalsLastSide) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     Rig r(cfg);
     vision::Percept p = ball_at(0, 100);
     p.goal = object(-30, 200);  // goal seen on the right while going for the ball
@@ -253,7 +261,7 @@ TEST(FindingGoal, TurnsWithTheBallTowardTheGoalsLastSide) {
 }
 
 TEST(CarryingTheBall, SpeedFallsNoFasterThanHoldDecel) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     Rig r(cfg);
     const MotionCommand approach = r.step(ball_at(0, 200));
     ASSERT_EQ(approach.trans_mm_s, static_cast<int>(cfg.approach_max_mm_s));
@@ -278,7 +286,7 @@ TEST(CarryingTheBall, SpeedFallsNoFasterThanHoldDecel) {
 }
 
 TEST(ApproachingGoal, TurnsUntilTheGoalIsCentredThenShoots) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     Rig r(cfg);
     MotionCommand m = r.step(holding(true, -15, 150));
     EXPECT_EQ(m.active, Behaviour::approaching_goal);
@@ -295,7 +303,7 @@ TEST(ApproachingGoal, TurnsUntilTheGoalIsCentredThenShoots) {
 }
 
 TEST(Shooting, ShortShotUpTo65cmLongShotBeyondEachKicksThenStops) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     auto cycles_for = [](std::int64_t us) { return static_cast<int>((us + kPeriodUs - 1) / kPeriodUs); };
     struct Case { float goal_cm; bool long_shot; };
     for (const Case c : {Case{40, false}, Case{65, false}, Case{65.5f, true}, Case{150, true}}) {
@@ -328,7 +336,7 @@ TEST(Shooting, ShortShotUpTo65cmLongShotBeyondEachKicksThenStops) {
 }
 
 TEST(Shooting, KickEndsWhenTheGoalHasComeReleaseFractionCloser) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     Rig r(cfg);
     const float start_cm = 150;
     ASSERT_EQ(r.step(holding(true, 0, start_cm)).active, Behaviour::shooting);
@@ -349,7 +357,7 @@ TEST(Shooting, KickEndsWhenTheGoalHasComeReleaseFractionCloser) {
 }
 
 TEST(Avoiding, CollisionOverridesEveryOtherBehaviourForItsManoeuvre) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     const std::vector<vision::Percept> situations = {nothing(), ball_at(10, 100), holding(false),
                                                      holding(true, -15), holding(true, 0, 50)};
     for (const vision::Percept& s : situations) {
@@ -390,7 +398,7 @@ TEST(Avoiding, NoCollisionLeavesTheOthersInCharge) {
 }
 
 TEST(Avoiding, InterruptsAShotForGood) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     cfg.long_shot_us = 10 * (cfg.avoid_back_us + cfg.avoid_turn_us);  // outlasts the manoeuvre
     Rig r(cfg);
     ASSERT_EQ(r.step(holding(true, 0, 150)).active, Behaviour::shooting);
@@ -402,7 +410,7 @@ TEST(Avoiding, InterruptsAShotForGood) {
 }
 
 TEST(Avoiding, TurnsAwayFromAnOffCentreLineElseTowardTheTarget) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     auto turn_after_backing = [&](Rig& r, const vision::Percept& trigger) {
         r.step(trigger);
         MotionCommand m;
@@ -478,7 +486,7 @@ TEST(Arbiter, DeterministicForASeedAndResetReplays) {
         }
         return out;
     };
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     cfg.seed = 42;
     Rig a(cfg), b(cfg);
     const std::vector<int> ra = run(a, 3);
@@ -489,7 +497,7 @@ TEST(Arbiter, DeterministicForASeedAndResetReplays) {
 }
 
 TEST(Arbiter, CommandsAreClampedToTheBasesLimits) {
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     cfg.approach_max_mm_s = 2000;
     cfg.approach_max_rot_deg_s = 400;
     cfg.approach_gain_deg_s_per_deg = 50;
@@ -505,8 +513,92 @@ TEST(Controller, InitRefusesAMissingTreeOrCollisionClass) {
     J48Tree empty;
     EXPECT_FALSE(c.init(BehaviorConfig{}, empty, err));
     EXPECT_NE(err.find("not loaded"), std::string::npos);
-    BehaviorConfig cfg;
+    BehaviorConfig cfg = scripted();
     cfg.avoid_collision_label = "crash";
     EXPECT_FALSE(c.init(cfg, avoid_tree(), err));
     EXPECT_NE(err.find("no class 'crash'"), std::string::npos) << err;
+}
+
+TEST(StallEscape, WheelStallWhileTurningBacksOffAndTurnsTheOtherWay) {
+    BehaviorConfig cfg = scripted();
+    cfg.seed = 3;
+    Rig r(cfg);
+    r.step(ball_at(30, 150));  // ball last seen left: the search turns left
+    MotionCommand m = r.step(nothing());
+    ASSERT_EQ(m.active, Behaviour::finding_ball);
+    ASSERT_GT(m.rot_deg_s, 0);
+    const int cycles_to_escape = static_cast<int>((cfg.stall_escape_after_us + kPeriodUs - 1) / kPeriodUs);
+    for (int k = 0; k < cycles_to_escape; ++k) {
+        m = r.c.step(nothing(), r.now_us, true);
+        r.now_us += kPeriodUs;
+        EXPECT_EQ(m.active, Behaviour::finding_ball) << k;
+    }
+    m = r.c.step(nothing(), r.now_us, true);
+    r.now_us += kPeriodUs;
+    ASSERT_EQ(m.active, Behaviour::avoiding);
+    EXPECT_TRUE(r.c.report().stall_escape);
+    EXPECT_EQ(r.c.stats().stall_escapes, 1u);
+    EXPECT_EQ(r.c.stats().avoid_triggers, 0u);
+    EXPECT_EQ(m.trans_mm_s, -static_cast<int>(cfg.avoid_back_mm_s));
+    do m = r.step(nothing());
+    while (m.active == Behaviour::avoiding && m.rot_deg_s == 0);
+    EXPECT_LT(m.rot_deg_s, 0);  // blocked turning left: escape to the right
+}
+
+TEST(StallEscape, BlockedWhileBackingOffGoesForwardInstead) {
+    BehaviorConfig cfg = scripted();
+    Rig r(cfg);
+    ASSERT_EQ(r.step(with_line(nothing(), collision_line())).active, Behaviour::avoiding);
+    MotionCommand m;
+    for (int k = 0; k < 20; ++k) {
+        m = r.c.step(nothing(), r.now_us, true);  // the back-off is blocked
+        r.now_us += kPeriodUs;
+        if (m.trans_mm_s > 0) break;
+    }
+    EXPECT_EQ(m.active, Behaviour::avoiding);
+    EXPECT_EQ(m.trans_mm_s, static_cast<int>(cfg.avoid_back_mm_s));
+}
+
+TEST(StallEscape, NoMotionCommandedOrDisabledMeansNoEscape) {
+    BehaviorConfig cfg;
+    // A stall report before anything was commanded is not a stall.
+    Rig r(cfg);
+    EXPECT_EQ(r.c.step(holding(false), 0, true).active, Behaviour::finding_goal);
+    // With both stall rules off nothing escapes, however long the wheels stall.
+    cfg.stall_escape_after_us = 0;
+    cfg.visual_stall_us = 0;
+    Rig off(cfg);
+    for (int k = 0; k < 60; ++k) {
+        const MotionCommand m = off.c.step(nothing(), off.now_us, true);
+        off.now_us += kPeriodUs;
+        EXPECT_NE(m.active, Behaviour::avoiding);
+    }
+    EXPECT_EQ(off.c.stats().stall_escapes, 0u);
+}
+
+TEST(StallEscape, AnImageThatStopsMovingWhileTurningIsAStall) {
+    BehaviorConfig cfg;
+    cfg.stall_escape_after_us = 0;  // camera only
+    // The wall line in view, not a collision for the tree, and it does not move.
+    const vision::Percept still = with_line(nothing(), clear_line(), 5);
+    Rig r(cfg);
+    int k = 0;
+    MotionCommand m;
+    for (; k < 60; ++k) {
+        m = r.step(still);
+        if (m.active == Behaviour::avoiding) break;
+    }
+    ASSERT_EQ(m.active, Behaviour::avoiding);
+    EXPECT_EQ(r.c.stats().visual_stalls, 1u);
+    EXPECT_NEAR(k * kPeriodUs, cfg.visual_stall_us, 2 * kPeriodUs);
+    // The same line drifting across the image as the robot turns: no stall.
+    Rig moving(cfg);
+    for (int j = 0; j < 60; ++j) {
+        vision::Percept p = still;
+        p.line.cx = static_cast<float>(10 + (j * 3) % 60);
+        EXPECT_NE(moving.step(p).active, Behaviour::avoiding) << j;
+    }
+    // A held ball is always still in the image: alone it is no evidence of a stall.
+    Rig held(cfg);
+    for (int j = 0; j < 60; ++j) EXPECT_NE(held.step(holding(false)).active, Behaviour::avoiding) << j;
 }
