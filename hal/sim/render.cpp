@@ -1,0 +1,320 @@
+// Ray casting of floor, walls with the purple band, the goal box and the shaded ball.
+#include "hal/sim/render.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vision/classifier.hpp"
+
+namespace hal::sim {
+namespace {
+
+constexpr float kFar = 1e9f;
+constexpr double kDeg = M_PI / 180.0;
+constexpr float kMapCell = 2.0f;  // cm
+
+// Cheap repeatable hash texture in [-1, 1].
+float hash_noise(int x, int y) {
+    std::uint32_t h = static_cast<std::uint32_t>(x) * 374761393u + static_cast<std::uint32_t>(y) * 668265263u;
+    h = (h ^ (h >> 13)) * 1274126177u;
+    h ^= h >> 16;
+    return static_cast<float>(h & 0xFFFF) / 32767.5f - 1.0f;
+}
+
+}  // namespace
+
+float srgb_to_linear(std::uint8_t v) {
+    const float c = v / 255.0f;
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+Renderer::Renderer(const WorldConfig& world, const CameraSimConfig& cam) : w_(world), cam_(cam) {
+    const vision::CameraModel& m = cam.model;
+    const int W = m.width_px, H = m.height_px;
+    f_ = (W / 2.0) / std::tan(m.hfov_deg * kDeg / 2);
+    cx_ = W / 2.0;
+    cy_ = H / 2.0;
+    a_.resize(kCapturePixels);
+    b_.resize(kCapturePixels);
+    k_.resize(kCapturePixels);
+    s_floor_.resize(kCapturePixels);
+    const double ct = std::cos(m.tilt_deg * kDeg), st = std::sin(m.tilt_deg * kDeg);
+    const double cp = std::cos(m.pan_deg * kDeg), sp = std::sin(m.pan_deg * kDeg);
+    for (int v = 0; v < H; ++v) {
+        for (int u = 0; u < W; ++u) {
+            const double F = 1.0, L = -(u + 0.5 - cx_) / f_, U = -(v + 0.5 - cy_) / f_;
+            const double x = ct * F - st * U, z = st * F + ct * U;
+            const double xr = cp * x - sp * L, yr = sp * x + cp * L;
+            double hl = std::sqrt(xr * xr + yr * yr);
+            if (hl < 1e-9) hl = 1e-9;
+            const int i = v * W + u;
+            a_[i] = static_cast<float>(xr / hl);
+            b_[i] = static_cast<float>(yr / hl);
+            k_[i] = static_cast<float>(z / hl);
+            s_floor_[i] = z < 0 ? static_cast<float>(-m.mount_height_cm / (z / hl)) : kFar;
+        }
+    }
+
+    const SceneLook& look = cam.look;
+    for (int c = 0; c < 3; ++c) {
+        floor_alb_[c] = srgb_to_linear(look.floor_rgb[c]);
+        wall_alb_[c] = srgb_to_linear(look.wall_rgb[c]);
+        line_alb_[c] = srgb_to_linear(look.line_rgb[c]);
+        goal_alb_[c] = srgb_to_linear(look.goal_rgb[c]);
+        ball_alb_[c] = srgb_to_linear(look.ball_rgb[c]);
+        sky_alb_[c] = srgb_to_linear(look.sky_rgb[c]);
+    }
+
+    // Floor light: four overhead lamps (cosine / distance^2), darker where walls shade it,
+    // times a faint carpet mottle.
+    const FieldConfig& fc = world.field;
+    const double X = fc.length_cm / 2, Y = fc.width_cm / 2;
+    map_nx_ = static_cast<int>(std::ceil((fc.length_cm + fc.goal_depth_cm) / kMapCell)) + 1;
+    map_ny_ = static_cast<int>(std::ceil(fc.width_cm / kMapCell)) + 1;
+    floor_light_.resize(static_cast<std::size_t>(map_nx_) * map_ny_);
+    const double Hl = look.light_height_cm;
+    auto direct = [&](double x, double y) {
+        double e = 0;
+        for (double lx : {-X / 2, X / 2})
+            for (double ly : {-Y / 2, Y / 2}) {
+                const double d2 = (x - lx) * (x - lx) + (y - ly) * (y - ly) + Hl * Hl;
+                e += Hl / (d2 * std::sqrt(d2));
+            }
+        return e;
+    };
+    const double e0 = direct(0, 0);
+    for (int j = 0; j < map_ny_; ++j) {
+        for (int i = 0; i < map_nx_; ++i) {
+            const double x = -X + (i + 0.5) * kMapCell, y = -Y + (j + 0.5) * kMapCell;
+            double d_wall = std::min({X + x, Y - y, Y + y});
+            if (x <= X) d_wall = std::min(d_wall, X - x);
+            else d_wall = std::min({X + fc.goal_depth_cm - x, fc.goal_width_cm / 2 - std::fabs(y)});
+            const double occl = 1.0 - 0.35 * std::exp(-std::max(0.0, d_wall) / 6.0);
+            double e = look.ambient + (1.0 - look.ambient) * direct(x, y) / e0;
+            if (x > X) e *= 0.6;  // inside the goal box
+            const double tex = 1.0 + look.floor_texture * (0.7 * hash_noise(i, j) +
+                                                           0.3 * hash_noise(i / 4 + 1000, j / 4));
+            floor_light_[static_cast<std::size_t>(j) * map_nx_ + i] = static_cast<float>(e * occl * tex);
+        }
+    }
+}
+
+void Renderer::lens_world(const SceneState& s, float& lx, float& ly) const {
+    const double c = std::cos(s.robot.theta_rad), sn = std::sin(s.robot.theta_rad);
+    const double mx = cam_.model.mount_x_cm, my = cam_.model.mount_y_cm;
+    lx = static_cast<float>(s.robot.x_cm + c * mx - sn * my);
+    ly = static_cast<float>(s.robot.y_cm + sn * mx + c * my);
+}
+
+bool Renderer::project(const SceneState& s, double x, double y, double z, double& u,
+                       double& v) const {
+    const vision::CameraModel& m = cam_.model;
+    const double c = std::cos(s.robot.theta_rad), sn = std::sin(s.robot.theta_rad);
+    const double dx = x - s.robot.x_cm, dy = y - s.robot.y_cm;
+    const double rx = c * dx + sn * dy - m.mount_x_cm, ry = -sn * dx + c * dy - m.mount_y_cm;
+    const double rz = z - m.mount_height_cm;
+    const double cp = std::cos(m.pan_deg * kDeg), sp = std::sin(m.pan_deg * kDeg);
+    const double px = cp * rx + sp * ry, py = -sp * rx + cp * ry;
+    const double ct = std::cos(m.tilt_deg * kDeg), st = std::sin(m.tilt_deg * kDeg);
+    const double F = ct * px + st * rz, U = -st * px + ct * rz;
+    if (F <= 1e-6) return false;
+    u = cx_ - f_ * py / F;
+    v = cy_ - f_ * U / F;
+    return true;
+}
+
+void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) const {
+    const FieldConfig& fc = w_.field;
+    const SceneLook& look = cam_.look;
+    const int W = vision::kCaptureWidth, H = vision::kCaptureHeight;
+    if (labels) labels->set_size(W, H);
+    const float X = static_cast<float>(fc.length_cm / 2), Y = static_cast<float>(fc.width_cm / 2);
+    const float G = static_cast<float>(fc.goal_width_cm / 2);
+    const float D = static_cast<float>(fc.goal_depth_cm);
+    const float gh = static_cast<float>(fc.goal_height_cm), wh = static_cast<float>(fc.wall_height_cm);
+    const float line_lo = static_cast<float>(fc.line_center_cm - fc.line_width_cm / 2);
+    const float line_hi = static_cast<float>(fc.line_center_cm + fc.line_width_cm / 2);
+    const float h = cam_.model.mount_height_cm;
+    const float c = static_cast<float>(std::cos(s.robot.theta_rad));
+    const float sn = static_cast<float>(std::sin(s.robot.theta_rad));
+    float Lx, Ly;
+    lens_world(s, Lx, Ly);
+
+    // Ball: centre, light direction toward the lamps, and the pixels it can cover.
+    const float r = static_cast<float>(w_.ball.radius_cm);
+    const float Cx = static_cast<float>(s.ball_x_cm), Cy = static_cast<float>(s.ball_y_cm);
+    const float ocx = Cx - Lx, ocy = Cy - Ly, ocz = r - h;
+    const float cq = ocx * ocx + ocy * ocy + ocz * ocz - r * r;
+    int bu0 = 0, bu1 = -1, bv0 = 0, bv1 = -1;
+    if (cq <= 0) {
+        bu0 = bv0 = 0;
+        bu1 = W - 1;
+        bv1 = H - 1;
+    } else {
+        double umin = 1e9, umax = -1e9, vmin = 1e9, vmax = -1e9;
+        bool all = true;
+        for (int k = 0; k < 8 && all; ++k) {
+            double u, v;
+            if (!project(s, Cx + ((k & 1) ? r : -r), Cy + ((k & 2) ? r : -r), r + ((k & 4) ? r : -r), u, v)) {
+                all = false;
+                break;
+            }
+            umin = std::min(umin, u);
+            umax = std::max(umax, u);
+            vmin = std::min(vmin, v);
+            vmax = std::max(vmax, v);
+        }
+        if (!all) {
+            // Part of the bounding cube is behind the lens: test the whole frame.
+            bu1 = W - 1;
+            bv1 = H - 1;
+        } else if (umax >= 0 && umin < W && vmax >= 0 && vmin < H) {
+            bu0 = std::max(0, static_cast<int>(std::floor(umin)) - 1);
+            bu1 = std::min(W - 1, static_cast<int>(std::floor(umax)) + 1);
+            bv0 = std::max(0, static_cast<int>(std::floor(vmin)) - 1);
+            bv1 = std::min(H - 1, static_cast<int>(std::floor(vmax)) + 1);
+        }
+    }
+    float ldx = 0, ldy = 0, ldz = 0;
+    {
+        const double Hl = look.light_height_cm;
+        for (double lx : {-X / 2.0, X / 2.0})
+            for (double ly : {-Y / 2.0, Y / 2.0}) {
+                const double dx = lx - Cx, dy = ly - Cy, dz = Hl - r;
+                const double d2 = dx * dx + dy * dy + dz * dz;
+                const double wgt = 1.0 / (d2 * std::sqrt(d2));
+                ldx += static_cast<float>(dx * wgt);
+                ldy += static_cast<float>(dy * wgt);
+                ldz += static_cast<float>(dz * wgt);
+            }
+        const float n = std::sqrt(ldx * ldx + ldy * ldy + ldz * ldz);
+        ldx /= n;
+        ldy /= n;
+        ldz /= n;
+    }
+    const float amb = static_cast<float>(look.ambient);
+    const float shadow_r2 = (1.15f * r) * (1.15f * r);
+    const float inv_cell = 1.0f / kMapCell;
+    const float* fl = floor_light_.data();
+    const int mnx = map_nx_, mny = map_ny_;
+    float* R = out.r.data();
+    float* Gc = out.g.data();
+    float* B = out.b.data();
+
+    for (int v = 0; v < H; ++v) {
+        const bool ball_row = v >= bv0 && v <= bv1;
+        std::uint8_t* lab_row = labels ? labels->row(v) : nullptr;
+        for (int u = 0; u < W; ++u) {
+            const int i = v * W + u;
+            const float a = a_[i], b = b_[i], k = k_[i], sf = s_floor_[i];
+            const float aw = a * c - b * sn, bw = a * sn + b * c;
+            const float fx = Lx + aw * sf, fy = Ly + bw * sf;
+            float t, lr, lg, lb;
+            std::uint8_t lab = 0;
+            auto floor_at = [&](float x, float y, float dim) {
+                int ix = static_cast<int>((x + X) * inv_cell), iy = static_cast<int>((y + Y) * inv_cell);
+                ix = std::clamp(ix, 0, mnx - 1);
+                iy = std::clamp(iy, 0, mny - 1);
+                float e = fl[iy * mnx + ix] * dim;
+                const float dx = x - Cx, dy = y - Cy, d2 = dx * dx + dy * dy;
+                if (d2 < shadow_r2) e *= 1.0f - 0.55f * (1.0f - d2 / shadow_r2);
+                lr = floor_alb_[0] * e;
+                lg = floor_alb_[1] * e;
+                lb = floor_alb_[2] * e;
+            };
+            auto paint = [&](const float* alb, float e) {
+                lr = alb[0] * e;
+                lg = alb[1] * e;
+                lb = alb[2] * e;
+            };
+            if (std::fabs(fx) <= X && std::fabs(fy) <= Y) {
+                t = sf;
+                floor_at(fx, fy, 1.0f);
+            } else {
+                const float tx = aw > 0 ? (X - Lx) / aw : aw < 0 ? (-X - Lx) / aw : kFar;
+                const float ty = bw > 0 ? (Y - Ly) / bw : bw < 0 ? (-Y - Ly) / bw : kFar;
+                float z;
+                bool goal = false;
+                if (tx < ty) {
+                    t = tx;
+                    const float hy = Ly + bw * t;
+                    z = h + k * t;
+                    goal = aw > 0 && std::fabs(hy) < G && z < gh;
+                } else {
+                    t = ty;
+                    z = h + k * t;
+                }
+                if (goal) {
+                    if (sf < kFar && fx <= X + D && std::fabs(fy) <= G) {
+                        t = sf;
+                        floor_at(fx, fy, 1.0f);
+                    } else {
+                        const float tb = (X + D - Lx) / aw;
+                        const float yb = Ly + bw * tb;
+                        float e;
+                        if (std::fabs(yb) <= G) {
+                            t = tb;
+                            e = 0.50f;
+                        } else {
+                            t = ((bw > 0 ? G : -G) - Ly) / bw;
+                            e = 0.42f;
+                        }
+                        z = h + k * t;
+                        if (z > gh) {
+                            paint(sky_alb_, 0.8f);
+                        } else {
+                            paint(goal_alb_, e + 0.1f * z / gh);
+                            lab = vision::kGoal;
+                        }
+                    }
+                } else if (z > wh) {
+                    paint(sky_alb_, 0.8f);
+                } else {
+                    const float e = 0.56f + 0.14f * z / wh;
+                    if (z >= line_lo && z <= line_hi) {
+                        paint(line_alb_, e);
+                        lab = vision::kLine;
+                    } else {
+                        paint(wall_alb_, e);
+                    }
+                }
+            }
+            if (ball_row && u >= bu0 && u <= bu1) {
+                const float A = 1.0f + k * k;
+                const float Bq = aw * ocx + bw * ocy + k * ocz;
+                const float disc = Bq * Bq - A * cq;
+                if (disc >= 0) {
+                    const float sb = (Bq - std::sqrt(disc)) / A;
+                    if (sb > 0 && sb < t) {
+                        const float nx = (aw * sb - ocx) / r, ny = (bw * sb - ocy) / r,
+                                    nz = (k * sb - ocz) / r;
+                        const float ndl = std::max(0.0f, nx * ldx + ny * ldy + nz * ldz);
+                        // Floor bounce and occlusion make the underside dimmer than ambient.
+                        const float occ = 0.55f + 0.45f * (0.5f + 0.5f * nz);
+                        float e = (amb * occ + (1.0f - amb) * 1.1f * ndl);
+                        paint(ball_alb_, e);
+                        if (look.ball_highlight) {
+                            // Blinn highlight: view vector is minus the ray.
+                            const float il = 1.0f / std::sqrt(A);
+                            float hx = ldx - aw * il, hy = ldy - bw * il, hz = ldz - k * il;
+                            const float hn = 1.0f / std::sqrt(hx * hx + hy * hy + hz * hz);
+                            const float ndh = std::max(0.0f, (nx * hx + ny * hy + nz * hz) * hn);
+                            const float p2 = ndh * ndh, p4 = p2 * p2, p8 = p4 * p4, p16 = p8 * p8;
+                            const float spec = 0.35f * p16 * p16;
+                            lr += spec;
+                            lg += spec;
+                            lb += spec;
+                        }
+                        lab = vision::kBall;
+                    }
+                }
+            }
+            R[i] = lr;
+            Gc[i] = lg;
+            B[i] = lb;
+            if (lab_row) lab_row[u] = lab;
+        }
+    }
+}
+
+}  // namespace hal::sim

@@ -1,0 +1,58 @@
+// Simulated EVI-D30 + NTSC grabber: renders the World as the camera saw it (frame clock,
+// latency, exposure) and applies lighting gain and drift, vignetting, noise and 4:2:2 chroma.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "hal/frame_source.hpp"
+#include "hal/sim/config.hpp"
+#include "hal/sim/render.hpp"
+#include "hal/sim/world.hpp"
+
+namespace hal::sim {
+
+class SimCamera final : public FrameSource {
+public:
+    // Throws std::invalid_argument (init time only) on settings check_config() rejects.
+    SimCamera(World& world, const CameraSimConfig& cfg);
+
+    // Advances the world to now_us, then delivers the newest frame whose mid-exposure time plus
+    // latency is <= now_us (the same frame again, same sequence, when no newer one exists yet).
+    CaptureStatus capture(CameraFrame& out, Micros now_us) override;
+
+    // Ground truth of the last frame delivered: one label per capture pixel.
+    const LabelImage& labels() const { return labels_; }
+    std::uint32_t frames_rendered() const { return frames_rendered_; }
+
+    // Renders one instant with the effects of frame number frame_index at time t_us (no blur);
+    // for tools and tests that pose the scene themselves.
+    void render_scene(const SceneState& s, std::int64_t frame_index, Micros t_us,
+                      CameraFrame& out, LabelImage* labels);
+    // Lighting gain in effect at t_us (gain times drift).
+    double gain_at(Micros t_us) const;
+    const Renderer& renderer() const { return renderer_; }
+
+private:
+    void finish(const Radiance& rad, std::int64_t frame_index, Micros t_us, CameraFrame& out);
+
+    World& world_;
+    CameraSimConfig cfg_;
+    Renderer renderer_;
+    Radiance rad_, acc_;
+    std::vector<float> vignette_;
+    float gamma_dn_[4096];     // linear 0..1 -> sRGB DN
+    float sigma_dn_[256];      // noise std at a DN
+    float gauss_[4096];        // standard normal table
+    double drift_period_s_[3], drift_phase_[3];
+    CameraFrame cached_;
+    LabelImage labels_;
+    std::int64_t cached_index_ = INT64_MIN;
+    std::int64_t counter_ = 0;
+    std::uint32_t frames_rendered_ = 0;
+};
+
+// Majority (>= 2 of 4) of each label bit over 2 x 2 blocks: ground truth at the 80 x 60 work size.
+using WorkLabelImage = vision::Image<std::uint8_t, vision::kWorkWidth, vision::kWorkHeight>;
+void downsample_labels(const LabelImage& in, WorkLabelImage& out);
+
+}  // namespace hal::sim

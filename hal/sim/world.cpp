@@ -1,0 +1,591 @@
+// Physics of the simulated field: robot kinematics under P2OS limits, slip, odometry noise,
+// wall contact, the fork, the rolling ball and the goal. See docs/sim.md for the model.
+#include "hal/sim/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace hal::sim {
+namespace {
+
+constexpr int kWalls = 8;
+struct Seg {
+    double x0, y0, x1, y1;
+};
+
+// The enclosure as segments: side walls, back wall, the end wall either side of the mouth and
+// the goal box (two sides and the back).
+void wall_segments(const FieldConfig& f, Seg out[kWalls]) {
+    const double X = f.length_cm / 2, Y = f.width_cm / 2, G = f.goal_width_cm / 2;
+    const double B = X + f.goal_depth_cm;
+    out[0] = {-X, -Y, X, -Y};
+    out[1] = {-X, Y, X, Y};
+    out[2] = {-X, -Y, -X, Y};
+    out[3] = {X, G, X, Y};
+    out[4] = {X, -Y, X, -G};
+    out[5] = {X, G, B, G};
+    out[6] = {X, -G, B, -G};
+    out[7] = {B, -G, B, G};
+}
+
+void closest_on_segment(const Seg& s, double px, double py, double& qx, double& qy) {
+    const double dx = s.x1 - s.x0, dy = s.y1 - s.y0;
+    const double len2 = dx * dx + dy * dy;
+    double t = len2 > 0 ? ((px - s.x0) * dx + (py - s.y0) * dy) / len2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    qx = s.x0 + t * dx;
+    qy = s.y0 + t * dy;
+}
+
+bool inside_region(const FieldConfig& f, double x, double y) {
+    const double X = f.length_cm / 2, Y = f.width_cm / 2, G = f.goal_width_cm / 2;
+    if (std::fabs(x) <= X && std::fabs(y) <= Y) return true;
+    return x >= X && x <= X + f.goal_depth_cm && std::fabs(y) <= G;
+}
+
+// Robot-frame shapes of body and fork.
+struct Rect {
+    double x0, y0, x1, y1;
+};
+struct Capsule {
+    double x0, y0, x1, y1, radius;
+};
+struct RobotShape {
+    Rect rects[2];       // body, backstop pad
+    Capsule caps[4];     // left straight, left flare, right straight, right flare
+    double pocket_x;     // held ball centre
+    double tip_x, tip_y; // outer corner of a prong tip (mirror for the other)
+};
+
+RobotShape robot_shape(const WorldConfig& c) {
+    const RobotConfig& r = c.robot;
+    RobotShape s{};
+    const double front = r.body_offset_cm + r.body_length_cm / 2;
+    const double back = r.body_offset_cm - r.body_length_cm / 2;
+    const double half_w = r.body_width_cm / 2;
+    const double face = front + r.fork_pad_cm;
+    const double slot = r.fork_slot_cm / 2, th = r.fork_thickness_cm;
+    s.rects[0] = {back, -half_w, front, half_w};
+    s.rects[1] = {front, -(slot + th), face, slot + th};
+    s.pocket_x = face + c.ball.radius_cm;
+    const double tip = face + r.fork_length_cm;
+    const double bend = std::min(s.pocket_x, tip);
+    const double ya = slot + th / 2;
+    s.caps[0] = {front, ya, bend, ya, th / 2};
+    s.caps[1] = {bend, ya, tip, ya + r.fork_flare_cm, th / 2};
+    s.caps[2] = {front, -ya, bend, -ya, th / 2};
+    s.caps[3] = {bend, -ya, tip, -(ya + r.fork_flare_cm), th / 2};
+    s.tip_x = tip + th / 2;
+    s.tip_y = ya + r.fork_flare_cm + th / 2;
+    return s;
+}
+
+// Signed distance from point p to a rect (negative inside) with the outward normal.
+double rect_distance(const Rect& r, double px, double py, double& nx, double& ny, double& qx,
+                     double& qy) {
+    qx = std::clamp(px, r.x0, r.x1);
+    qy = std::clamp(py, r.y0, r.y1);
+    const double dx = px - qx, dy = py - qy;
+    const double d = std::sqrt(dx * dx + dy * dy);
+    if (d > 1e-9) {
+        nx = dx / d;
+        ny = dy / d;
+        return d;
+    }
+    // Inside: leave through the nearest face.
+    const double faces[4] = {px - r.x0, r.x1 - px, py - r.y0, r.y1 - py};
+    int best = 0;
+    for (int i = 1; i < 4; ++i)
+        if (faces[i] < faces[best]) best = i;
+    static constexpr double kN[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+    nx = kN[best][0];
+    ny = kN[best][1];
+    qx = best == 0 ? r.x0 : best == 1 ? r.x1 : px;
+    qy = best == 2 ? r.y0 : best == 3 ? r.y1 : py;
+    return -faces[best];
+}
+
+double capsule_distance(const Capsule& c, double px, double py, double& nx, double& ny,
+                        double& qx, double& qy) {
+    Seg s{c.x0, c.y0, c.x1, c.y1};
+    double sx, sy;
+    closest_on_segment(s, px, py, sx, sy);
+    const double dx = px - sx, dy = py - sy;
+    const double d = std::sqrt(dx * dx + dy * dy);
+    if (d > 1e-9) {
+        nx = dx / d;
+        ny = dy / d;
+    } else {
+        nx = 1;
+        ny = 0;
+    }
+    qx = sx + nx * c.radius;
+    qy = sy + ny * c.radius;
+    return d - c.radius;
+}
+
+void to_robot(const Pose2& p, double x, double y, double& rx, double& ry) {
+    const double c = std::cos(p.theta_rad), s = std::sin(p.theta_rad);
+    const double dx = x - p.x_cm, dy = y - p.y_cm;
+    rx = c * dx + s * dy;
+    ry = -s * dx + c * dy;
+}
+
+void to_world(const Pose2& p, double rx, double ry, double& x, double& y) {
+    const double c = std::cos(p.theta_rad), s = std::sin(p.theta_rad);
+    x = p.x_cm + c * rx - s * ry;
+    y = p.y_cm + s * rx + c * ry;
+}
+
+double wrap_angle(double a) {
+    while (a > M_PI) a -= 2 * M_PI;
+    while (a <= -M_PI) a += 2 * M_PI;
+    return a;
+}
+
+}  // namespace
+
+World::World(const WorldConfig& cfg) : cfg_(cfg) {
+    SimConfig sc;
+    sc.world = cfg;
+    char buf[256];
+    if (const char* err = check_config(sc, buf, sizeof buf)) throw std::invalid_argument(err);
+    reset(cfg.seed, 0);
+}
+
+double World::pocket_x_cm(const WorldConfig& c) { return robot_shape(c).pocket_x; }
+
+bool World::robot_fits(const WorldConfig& c, const Pose2& p) {
+    const RobotShape s = robot_shape(c);
+    const Rect& b = s.rects[0];
+    const double pts[6][2] = {{b.x0, b.y0}, {b.x0, b.y1}, {b.x1, b.y0},
+                              {b.x1, b.y1}, {s.tip_x, s.tip_y}, {s.tip_x, -s.tip_y}};
+    for (const auto& q : pts) {
+        double x, y;
+        to_world(p, q[0], q[1], x, y);
+        if (!inside_region(c.field, x, y)) return false;
+    }
+    // The goal posts are the only wall corners that can poke into the robot.
+    const double X = c.field.length_cm / 2, G = c.field.goal_width_cm / 2;
+    for (double py : {G, -G}) {
+        double rx, ry, nx, ny, qx, qy;
+        to_robot(p, X, py, rx, ry);
+        for (const Rect& r : s.rects)
+            if (rect_distance(r, rx, ry, nx, ny, qx, qy) < 0) return false;
+        for (const Capsule& cp : s.caps)
+            if (capsule_distance(cp, rx, ry, nx, ny, qx, qy) < 0) return false;
+    }
+    return true;
+}
+
+bool World::ball_fits(const WorldConfig& c, double x, double y) {
+    if (!inside_region(c.field, x, y)) return false;
+    Seg segs[kWalls];
+    wall_segments(c.field, segs);
+    for (const Seg& s : segs) {
+        double qx, qy;
+        closest_on_segment(s, x, y, qx, qy);
+        if (std::hypot(x - qx, y - qy) < c.ball.radius_cm) return false;
+    }
+    return true;
+}
+
+double World::ball_clearance(const WorldConfig& c, const Pose2& robot, double x, double y) {
+    const RobotShape s = robot_shape(c);
+    double rx, ry;
+    to_robot(robot, x, y, rx, ry);
+    double best = 1e30, nx, ny, qx, qy;
+    for (const Rect& r : s.rects) best = std::min(best, rect_distance(r, rx, ry, nx, ny, qx, qy));
+    for (const Capsule& cp : s.caps)
+        best = std::min(best, capsule_distance(cp, rx, ry, nx, ny, qx, qy));
+    return best - c.ball.radius_cm;
+}
+
+void World::reset(std::uint64_t seed, Micros t0) {
+    rng_.reseed(seed);
+    now_ = t0;
+    step_index_ = 0;
+    oldest_step_ = 0;
+    pose_ = Pose2{0, 0, 0};
+    v_ = w_ = v_target_ = w_target_ = 0;
+    slip_l_ = slip_r_ = 0;
+    odom_bias_s_ = cfg_.robot.odom_error * rng_.normal();
+    odom_bias_th_ = cfg_.robot.odom_error * rng_.normal();
+    odom_ = Pose2{};
+    enc_l_cm_s_ = enc_r_cm_s_ = 0;
+    stall_l_ = stall_r_ = false;
+    last_command_us_ = t0;
+    pending_n_ = 0;
+    bx_ = 60;
+    by_ = 0;
+    bvx_ = bvy_ = 0;
+    held_ = false;
+    held_y_ = 0;
+    capture_armed_ = true;
+    was_in_goal_ = false;
+    truth_ = TrueState{};
+    update_goal();
+    record();
+}
+
+bool World::place_robot(const Pose2& p) {
+    if (!robot_fits(cfg_, p)) return false;
+    pose_ = p;
+    pose_.theta_rad = wrap_angle(p.theta_rad);
+    v_ = w_ = v_target_ = w_target_ = 0;
+    pending_n_ = 0;
+    odom_ = Pose2{};
+    enc_l_cm_s_ = enc_r_cm_s_ = 0;
+    stall_l_ = stall_r_ = false;
+    last_command_us_ = now_;
+    held_ = false;
+    truth_.blocked = false;
+    truth_.blocked_for_us = 0;
+    truth_.stuck = false;
+    oldest_step_ = step_index_;
+    update_goal();
+    record();
+    return true;
+}
+
+bool World::place_ball(double x, double y, double vx, double vy) {
+    if (!ball_fits(cfg_, x, y)) return false;
+    bx_ = x;
+    by_ = y;
+    bvx_ = vx;
+    bvy_ = vy;
+    held_ = false;
+    capture_armed_ = true;
+    truth_.goals = 0;
+    truth_.first_goal_us = -1;
+    const double X = cfg_.field.length_cm / 2;
+    was_in_goal_ = x - cfg_.ball.radius_cm > X;
+    oldest_step_ = step_index_;
+    update_goal();
+    record();
+    return true;
+}
+
+void World::command(double trans_cm_s, double rot_rad_s, Micros effective_us) {
+    effective_us = std::max(effective_us, now_);
+    if (pending_n_ == kPendingCommands) {
+        // The newest setpoint matters most: the oldest one is lost, and counted.
+        std::copy(pending_ + 1, pending_ + kPendingCommands, pending_);
+        --pending_n_;
+        ++truth_.command_overflows;
+    }
+    int i = pending_n_;
+    while (i > 0 && pending_[i - 1].t_us > effective_us) {
+        pending_[i] = pending_[i - 1];
+        --i;
+    }
+    pending_[i] = Pending{effective_us, trans_cm_s, rot_rad_s};
+    ++pending_n_;
+}
+
+void World::advance_to(Micros t) {
+    while (now_ + cfg_.step_us <= t) step();
+}
+
+const WorldSample& World::sample_at(Micros t) const {
+    const Micros t0 = now_ - static_cast<Micros>(step_index_) * cfg_.step_us;
+    std::int64_t k = t >= t0 ? (t - t0) / cfg_.step_us : -1;
+    const std::int64_t newest = static_cast<std::int64_t>(step_index_);
+    std::int64_t oldest = std::max<std::int64_t>(static_cast<std::int64_t>(oldest_step_),
+                                                 newest - kHistory + 1);
+    k = std::clamp(k, oldest, newest);
+    return history_[static_cast<std::size_t>(k % kHistory)];
+}
+
+void World::record() {
+    WorldSample& s = history_[step_index_ % kHistory];
+    s.t_us = now_;
+    s.scene.robot = pose_;
+    s.scene.ball_x_cm = bx_;
+    s.scene.ball_y_cm = by_;
+    s.odom = odom_;
+    s.left_cm_s = enc_l_cm_s_;
+    s.right_cm_s = enc_r_cm_s_;
+    s.left_stall = stall_l_;
+    s.right_stall = stall_r_;
+    truth_.t_us = now_;
+    truth_.robot = pose_;
+    truth_.ball_x_cm = bx_;
+    truth_.ball_y_cm = by_;
+    truth_.ball_vx_cm_s = bvx_;
+    truth_.ball_vy_cm_s = bvy_;
+    truth_.ball_held = held_;
+    truth_.ball_in_play = inside_region(cfg_.field, bx_, by_);
+    truth_.steps = step_index_;
+}
+
+void World::update_goal() {
+    const double X = cfg_.field.length_cm / 2, G = cfg_.field.goal_width_cm / 2;
+    const bool in = bx_ - cfg_.ball.radius_cm > X && std::fabs(by_) < G;
+    if (in && !was_in_goal_) {
+        ++truth_.goals;
+        if (truth_.first_goal_us < 0) truth_.first_goal_us = now_;
+    }
+    was_in_goal_ = in;
+    truth_.ball_in_goal = in;
+}
+
+void World::step() {
+    const double dt = static_cast<double>(cfg_.step_us) * 1e-6;
+    while (pending_n_ > 0 && pending_[0].t_us <= now_) {
+        v_target_ = std::clamp(pending_[0].v, -cfg_.robot.max_trans_cm_s, cfg_.robot.max_trans_cm_s);
+        w_target_ = std::clamp(pending_[0].w, -cfg_.robot.max_rot_rad_s, cfg_.robot.max_rot_rad_s);
+        last_command_us_ = pending_[0].t_us;
+        std::copy(pending_ + 1, pending_ + pending_n_, pending_);
+        --pending_n_;
+    }
+    if (now_ - last_command_us_ > cfg_.robot.watchdog_us) v_target_ = w_target_ = 0;
+
+    const Pose2 old_pose = pose_;
+    Pose2 next;
+    bool blocked = false;
+    robot_step(dt, next, blocked);
+    pose_ = next;
+    ball_step(dt, old_pose, pose_, blocked);
+
+    // Odometry from the encoders: a per-run scale error plus a random walk.
+    const double b = cfg_.robot.track_cm;
+    const double ds_e = 0.5 * (enc_l_cm_s_ + enc_r_cm_s_) * dt;
+    const double dth_e = (enc_r_cm_s_ - enc_l_cm_s_) / b * dt;
+    if (ds_e != 0 || dth_e != 0) {
+        const double e = cfg_.robot.odom_error;
+        const double ds = ds_e * (1 + odom_bias_s_) + e * 10.0 * std::sqrt(std::fabs(ds_e)) * rng_.normal();
+        const double dth = dth_e * (1 + odom_bias_th_) + e * std::sqrt(std::fabs(dth_e)) * rng_.normal();
+        const double mid = odom_.theta_rad + dth / 2;
+        odom_.x_cm += ds * std::cos(mid);
+        odom_.y_cm += ds * std::sin(mid);
+        odom_.theta_rad = wrap_angle(odom_.theta_rad + dth);
+    }
+
+    truth_.blocked = blocked;
+    truth_.blocked_for_us = blocked ? truth_.blocked_for_us + cfg_.step_us : 0;
+    truth_.stuck = truth_.blocked_for_us >= cfg_.robot.stuck_after_us;
+    truth_.trans_cm_s = v_;
+    truth_.rot_rad_s = w_;
+
+    now_ += cfg_.step_us;
+    ++step_index_;
+    update_goal();
+    record();
+}
+
+void World::robot_step(double dt, Pose2& next, bool& blocked) {
+    const RobotConfig& r = cfg_.robot;
+    // P2OS-style limits: "accel" while speeding up in the current direction, "decel" otherwise.
+    const double dv = v_target_ - v_;
+    const bool speeding_up = v_ == 0 || (v_ > 0 && dv > 0) || (v_ < 0 && dv < 0);
+    const double dv_max = (speeding_up ? r.trans_accel_cm_s2 : r.trans_decel_cm_s2) * dt;
+    v_ += std::clamp(dv, -dv_max, dv_max);
+    const double dw_max = r.rot_accel_rad_s2 * dt;
+    w_ += std::clamp(w_target_ - w_, -dw_max, dw_max);
+
+    const double b = r.track_cm;
+    const double vl = v_ - w_ * b / 2, vr = v_ + w_ * b / 2;
+    if (r.slip_sigma > 0) {
+        const double phi = std::exp(-dt * 1e6 / static_cast<double>(r.slip_tau_us));
+        const double k = r.slip_sigma * std::sqrt(1 - phi * phi);
+        slip_l_ = slip_l_ * phi + k * rng_.normal();
+        slip_r_ = slip_r_ * phi + k * rng_.normal();
+    }
+    const double gl = vl * (1 - slip_l_), gr = vr * (1 - slip_r_);
+    const double ds = 0.5 * (gl + gr) * dt, dth = (gr - gl) / b * dt;
+
+    auto moved = [&](double d, double a) {
+        Pose2 p = pose_;
+        const double mid = p.theta_rad + a / 2;
+        p.x_cm += d * std::cos(mid);
+        p.y_cm += d * std::sin(mid);
+        p.theta_rad = wrap_angle(p.theta_rad + a);
+        return p;
+    };
+    enc_l_cm_s_ = vl;
+    enc_r_cm_s_ = vr;
+    stall_l_ = stall_r_ = false;
+    next = moved(ds, dth);
+    if (ds == 0 && dth == 0) return;
+    if (robot_fits(cfg_, next)) return;
+
+    // Against a wall: keep what part of the motion still fits; the wheels that cannot turn stall.
+    blocked = true;
+    const Pose2 rot_only = moved(0, dth), trans_only = moved(ds, 0);
+    if (dth != 0 && robot_fits(cfg_, rot_only)) {
+        next = rot_only;
+        v_ = 0;
+        enc_l_cm_s_ = -w_ * b / 2;
+        enc_r_cm_s_ = w_ * b / 2;
+    } else if (ds != 0 && robot_fits(cfg_, trans_only)) {
+        next = trans_only;
+        w_ = 0;
+        enc_l_cm_s_ = enc_r_cm_s_ = v_;
+    } else {
+        next = pose_;
+        v_ = w_ = 0;
+        enc_l_cm_s_ = enc_r_cm_s_ = 0;
+    }
+    // A wheel stalls when it is driven (by the setpoint) but cannot turn as asked.
+    const double tl = v_target_ - w_target_ * b / 2, tr = v_target_ + w_target_ * b / 2;
+    stall_l_ = std::fabs(tl) > 0.5 && std::fabs(enc_l_cm_s_ - tl) > 0.5 * std::fabs(tl);
+    stall_r_ = std::fabs(tr) > 0.5 && std::fabs(enc_r_cm_s_ - tr) > 0.5 * std::fabs(tr);
+}
+
+bool World::ball_hits_wall(double x, double y, double tol) const {
+    Seg segs[kWalls];
+    wall_segments(cfg_.field, segs);
+    for (const Seg& s : segs) {
+        double qx, qy;
+        closest_on_segment(s, x, y, qx, qy);
+        if (std::hypot(x - qx, y - qy) < cfg_.ball.radius_cm - tol) return true;
+    }
+    return false;
+}
+
+void World::ball_walls(double& x, double& y, double& vx, double& vy, double e_wall) const {
+    Seg segs[kWalls];
+    wall_segments(cfg_.field, segs);
+    const double r = cfg_.ball.radius_cm;
+    for (int k = 0; k < kWalls; ++k) {
+        const Seg& s = segs[k];
+        const double e = k >= 5 ? cfg_.field.goal_restitution : e_wall;
+        double qx, qy;
+        closest_on_segment(s, x, y, qx, qy);
+        const double dx = x - qx, dy = y - qy;
+        const double d = std::sqrt(dx * dx + dy * dy);
+        if (d >= r || d < 1e-9) continue;
+        const double nx = dx / d, ny = dy / d;
+        x = qx + nx * r;
+        y = qy + ny * r;
+        const double vn = vx * nx + vy * ny;
+        if (vn < 0) {
+            vx -= (1 + e) * vn * nx;
+            vy -= (1 + e) * vn * ny;
+        }
+    }
+}
+
+bool World::ball_robot(const Pose2& p, double v, double w, double& x, double& y, double& vx,
+                       double& vy) const {
+    const RobotShape s = robot_shape(cfg_);
+    const double r = cfg_.ball.radius_cm, e = cfg_.robot.restitution;
+    const double c = std::cos(p.theta_rad), sn = std::sin(p.theta_rad);
+    bool contact = false;
+    auto resolve = [&](double dist, double nx, double ny, double qx, double qy) {
+        if (dist >= r) return;
+        contact = true;
+        const double nwx = c * nx - sn * ny, nwy = sn * nx + c * ny;
+        x += nwx * (r - dist);
+        y += nwy * (r - dist);
+        double qwx, qwy;
+        to_world(p, qx, qy, qwx, qwy);
+        const double svx = v * c - w * (qwy - p.y_cm), svy = v * sn + w * (qwx - p.x_cm);
+        const double vn = (vx - svx) * nwx + (vy - svy) * nwy;
+        if (vn < 0) {
+            vx -= (1 + e) * vn * nwx;
+            vy -= (1 + e) * vn * nwy;
+        }
+    };
+    for (const Rect& rc : s.rects) {
+        double rx, ry, nx, ny, qx, qy;
+        to_robot(p, x, y, rx, ry);
+        const double d = rect_distance(rc, rx, ry, nx, ny, qx, qy);
+        resolve(d, nx, ny, qx, qy);
+    }
+    for (const Capsule& cp : s.caps) {
+        double rx, ry, nx, ny, qx, qy;
+        to_robot(p, x, y, rx, ry);
+        const double d = capsule_distance(cp, rx, ry, nx, ny, qx, qy);
+        resolve(d, nx, ny, qx, qy);
+    }
+    return contact;
+}
+
+void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& blocked) {
+    const RobotConfig& rc = cfg_.robot;
+    const double pocket = pocket_x_cm(cfg_);
+    const double half_play = rc.fork_slot_cm / 2 - cfg_.ball.radius_cm;
+    auto pocket_velocity = [&](const Pose2& p, double& vx, double& vy) {
+        double px, py;
+        to_world(p, pocket, held_y_, px, py);
+        vx = v_ * std::cos(p.theta_rad) - w_ * (py - p.y_cm);
+        vy = v_ * std::sin(p.theta_rad) + w_ * (px - p.x_cm);
+    };
+
+    if (held_) {
+        // The pocket lip holds the ball until the pull-out (centripetal need of the turn plus
+        // braking) exceeds what it can give while the ball is fast enough to roll over the lip:
+        // a shot is a hard stop after a fast run; a gentle stop or turn keeps the ball.
+        const double a_fwd = (v_ - truth_.trans_cm_s) / dt;
+        const double pull = w_ * w_ * pocket + std::max(0.0, -a_fwd);
+        double px, py;
+        to_world(pose, pocket, held_y_, px, py);
+        if (ball_hits_wall(px, py, 0.05)) {
+            // The ball is pinned between fork and wall: the robot cannot move that way.
+            pose = old_pose;
+            v_ = w_ = 0;
+            enc_l_cm_s_ = enc_r_cm_s_ = 0;
+            stall_l_ = stall_r_ = true;
+            blocked = true;
+            to_world(pose, pocket, held_y_, px, py);
+        }
+        const double pocket_speed = std::hypot(truth_.trans_cm_s, truth_.rot_rad_s * pocket);
+        if (pull > rc.hold_accel_cm_s2 && pocket_speed >= rc.release_speed_cm_s) {
+            held_ = false;
+            capture_armed_ = false;  // not again until it has left the pocket
+            // Leaves with the pocket's velocity before this step's change of speed.
+            const double tv = truth_.trans_cm_s, tw = truth_.rot_rad_s;
+            const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
+            bvx_ = tv * c - tw * (py - pose.y_cm);
+            bvy_ = tv * s + tw * (px - pose.x_cm);
+        } else {
+            pocket_velocity(pose, bvx_, bvy_);
+        }
+        bx_ = px;
+        by_ = py;
+        return;
+    }
+
+    const double speed = std::hypot(bvx_, bvy_);
+    const double dec = cfg_.ball.rolling_decel_cm_s2 * dt;
+    if (speed <= dec) {
+        bvx_ = bvy_ = 0;
+    } else {
+        bvx_ *= (speed - dec) / speed;
+        bvy_ *= (speed - dec) / speed;
+    }
+    bx_ += bvx_ * dt;
+    by_ += bvy_ * dt;
+    ball_walls(bx_, by_, bvx_, bvy_, cfg_.ball.wall_restitution);
+    if (ball_robot(pose, v_, w_, bx_, by_, bvx_, bvy_) && ball_hits_wall(bx_, by_, 0.3)) {
+        // Squeezed against a wall: the ball stops the robot.
+        pose = old_pose;
+        v_ = w_ = 0;
+        enc_l_cm_s_ = enc_r_cm_s_ = 0;
+        stall_l_ = stall_r_ = true;
+        blocked = true;
+        ball_walls(bx_, by_, bvx_, bvy_, cfg_.ball.wall_restitution);
+        ball_robot(pose, 0, 0, bx_, by_, bvx_, bvy_);
+    }
+
+    double rx, ry;
+    to_robot(pose, bx_, by_, rx, ry);
+    const bool in_pocket = std::fabs(rx - pocket) <= 1.0 && std::fabs(ry) <= half_play + 0.5;
+    if (!in_pocket) capture_armed_ = true;
+    if (in_pocket && capture_armed_) {
+        double pvx, pvy;
+        held_y_ = std::clamp(ry, -half_play, half_play);
+        pocket_velocity(pose, pvx, pvy);
+        if (std::hypot(bvx_ - pvx, bvy_ - pvy) < rc.capture_speed_cm_s) {
+            held_ = true;
+            to_world(pose, pocket, held_y_, bx_, by_);
+            bvx_ = pvx;
+            bvy_ = pvy;
+        }
+    }
+}
+
+}  // namespace hal::sim

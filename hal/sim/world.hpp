@@ -1,0 +1,137 @@
+// The simulated field: Pioneer 2-DX with a fixed fork, an orange ball, walls and a cyan goal;
+// fixed-step, seeded, deterministic physics advanced by the executive's (simulated) clock.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+#include "hal/clock.hpp"
+#include "hal/sim/config.hpp"
+#include "hal/sim/rng.hpp"
+
+namespace hal::sim {
+
+struct Pose2 {
+    double x_cm = 0, y_cm = 0, theta_rad = 0;
+};
+
+// What the camera needs of one instant.
+struct SceneState {
+    Pose2 robot;
+    double ball_x_cm = 0, ball_y_cm = 0;
+};
+
+// One physics step's state, kept in a ring: the camera renders the past (latency, exposure) and
+// the base reports the odometry of the last report instant from it.
+struct WorldSample {
+    Micros t_us = 0;
+    SceneState scene;
+    Pose2 odom;                        // what the encoders integrated (noise, slip, stalls)
+    double left_cm_s = 0, right_cm_s = 0;  // wheel speeds as the encoders see them
+    bool left_stall = false, right_stall = false;
+};
+
+// The truth, for tests and the experiment harness.
+struct TrueState {
+    Micros t_us = 0;
+    Pose2 robot;
+    double trans_cm_s = 0, rot_rad_s = 0;      // actual body motion
+    double ball_x_cm = 0, ball_y_cm = 0;
+    double ball_vx_cm_s = 0, ball_vy_cm_s = 0;
+    bool ball_held = false;                    // in the fork pocket, carried
+    bool ball_in_goal = false;                 // whole ball behind the goal line, in the box
+    std::uint32_t goals = 0;                   // entries into the goal since the last place_ball
+    Micros first_goal_us = -1;                 // time of the first of them, -1 = none
+    bool ball_in_play = true;                  // inside the field (or the goal box): always,
+                                               // unless placed outside
+    bool blocked = false;                      // this step's motion was cut short by a wall/ball
+    Micros blocked_for_us = 0;                 // how long blocked while commanded to move
+    bool stuck = false;                        // blocked_for_us >= RobotConfig::stuck_after_us
+    std::uint32_t command_overflows = 0;       // setpoints lost: pending queue full
+    std::uint64_t steps = 0;
+};
+
+class World {
+public:
+    static constexpr int kHistory = 1024;      // samples kept (1.024 s at 1 ms steps)
+    static constexpr int kPendingCommands = 16;
+
+    // Throws std::invalid_argument (init time only) when check_config() rejects cfg.
+    explicit World(const WorldConfig& cfg);
+
+    // Back to time t0 with the given seed: robot at the field centre facing the goal, ball at
+    // rest 60 cm ahead of it, odometry zero, no pending commands.
+    void reset(std::uint64_t seed, Micros t0 = 0);
+    // Placement wipes the history so delayed frames show the new layout; it zeroes odometry
+    // (like a P2OS connect) and cancels motion. false when the pose does not fit the field.
+    bool place_robot(const Pose2& p);
+    bool place_ball(double x_cm, double y_cm, double vx_cm_s = 0, double vy_cm_s = 0);
+
+    // Setpoint (body frame, CCW +) that takes effect at effective_us (>= now); clamped to the
+    // speed limits, then reached under the acceleration limits.
+    void command(double trans_cm_s, double rot_rad_s, Micros effective_us);
+
+    // Runs fixed steps while now + step <= t; earlier t is a no-op.
+    void advance_to(Micros t);
+    Micros now_us() const { return now_; }
+
+    const TrueState& truth() const { return truth_; }
+    // The sample of the newest step at or before t (clamped to the history kept).
+    const WorldSample& sample_at(Micros t) const;
+    const WorldConfig& config() const { return cfg_; }
+
+    // Geometry shared with the experiment layout and the tests.
+    static bool robot_fits(const WorldConfig& c, const Pose2& p);
+    static bool ball_fits(const WorldConfig& c, double x_cm, double y_cm);
+    // Distance from the ball surface to the robot body/fork (negative = overlapping).
+    static double ball_clearance(const WorldConfig& c, const Pose2& robot, double x_cm,
+                                 double y_cm);
+    // Centre of a ball held in the fork pocket, robot frame x.
+    static double pocket_x_cm(const WorldConfig& c);
+
+private:
+    struct Pending {
+        Micros t_us;
+        double v, w;
+    };
+    void step();
+    void record();
+    void robot_step(double dt, Pose2& next, bool& blocked_out);
+    void ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& blocked);
+    void ball_walls(double& x, double& y, double& vx, double& vy, double e) const;
+    bool ball_hits_wall(double x, double y, double tol) const;
+    // Pushes the ball out of the robot at pose p (moving with v, w); returns true on contact.
+    bool ball_robot(const Pose2& p, double v, double w, double& x, double& y, double& vx,
+                    double& vy) const;
+    void update_goal();
+
+    WorldConfig cfg_;
+    Rng rng_;
+    Micros now_ = 0;
+    std::uint64_t step_index_ = 0;
+
+    // robot dynamics
+    Pose2 pose_;
+    double v_ = 0, w_ = 0;             // wheel-driven body speeds after accel limits
+    double v_target_ = 0, w_target_ = 0;
+    double slip_l_ = 0, slip_r_ = 0;
+    double odom_bias_s_ = 0, odom_bias_th_ = 0;
+    Pose2 odom_;
+    double enc_l_cm_s_ = 0, enc_r_cm_s_ = 0;
+    bool stall_l_ = false, stall_r_ = false;
+    Micros last_command_us_ = 0;
+    Pending pending_[kPendingCommands];
+    int pending_n_ = 0;
+
+    // ball
+    double bx_ = 0, by_ = 0, bvx_ = 0, bvy_ = 0;
+    bool held_ = false;
+    double held_y_ = 0;                // lateral position in the pocket, robot frame
+    bool capture_armed_ = true;       // false from a release until the ball leaves the pocket
+    bool was_in_goal_ = false;
+
+    TrueState truth_;
+    WorldSample history_[kHistory];
+    std::uint64_t oldest_step_ = 0;    // steps older than this are not valid history
+};
+
+}  // namespace hal::sim
