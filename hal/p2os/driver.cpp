@@ -354,6 +354,13 @@ void P2osDriver::pump(Micros now_us) {
             rx_.reset();
             enter(LinkState::sync0, now_us);
             pump(now_us);
+        } else if (now_us - last_command_call_us_ > cfg_.command_timeout_us &&
+                   (want_.trans_mm_s != 0 || want_.rot_deg_s != 0 || sent_.trans_mm_s != 0 ||
+                    sent_.rot_deg_s != 0)) {
+            // Client-side command timeout (ROS p2os added one): the robot's own watchdog would
+            // keep driving on the last setpoint for 2 s, and forever if something still pulses.
+            ++counters_.command_timeouts;
+            go_safe(now_us);
         }
     }
 }
@@ -390,6 +397,7 @@ BaseStatus P2osDriver::poll(BaseState& out, Micros now_us) {
 
 BaseStatus P2osDriver::command(const BaseCommand& cmd, Micros now_us) {
     refill(now_us);
+    last_command_call_us_ = now_us;
     want_.trans_mm_s = clamp(cmd.trans_mm_s, cfg_.max_trans_mm_s);
     want_.rot_deg_s = clamp(cmd.rot_deg_s, cfg_.max_rot_deg_s);
     if (state_ == LinkState::running) {

@@ -24,6 +24,7 @@ struct P2osConfig {
     Micros close_settle_us = 100'000;   // after CLOSE / ENABLE 0 before the next step
     Micros resend_period_us = 500'000;  // repeat an unchanged motion command this often
     Micros pulse_period_us = 500'000;   // PULSE when nothing was sent for this long (robot 2 s)
+    Micros command_timeout_us = 300'000;  // no command() this long while polled -> zero motion
     bool use_vel2 = false;              // VEL2 (9 bytes, 20 mm/s steps) instead of VEL + RVEL
     bool sonar_off = true;              // SONAR 0 at connect: 16 sonars cost 48 bytes per SIP
     bool reset_odometry = true;         // SETO on the first connection (not on reconnects)
@@ -43,6 +44,7 @@ struct DriverCounters {
     std::uint64_t sync_timeouts = 0;
     std::uint64_t streaming_closes = 0;   // robot was already streaming: CLOSE and re-sync
     std::uint64_t link_losses = 0;        // no SIP for link_timeout_us while running
+    std::uint64_t command_timeouts = 0;   // the owner stopped calling command(): zeroed
     std::uint64_t port_losses = 0;
     std::uint64_t sips = 0, bad_sips = 0, other_packets = 0;
     std::uint64_t motion_sent = 0, pulses_sent = 0;
@@ -104,6 +106,7 @@ private:
     Micros last_sip_us_ = 0;
     Micros last_tx_us_ = 0;
     Micros last_motion_us_ = 0;
+    Micros last_command_call_us_ = 0;
     Micros budget_t_us_ = 0;
     std::int64_t budget_ubytes_ = 0;  // micro-bytes, so integer refill loses nothing
     std::int64_t call_tx_bytes_ = 0;

@@ -270,6 +270,34 @@ TEST(P2osDriverScript, CommandsAreClampedAndStopIsImmediate) {
     EXPECT_EQ(h.drv->sent_command().trans_mm_s, 0);
 }
 
+TEST(P2osDriverScript, OwnerThatStopsCommandingGetsZeroMotion) {
+    Harness h;
+    h.cfg.command_timeout_us = 300'000;
+    h.start();
+    ASSERT_NO_FATAL_FAILURE(h.handshake());
+    h.cmd = {300, 15};
+    h.robot.sip();
+    ASSERT_TRUE(has(h.cycle(), kVel, 300));
+    // Only poll() from now on, as an executive whose actuate stage hangs would.
+    const Micros t_last_command = h.t - kCycleUs;
+    bool zeroed = false;
+    for (int i = 0; i < 10 && !zeroed; ++i) {
+        h.robot.sip();
+        h.drv->poll(h.st, h.t);
+        std::size_t bytes = 0;
+        const auto s = h.robot.take(bytes);
+        if (has(s, kVel, 0) && has(s, kRVel, 0)) {
+            zeroed = true;
+            EXPECT_GT(h.t - t_last_command, h.cfg.command_timeout_us);
+            EXPECT_LE(h.t - t_last_command, h.cfg.command_timeout_us + kCycleUs);
+        }
+        h.t += kCycleUs;
+    }
+    EXPECT_TRUE(zeroed);
+    EXPECT_EQ(h.drv->counters().command_timeouts, 1u);
+    EXPECT_EQ(h.drv->state(), LinkState::running);  // the link itself is fine
+}
+
 TEST(P2osDriverScript, OdometryComesFromTheSipCounters) {
     Harness h;
     h.start();
