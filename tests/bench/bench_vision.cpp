@@ -1,5 +1,7 @@
 // Vision stage and end-to-end timings for each classifier, with the OpenCV pipeline that
 // produces the same outputs timed in the same run; ends with `bench: NAME VALUE UNIT` lines.
+// The bench lines are medians of the thread's CPU time per frame: on the shared 2-core machine
+// wall time also counts the time other jobs held the core (the console table shows both).
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -306,7 +308,7 @@ public:
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& r : runs)
             if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median")
-                median_us[r.run_name.function_name] = r.GetAdjustedRealTime();
+                median_us[r.run_name.function_name] = r.GetAdjustedCPUTime();
         ConsoleReporter::ReportRuns(runs);
     }
 };
@@ -325,7 +327,6 @@ int main(int argc, char** argv) {
         args.push_back(agg_arg);
     }
     int n = static_cast<int>(args.size());
-    for (auto* b : {"BM_resize_160x120", "BM_huv_80x60"}) (void)b;
     benchmark::Initialize(&n, args.data());
     // Every benchmark in microseconds.
     MedianReporter rep;
