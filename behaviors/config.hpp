@@ -48,18 +48,19 @@ struct BehaviorConfig {
     float goal_min_rot_deg_s = 8.0f;       // below this the base barely turns (deadband)
     float goal_creep_mm_s = 50.0f;         // forward while turning, keeps the ball in the gripper
 
-    // ---- shooting: an abrupt speed increase, then a hard stop that lets the ball go ----
+    // ---- shooting: an abrupt speed increase for a set time, then a stop ----
     // The base ramps up at ~300 mm/s^2 and brakes at ~600 mm/s^2, more than a fixed fork holds,
-    // so the stop releases the ball at the robot's speed. The kick ends when the goal looks
-    // shot_release_fraction of its starting distance away (the ball then rolls about 1.5x the
-    // kick's run, the robot brakes within 0.5x: in for goals >= ~45 cm, robot short of the
-    // wall; docs/behaviors.md), or at the kick time, whichever comes first.
+    // so the stop can release the ball at the robot's speed. shot_release_fraction > 0 ends the
+    // kick early, once the goal looks that fraction of its starting distance away (0.6: ball in
+    // for goals >= ~45 cm with the robot short of the wall, by kinematics); 0 kicks for the whole
+    // time, pushing the ball in. In today's hal/sim a braking release is recaptured at once, so
+    // 0 scores more there (docs/behaviors.md, "In the simulator").
     float short_shot_max_goal_cm = 65.0f;  // goal at most this far: short shot (thesis 3.3.1)
     float short_shot_mm_s = 600.0f;
     std::int64_t short_shot_us = 1400000;  // longest kick
     float long_shot_mm_s = 750.0f;
     std::int64_t long_shot_us = 2400000;
-    float shot_release_fraction = 0.6f;    // 0: always kick for the whole kick time
+    float shot_release_fraction = 0.0f;    // 0: always kick for the whole kick time (see docs)
     std::int64_t shot_brake_us = 800000;   // stop phase after the kick, still "shooting"
     float shot_brake_mm_s = -150.0f;       // commanded in the stop phase: back away from the ball
 

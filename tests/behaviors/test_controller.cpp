@@ -337,6 +337,7 @@ TEST(Shooting, ShortShotUpTo65cmLongShotBeyondEachKicksThenStops) {
 
 TEST(Shooting, KickEndsWhenTheGoalHasComeReleaseFractionCloser) {
     BehaviorConfig cfg = scripted();
+    cfg.shot_release_fraction = 0.6f;
     Rig r(cfg);
     const float start_cm = 150;
     ASSERT_EQ(r.step(holding(true, 0, start_cm)).active, Behaviour::shooting);
