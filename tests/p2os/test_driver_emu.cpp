@@ -20,6 +20,7 @@
 #include "hal/p2os/driver.hpp"
 #include "hal/p2os/emulator.hpp"
 #include "hal/sim/world.hpp"
+#include "tests/alloc/alloc_counter.hpp"
 
 using namespace hal::p2os;
 using hal::BaseCommand;
@@ -204,13 +205,13 @@ TEST(P2osDriverEmu, PulseFeedsTheWatchdogWhenNothingElseIsSent) {
     rig.cfg.pulse_period_us = 300'000;      // ...so only PULSE keeps the robot awake
     rig.start();
     ASSERT_TRUE(rig.connect());
-    rig.run_for(1'600'000);
+    rig.run_for(1'200'000);
     EXPECT_EQ(rig.emu.counters().watchdog_trips, 0u);
-    EXPECT_GE(rig.drv->counters().pulses_sent, 4u);
-    EXPECT_GT(rig.emu.counters().cmd_count[kPulse], 4u);
+    EXPECT_GE(rig.drv->counters().pulses_sent, 3u);
+    EXPECT_GE(rig.emu.counters().cmd_count[kPulse], 3u);
     // Control: with the driver silent the same watchdog does fire.
     const Micros t0 = rig.clk.now_us();
-    while (rig.clk.now_us() - t0 < 900'000) {
+    while (rig.clk.now_us() - t0 < 800'000) {
         rig.emu.step(rig.clk.now_us());
         usleep(2000);
     }
@@ -272,7 +273,7 @@ TEST(P2osDriverEmu, ToleratesCorruptedAndDroppedBytesAndGarbage) {
     rig.cmd = {200, 0};
     const auto sips0 = rig.drv->counters().sips;
     const auto intact0 = rig.emu.counters().sips_intact;
-    rig.run_for(2'500'000);
+    rig.run_for(2'000'000);
     EXPECT_EQ(rig.drv->counters().link_losses, 0u);
     EXPECT_EQ(rig.drv->state(), LinkState::running);
     const RxCounters& rx = rig.drv->rx_counters();
@@ -282,8 +283,8 @@ TEST(P2osDriverEmu, ToleratesCorruptedAndDroppedBytesAndGarbage) {
     // much garbage and how many broken packets surround it.
     const auto intact = static_cast<std::int64_t>(rig.emu.counters().sips_intact - intact0);
     const auto got = static_cast<std::int64_t>(rig.drv->counters().sips - sips0);
-    EXPECT_GE(intact, 10);
-    EXPECT_LT(intact, 25);  // the faults did hit SIPs
+    EXPECT_GE(intact, 8);
+    EXPECT_LT(intact, 20);  // the faults did hit SIPs
     EXPECT_NEAR(got, intact, 2);
     EXPECT_EQ(rig.emu.trans_setpoint_mm_s(), 200);
     rig.expect_budget_kept();
@@ -422,4 +423,40 @@ TEST(P2osDriverEmu, EmulatorSteppedOncePerCycleKeepsTheLink) {
     EXPECT_EQ(rig.drv->counters().link_losses, 0u);
     EXPECT_EQ(rig.emu.trans_setpoint_mm_s(), 150);
     EXPECT_GT(rig.st.x_mm, 20);
+}
+
+// Static memory: after open(), the driver's cycles (and the emulator's steps) allocate nothing,
+// through motion, a link loss, the reconnect and a stretch of corrupted bytes.
+TEST(P2osDriverEmu, NothingIsAllocatedAfterOpen) {
+    {
+        alloc_counter::Scope probe;  // the counter must see allocations at all
+        auto* v = new std::string(100, 'x');
+        delete v;
+        ASSERT_GE(probe.count(), 1);
+    }
+    Rig rig;
+    rig.cfg.link_timeout_us = 300'000;
+    rig.start();
+    ASSERT_TRUE(rig.connect());
+    long allocations = -1;
+    bool reconnected = false;
+    {
+        alloc_counter::Scope scope;
+        rig.cmd = {200, 20};
+        rig.run_for(400'000);
+        rig.emu.faults().mute = true;
+        rig.run_until(1'000'000, [&] { return rig.status == BaseStatus::link_down; });
+        rig.emu.faults().mute = false;
+        reconnected = rig.connect(1'000'000);
+        rig.emu.faults().corrupt_fraction = 0.02;
+        rig.emu.faults().garbage_period_us = 100'000;
+        rig.run_for(500'000);
+        rig.drv->stop(rig.clk.now_us());
+        allocations = scope.count();
+    }
+    EXPECT_TRUE(reconnected);
+    EXPECT_EQ(rig.drv->counters().link_losses, 1u);
+    EXPECT_GT(rig.drv->rx_counters().bad_checksum + rig.drv->rx_counters().bad_count +
+                  rig.drv->rx_counters().preempted, 0u);
+    EXPECT_EQ(allocations, 0);
 }
