@@ -82,10 +82,15 @@ bool initial_poses(const Triplet& t, const WorldConfig& w, InitialPoses& out, ch
     };
     std::sort(robots.begin(), robots.end(), by_d);
     std::sort(balls.begin(), balls.end(), by_d);
+    // The ball's cell is what a trial names: keep the ball inside it when any layout allows.
+    std::vector<Cand> in_cell;
+    for (const Cand& b : balls)
+        if (b.x >= bc.x0_cm && b.x <= bc.x1_cm && b.y >= bc.y0_cm && b.y <= bc.y1_cm) in_cell.push_back(b);
     double best = 1e30;
+    for (const std::vector<Cand>* pool : {&in_cell, &balls}) {
     for (const Cand& r : robots) {
         if (r.d >= best) break;
-        for (const Cand& b : balls) {
+        for (const Cand& b : *pool) {
             if (r.d + b.d >= best) break;
             if (World::ball_clearance(w, Pose2{r.x, r.y, th}, b.x, b.y) >= kClear) {
                 best = r.d + b.d;
@@ -97,6 +102,8 @@ bool initial_poses(const Triplet& t, const WorldConfig& w, InitialPoses& out, ch
                 break;
             }
         }
+    }
+        if (best < 1e30) break;
     }
     if (best >= 1e30) {
         std::snprintf(err, n, "no layout fits for (%d,%d,%d)", t.ball_cell, t.robot_cell, t.orientation);

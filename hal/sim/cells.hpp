@@ -41,7 +41,7 @@ struct InitialPoses {
 // Robot at its cell centre with the orientation's heading and the ball at its cell centre;
 // where that does not fit (robot through a wall, ball in the fork or under the robot) both are
 // moved, on a 1 cm grid, the least total distance that makes the robot fit, the ball fit and the
-// ball clear the robot by >= 5 cm. false (with a message) for cell numbers out of range.
+// ball clear the robot by >= 5 cm, keeping the ball inside its cell when any layout allows. false (with a message) for cell numbers out of range.
 bool initial_poses(const Triplet& t, const WorldConfig& w, InitialPoses& out, char* err,
                    std::size_t n);
 

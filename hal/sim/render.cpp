@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "vision/classifier.hpp"
 
@@ -31,6 +32,8 @@ float srgb_to_linear(std::uint8_t v) {
 Renderer::Renderer(const WorldConfig& world, const CameraSimConfig& cam) : w_(world), cam_(cam) {
     const vision::CameraModel& m = cam.model;
     const int W = m.width_px, H = m.height_px;
+    if (W != vision::kCaptureWidth || H != vision::kCaptureHeight)
+        throw std::invalid_argument("sim: camera.model must be 160 x 120 (the capture size)");
     f_ = (W / 2.0) / std::tan(m.hfov_deg * kDeg / 2);
     cx_ = W / 2.0;
     cy_ = H / 2.0;

@@ -24,14 +24,18 @@ std::uint8_t to_u8(float v) {
 
 }  // namespace
 
-SimCamera::SimCamera(World& world, const CameraSimConfig& cfg)
-    : world_(world), cfg_(cfg), renderer_(world.config(), cfg), vignette_(kCapturePixels) {
+const CameraSimConfig& SimCamera::checked(const World& world, const CameraSimConfig& cfg) {
     SimConfig sc;
     sc.world = world.config();
     sc.camera = cfg;
     char buf[256];
     if (const char* err = check_config(sc, buf, sizeof buf)) throw std::invalid_argument(err);
+    return cfg;
+}
 
+// The check runs in the first member initialiser, before the renderer sizes anything.
+SimCamera::SimCamera(World& world, const CameraSimConfig& cfg)
+    : world_(world), cfg_(checked(world, cfg)), renderer_(world.config(), cfg_), vignette_(kCapturePixels) {
     const int W = vision::kCaptureWidth, H = vision::kCaptureHeight;
     const double rc2 = (W / 2.0) * (W / 2.0) + (H / 2.0) * (H / 2.0);
     for (int v = 0; v < H; ++v)

@@ -33,6 +33,7 @@ public:
     const Renderer& renderer() const { return renderer_; }
 
 private:
+    static const CameraSimConfig& checked(const World& world, const CameraSimConfig& cfg);
     void finish(const Radiance& rad, std::int64_t frame_index, Micros t_us, CameraFrame& out);
 
     World& world_;

@@ -225,6 +225,7 @@ void World::reset(std::uint64_t seed, Micros t0) {
     capture_armed_ = true;
     was_in_goal_ = false;
     truth_ = TrueState{};
+    last_blocked_us_ = blocked_since_us_ = t0 - 1'000'000;
     update_goal();
     record();
 }
@@ -242,6 +243,7 @@ bool World::place_robot(const Pose2& p) {
     held_ = false;
     truth_.blocked = false;
     truth_.blocked_for_us = 0;
+    last_blocked_us_ = blocked_since_us_ = now_ - 1'000'000;
     truth_.stuck = false;
     oldest_step_ = step_index_;
     update_goal();
@@ -363,8 +365,14 @@ void World::step() {
         odom_.theta_rad = wrap_angle(odom_.theta_rad + dth);
     }
 
+    // Pressing on a wall alternates between blocked steps and tiny moves into the last step's
+    // slack, so a blocked episode only ends after 100 ms without a block.
     truth_.blocked = blocked;
-    truth_.blocked_for_us = blocked ? truth_.blocked_for_us + cfg_.step_us : 0;
+    if (blocked) {
+        if (now_ - last_blocked_us_ > 100000) blocked_since_us_ = now_;
+        last_blocked_us_ = now_;
+    }
+    truth_.blocked_for_us = now_ - last_blocked_us_ <= 100000 ? last_blocked_us_ + cfg_.step_us - blocked_since_us_ : 0;
     truth_.stuck = truth_.blocked_for_us >= cfg_.robot.stuck_after_us;
     truth_.trans_cm_s = v_;
     truth_.rot_rad_s = w_;

@@ -44,7 +44,8 @@ struct TrueState {
     bool ball_in_play = true;                  // inside the field (or the goal box): always,
                                                // unless placed outside
     bool blocked = false;                      // this step's motion was cut short by a wall/ball
-    Micros blocked_for_us = 0;                 // how long blocked while commanded to move
+    Micros blocked_for_us = 0;                 // length of the current blocked episode (gaps
+                                               // under 100 ms do not end it)
     bool stuck = false;                        // blocked_for_us >= RobotConfig::stuck_after_us
     std::uint32_t command_overflows = 0;       // setpoints lost: pending queue full
     std::uint64_t steps = 0;
@@ -119,6 +120,7 @@ private:
     double enc_l_cm_s_ = 0, enc_r_cm_s_ = 0;
     bool stall_l_ = false, stall_r_ = false;
     Micros last_command_us_ = 0;
+    Micros last_blocked_us_ = 0, blocked_since_us_ = 0;
     Pending pending_[kPendingCommands];
     int pending_n_ = 0;
 
