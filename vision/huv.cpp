@@ -9,6 +9,17 @@ namespace vision {
 
 namespace {
 
+// m[d] = ceil(2^30 / 6d): floor(a * m / 2^30) = floor(a / 6d) exactly for every numerator
+// a = 256 n + 3d < 2^19 here, because a * 6d < 2^30 bounds the error below one step.
+struct HueRecip {
+    std::uint64_t m[256];
+    HueRecip() {
+        m[0] = 0;  // grey: n = 0 and d = 0 give a = 0, hence H = 0 without a branch
+        for (std::uint64_t d = 1; d < 256; ++d) m[d] = ((std::uint64_t{1} << 30) + 6 * d - 1) / (6 * d);
+    }
+};
+const HueRecip kRecip;
+
 // Written with selects rather than branches: on noisy pixels the hue sector is unpredictable.
 inline Huv8 convert(int r, int g, int b) {
     Huv8 o;
@@ -28,10 +39,11 @@ inline Huv8 convert(int r, int g, int b) {
     const int num_g = 2 * d + b - r;
     const int num_b = 4 * d + r - g;
     const int num = mx == r ? num_r : (mx == g ? num_g : num_b);
-    // round(256 num / 6d), halves up; an exact integer division (the AVX2 path gets the same
-    // result from a float division, see docs/vision.md).
-    const int h = d == 0 ? 0 : (256 * num + 3 * d) / (6 * d);
-    o.h = static_cast<std::uint8_t>(h & 255);  // 256 (just below 360 degrees) wraps to 0
+    // round(256 num / 6d), halves up, as an exact multiply-shift division (the vector paths get
+    // the same result from a float division, see docs/vision.md).
+    const std::uint64_t a = static_cast<std::uint64_t>(256 * num + 3 * d);
+    const unsigned h = static_cast<unsigned>((a * kRecip.m[d]) >> 30);
+    o.h = static_cast<std::uint8_t>(h & 255u);  // 256 (just below 360 degrees) wraps to 0
     return o;
 }
 

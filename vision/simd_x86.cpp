@@ -13,9 +13,15 @@
 namespace vision {
 namespace simd {
 
+namespace {
+bool g_enabled = true;
+}  // namespace
+
+void set_enabled(bool on) { g_enabled = on; }
+
 bool have_avx2() {
     static const bool ok = __builtin_cpu_supports("avx2");
-    return ok;
+    return ok && g_enabled;
 }
 
 namespace {
@@ -166,7 +172,7 @@ VISION_AVX2 int huv_avx2(View<const Rgb8> src, View<Huv8> dst) {
 
 bool have_avx512vbmi() {
     static const bool ok = __builtin_cpu_supports("avx512vbmi") && __builtin_cpu_supports("avx512bw");
-    return ok;
+    return ok && g_enabled;
 }
 
 namespace {
@@ -362,6 +368,7 @@ VISION_VBMI int bruce_avx512(const std::uint8_t (*lut)[256], View<const Rgb8> rg
 
 namespace vision {
 namespace simd {
+void set_enabled(bool) {}
 bool have_avx2() { return false; }
 int resize2_avx2(View<const Rgb8>, View<Rgb8>) { return 0; }
 int huv_avx2(View<const Rgb8>, View<Huv8>) { return 0; }

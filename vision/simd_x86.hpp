@@ -9,6 +9,8 @@
 namespace vision {
 namespace simd {
 
+// false: every vision stage uses its portable code (benchmarks of the portable path, tests).
+void set_enabled(bool on);
 bool have_avx2();
 // Process the first (dst.width / 16) * 16 columns of every row; return how many columns were done
 // (the caller finishes the rest). 0 when AVX2 is not available.

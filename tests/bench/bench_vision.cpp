@@ -20,6 +20,7 @@
 #include "vision/pipeline.hpp"
 #include "vision/regions.hpp"
 #include "vision/resize.hpp"
+#include "vision/simd_x86.hpp"
 
 namespace {
 
@@ -164,9 +165,16 @@ void e2e(benchmark::State& st, ClassifierKind kind) {
 void BM_e2e_linear_160x120(benchmark::State& st) { e2e(st, ClassifierKind::linear); }
 void BM_e2e_bruce_160x120(benchmark::State& st) { e2e(st, ClassifierKind::bruce); }
 void BM_e2e_alife_160x120(benchmark::State& st) { e2e(st, ClassifierKind::alife); }
+// The same with the vector paths switched off: what a CPU without AVX2 / AVX-512 VBMI runs.
+void BM_e2e_bruce_portable_160x120(benchmark::State& st) {
+    simd::set_enabled(false);
+    e2e(st, ClassifierKind::bruce);
+    simd::set_enabled(true);
+}
 BENCHMARK(BM_e2e_linear_160x120);
 BENCHMARK(BM_e2e_bruce_160x120);
 BENCHMARK(BM_e2e_alife_160x120);
+BENCHMARK(BM_e2e_bruce_portable_160x120);
 
 // HUV + Bruce + regions without resize, to show the cost per pixel holds at 4x and 64x pixels.
 template <int W, int H, class Frames>
@@ -350,6 +358,7 @@ int main(int argc, char** argv) {
         {"BM_e2e_linear_160x120", "vision.e2e.160x120.linear"},
         {"BM_e2e_bruce_160x120", "vision.e2e.160x120.bruce"},
         {"BM_e2e_alife_160x120", "vision.e2e.160x120.alife"},
+        {"BM_e2e_bruce_portable_160x120", "vision.e2e.160x120.bruce_portable"},
         {"BM_classify_regions_bruce_160x120", "vision.classify_regions.160x120.bruce"},
         {"BM_classify_regions_bruce_640x480", "vision.classify_regions.640x480.bruce"},
         {"BM_opencv_e2e_160x120", "opencv.e2e.160x120"},
