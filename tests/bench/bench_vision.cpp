@@ -195,6 +195,79 @@ void classify_regions(benchmark::State& st, const Frames& fr) {
         benchmark::DoNotOptimize(f.num_regions());
     }
 }
+// The stages one by one without resize at 160x120 and 640x480 (HUV, Bruce, linear, regions).
+template <int W, int H>
+struct BigWork {
+    Image<Huv8, W, H> huv[2];
+    Image<std::uint8_t, W, H> map[2];
+};
+template <int W, int H, class Frames>
+BigWork<W, H>& big_work(const Frames& fr) {
+    static BigWork<W, H>* w = [&] {
+        auto* b = new BigWork<W, H>();
+        BruceClassifier c;
+        c.configure(default_thresholds());
+        for (int i = 0; i < 2; ++i) {
+            b->huv[i].set_size(W, H);
+            b->map[i].set_size(W, H);
+            rgb_to_huv(fr[i], view(b->huv[i]));
+            c.classify(fr[i], view(static_cast<const Image<Huv8, W, H>&>(b->huv[i])), view(b->map[i]));
+        }
+        return b;
+    }();
+    return *w;
+}
+template <int W, int H, class Frames>
+void stage_huv(benchmark::State& st, const Frames& fr) {
+    static Image<Huv8, W, H> out;
+    out.set_size(W, H);
+    int i = 0;
+    for (auto _ : st) {
+        rgb_to_huv(fr[i++ % 2], view(out));
+        benchmark::ClobberMemory();
+    }
+}
+template <int W, int H, class C, class Frames>
+void stage_classify(benchmark::State& st, const Frames& fr) {
+    BigWork<W, H>& b = big_work<W, H>(fr);
+    static C c;
+    c.configure(default_thresholds());
+    static Image<std::uint8_t, W, H> out;
+    out.set_size(W, H);
+    int i = 0;
+    for (auto _ : st) {
+        const int k = i++ % 2;
+        c.classify(fr[k], view(static_cast<const Image<Huv8, W, H>&>(b.huv[k])), view(out));
+        benchmark::ClobberMemory();
+    }
+}
+template <int W, int H, class Frames>
+void stage_regions(benchmark::State& st, const Frames& fr) {
+    BigWork<W, H>& b = big_work<W, H>(fr);
+    static StaticRegionFinder<W * H / 4, 4096, H> f;
+    int i = 0;
+    for (auto _ : st) {
+        f.find(view(static_cast<const Image<std::uint8_t, W, H>&>(b.map[i++ % 2])));
+        benchmark::DoNotOptimize(f.num_regions());
+    }
+}
+void BM_huv_160x120(benchmark::State& st) { stage_huv<160, 120>(st, frames160()); }
+void BM_huv_640x480(benchmark::State& st) { stage_huv<640, 480>(st, frames640()); }
+void BM_classify_bruce_160x120(benchmark::State& st) { stage_classify<160, 120, BruceClassifier>(st, frames160()); }
+void BM_classify_bruce_640x480(benchmark::State& st) { stage_classify<640, 480, BruceClassifier>(st, frames640()); }
+void BM_classify_linear_160x120(benchmark::State& st) { stage_classify<160, 120, LinearClassifier>(st, frames160()); }
+void BM_classify_linear_640x480(benchmark::State& st) { stage_classify<640, 480, LinearClassifier>(st, frames640()); }
+void BM_regions_160x120(benchmark::State& st) { stage_regions<160, 120>(st, frames160()); }
+void BM_regions_640x480(benchmark::State& st) { stage_regions<640, 480>(st, frames640()); }
+BENCHMARK(BM_huv_160x120);
+BENCHMARK(BM_huv_640x480);
+BENCHMARK(BM_classify_bruce_160x120);
+BENCHMARK(BM_classify_bruce_640x480);
+BENCHMARK(BM_classify_linear_160x120);
+BENCHMARK(BM_classify_linear_640x480);
+BENCHMARK(BM_regions_160x120);
+BENCHMARK(BM_regions_640x480);
+
 void BM_classify_regions_bruce_160x120(benchmark::State& st) { classify_regions<160, 120>(st, frames160()); }
 void BM_classify_regions_bruce_640x480(benchmark::State& st) { classify_regions<640, 480>(st, frames640()); }
 BENCHMARK(BM_classify_regions_bruce_160x120);
@@ -359,6 +432,14 @@ int main(int argc, char** argv) {
         {"BM_e2e_bruce_160x120", "vision.e2e.160x120.bruce"},
         {"BM_e2e_alife_160x120", "vision.e2e.160x120.alife"},
         {"BM_e2e_bruce_portable_160x120", "vision.e2e.160x120.bruce_portable"},
+        {"BM_huv_160x120", "vision.huv.160x120"},
+        {"BM_huv_640x480", "vision.huv.640x480"},
+        {"BM_classify_bruce_160x120", "vision.classify.160x120.bruce"},
+        {"BM_classify_bruce_640x480", "vision.classify.640x480.bruce"},
+        {"BM_classify_linear_160x120", "vision.classify.160x120.linear"},
+        {"BM_classify_linear_640x480", "vision.classify.640x480.linear"},
+        {"BM_regions_160x120", "vision.regions.160x120"},
+        {"BM_regions_640x480", "vision.regions.640x480"},
         {"BM_classify_regions_bruce_160x120", "vision.classify_regions.160x120.bruce"},
         {"BM_classify_regions_bruce_640x480", "vision.classify_regions.640x480.bruce"},
         {"BM_opencv_e2e_160x120", "opencv.e2e.160x120"},
