@@ -18,7 +18,7 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) {
 }
 
 std::uint8_t to_u8(float v) {
-    const float r = std::nearbyint(v);
+    const int r = static_cast<int>(v + 0.5f) - (v < -0.5f);  // round half up, no libm call
     return static_cast<std::uint8_t>(r < 0 ? 0 : r > 255 ? 255 : r);
 }
 

@@ -10,6 +10,7 @@ namespace hal::sim {
 namespace {
 
 constexpr int kWalls = 8;
+constexpr int kSlipEvery = 10;  // physics steps per slip update
 struct Seg {
     double x0, y0, x1, y1;
 };
@@ -161,13 +162,16 @@ bool World::robot_fits(const WorldConfig& c, const Pose2& p) {
     const Rect& b = s.rects[0];
     const double pts[6][2] = {{b.x0, b.y0}, {b.x0, b.y1}, {b.x1, b.y0},
                               {b.x1, b.y1}, {s.tip_x, s.tip_y}, {s.tip_x, -s.tip_y}};
+    const double cs = std::cos(p.theta_rad), sn = std::sin(p.theta_rad);
+    double reach2 = 0;
     for (const auto& q : pts) {
-        double x, y;
-        to_world(p, q[0], q[1], x, y);
+        const double x = p.x_cm + cs * q[0] - sn * q[1], y = p.y_cm + sn * q[0] + cs * q[1];
         if (!inside_region(c.field, x, y)) return false;
+        reach2 = std::max(reach2, q[0] * q[0] + q[1] * q[1]);
     }
     // The goal posts are the only wall corners that can poke into the robot.
     const double X = c.field.length_cm / 2, G = c.field.goal_width_cm / 2;
+    if ((p.x_cm - X) * (p.x_cm - X) > reach2 + 2 * std::sqrt(reach2) * G + G * G) return true;
     for (double py : {G, -G}) {
         double rx, ry, nx, ny, qx, qy;
         to_robot(p, X, py, rx, ry);
@@ -395,8 +399,9 @@ void World::robot_step(double dt, Pose2& next, bool& blocked) {
 
     const double b = r.track_cm;
     const double vl = v_ - w_ * b / 2, vr = v_ + w_ * b / 2;
-    if (r.slip_sigma > 0) {
-        const double phi = std::exp(-dt * 1e6 / static_cast<double>(r.slip_tau_us));
+    if (r.slip_sigma > 0 && step_index_ % kSlipEvery == 0) {
+        // Slip wanders slowly (tau ~ 0.5 s): drawing it every few steps is enough.
+        const double phi = std::exp(-kSlipEvery * dt * 1e6 / static_cast<double>(r.slip_tau_us));
         const double k = r.slip_sigma * std::sqrt(1 - phi * phi);
         slip_l_ = slip_l_ * phi + k * rng_.normal();
         slip_r_ = slip_r_ * phi + k * rng_.normal();
@@ -443,6 +448,8 @@ void World::robot_step(double dt, Pose2& next, bool& blocked) {
 }
 
 bool World::ball_hits_wall(double x, double y, double tol) const {
+    const double r = cfg_.ball.radius_cm;
+    if (std::fabs(x) < cfg_.field.length_cm / 2 - r && std::fabs(y) < cfg_.field.width_cm / 2 - r) return false;
     Seg segs[kWalls];
     wall_segments(cfg_.field, segs);
     for (const Seg& s : segs) {
@@ -454,9 +461,10 @@ bool World::ball_hits_wall(double x, double y, double tol) const {
 }
 
 void World::ball_walls(double& x, double& y, double& vx, double& vy, double e_wall) const {
+    const double r = cfg_.ball.radius_cm;
+    if (std::fabs(x) < cfg_.field.length_cm / 2 - r && std::fabs(y) < cfg_.field.width_cm / 2 - r) return;
     Seg segs[kWalls];
     wall_segments(cfg_.field, segs);
-    const double r = cfg_.ball.radius_cm;
     for (int k = 0; k < kWalls; ++k) {
         const Seg& s = segs[k];
         const double e = k >= 5 ? cfg_.field.goal_restitution : e_wall;
@@ -480,6 +488,9 @@ bool World::ball_robot(const Pose2& p, double v, double w, double& x, double& y,
                        double& vy) const {
     const RobotShape s = robot_shape(cfg_);
     const double r = cfg_.ball.radius_cm, e = cfg_.robot.restitution;
+    // Nothing to do beyond the robot's reach (fork tips are its farthest points).
+    const double reach = std::hypot(s.tip_x, s.tip_y) + r;
+    if ((x - p.x_cm) * (x - p.x_cm) + (y - p.y_cm) * (y - p.y_cm) > reach * reach) return false;
     const double c = std::cos(p.theta_rad), sn = std::sin(p.theta_rad);
     bool contact = false;
     auto resolve = [&](double dist, double nx, double ny, double qx, double qy) {

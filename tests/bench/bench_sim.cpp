@@ -1,0 +1,175 @@
+// Cost of the simulated field: render and sensor chain per frame, physics per step and per
+// 17 Hz cycle, and how much faster than real time the world + camera + base run.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hal/sim/sim_base.hpp"
+#include "hal/sim/sim_camera.hpp"
+#include "hal/sim/world.hpp"
+
+using namespace hal;
+using namespace hal::sim;
+
+namespace {
+
+constexpr Micros kCycleUs = 58'824;  // 17 Hz executive
+
+CameraSimConfig clean_camera() {
+    CameraSimConfig c;
+    c.noise = c.gain_drift = c.vignetting = c.yuyv_chroma = c.motion_blur = false;
+    return c;
+}
+
+// A moving layout with ball, goal and wall line in view.
+SceneState scene(int k) {
+    SceneState s;
+    s.robot = Pose2{-40 + 0.1 * (k % 100), 10, 0.3 * std::sin(k * 0.01)};
+    s.ball_x_cm = 30;
+    s.ball_y_cm = -5;
+    return s;
+}
+
+void BM_RenderGeometry(benchmark::State& st) {
+    World w(WorldConfig{});
+    Renderer r(w.config(), clean_camera());
+    Radiance rad;
+    LabelImage labels;
+    int k = 0;
+    for (auto _ : st) {
+        r.render(scene(k++), rad, &labels);
+        benchmark::DoNotOptimize(rad.r[100]);
+    }
+}
+BENCHMARK(BM_RenderGeometry)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+void frame_bench(benchmark::State& st, const CameraSimConfig& c) {
+    World w(WorldConfig{});
+    SimCamera cam(w, c);
+    CameraFrame f;
+    LabelImage labels;
+    int k = 0;
+    for (auto _ : st) {
+        cam.render_scene(scene(k), k, k * 33'367, f, &labels);
+        ++k;
+        benchmark::DoNotOptimize(f.image.px[100]);
+    }
+}
+void BM_FrameClean(benchmark::State& st) { frame_bench(st, clean_camera()); }
+void BM_FrameDefault(benchmark::State& st) { frame_bench(st, CameraSimConfig{}); }
+BENCHMARK(BM_FrameClean)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_FrameDefault)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+void BM_PhysicsStep(benchmark::State& st) {
+    World w(WorldConfig{});
+    w.place_robot(Pose2{-60, 0, 0});
+    w.place_ball(0, 20, 40, -30);
+    Micros t = 0;
+    int k = 0;
+    for (auto _ : st) {
+        if ((k++ & 1023) == 0) {
+            // Keep it driving around (and the ball rolling) rather than parked on a wall.
+            w.command(30 * std::sin(k * 1e-3), 0.8 * std::cos(k * 7e-4), t);
+            if (w.truth().stuck || std::hypot(w.truth().ball_vx_cm_s, w.truth().ball_vy_cm_s) < 1) {
+                w.place_robot(Pose2{-60, 0, 0});
+                w.place_ball(0, 20, 40, -30);
+            }
+        }
+        t += w.config().step_us;
+        w.advance_to(t);
+    }
+    benchmark::DoNotOptimize(w.truth().robot.x_cm);
+}
+BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// One simulated second of what the executive does with the sim: 17 cycles of capture, poll,
+// command; default camera effects.
+void sim_second(benchmark::State& st, const CameraSimConfig& c) {
+    World w(WorldConfig{});
+    SimCamera cam(w, c);
+    SimBase base(w, BaseSimConfig{});
+    CameraFrame f;
+    BaseState bs;
+    Micros t = 0;
+    int k = 0;
+    for (auto _ : st) {
+        for (int i = 0; i < 17; ++i, ++k) {
+            t += kCycleUs;
+            cam.capture(f, t);
+            base.poll(bs, t);
+            base.command(BaseCommand{static_cast<std::int32_t>(250 * std::sin(k * 0.05)),
+                                     static_cast<std::int32_t>(40 * std::cos(k * 0.03))}, t);
+            if (w.truth().stuck) w.place_robot(Pose2{-40, 0, 0});
+        }
+        benchmark::DoNotOptimize(f.image.px[50]);
+    }
+}
+// The world alone: physics advanced at the executive's 17 Hz cadence, no camera.
+void BM_WorldSecond(benchmark::State& st) {
+    World w(WorldConfig{});
+    Micros t = 0;
+    int k = 0;
+    for (auto _ : st) {
+        for (int i = 0; i < 17; ++i, ++k) {
+            t += kCycleUs;
+            w.command(25 * std::sin(k * 0.05), 0.7 * std::cos(k * 0.03), t + 20'000);
+            w.advance_to(t);
+            if (w.truth().stuck) w.place_robot(Pose2{-40, 0, 0});
+        }
+        benchmark::DoNotOptimize(w.truth().robot.x_cm);
+    }
+}
+BENCHMARK(BM_WorldSecond)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+void BM_SimSecondDefault(benchmark::State& st) { sim_second(st, CameraSimConfig{}); }
+void BM_SimSecondClean(benchmark::State& st) { sim_second(st, clean_camera()); }
+BENCHMARK(BM_SimSecondDefault)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_SimSecondClean)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// Console output as usual, and the medians kept for the summary lines.
+class Collect : public benchmark::ConsoleReporter {
+public:
+    void ReportRuns(const std::vector<Run>& runs) override {
+        for (const Run& r : runs)
+            if (r.aggregate_name == "median") median_us[r.benchmark_name()] = r.GetAdjustedRealTime();
+        ConsoleReporter::ReportRuns(runs);
+    }
+    std::map<std::string, double> median_us;
+};
+
+double get(const Collect& c, const char* name) {
+    for (const auto& [k, v] : c.median_us)
+        if (k.rfind(name, 0) == 0) return v;
+    return NAN;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    // Plain text, so the summary lines start at the line start.
+    std::vector<char*> args(argv, argv + argc);
+    char no_color[] = "--benchmark_color=false";
+    args.insert(args.begin() + 1, no_color);
+    int n = static_cast<int>(args.size());
+    benchmark::Initialize(&n, args.data());
+    Collect rep;
+    benchmark::RunSpecifiedBenchmarks(&rep);
+    const double render = get(rep, "BM_RenderGeometry"), clean = get(rep, "BM_FrameClean");
+    const double def = get(rep, "BM_FrameDefault"), step = get(rep, "BM_PhysicsStep");
+    const double sec_def = get(rep, "BM_SimSecondDefault"), sec_clean = get(rep, "BM_SimSecondClean");
+    const double world_sec = get(rep, "BM_WorldSecond");
+    const double steps_per_frame = 1e6 / 17.0 / 1000.0;
+    std::printf("bench: sim.render_geometry_us %.1f us\n", render);
+    std::printf("bench: sim.frame_clean_us %.1f us\n", clean);
+    std::printf("bench: sim.frame_default_us %.1f us\n", def);
+    std::printf("bench: sim.physics_step_us %.3f us\n", step);
+    std::printf("bench: sim.physics_per_frame_us %.1f us\n", step * steps_per_frame);
+    std::printf("bench: sim.realtime_factor_with_camera_clean %.0f x\n", 1e6 / sec_clean);
+    std::printf("bench: sim.realtime_factor_with_camera %.0f x\n", 1e6 / sec_def);
+    std::printf("bench: sim.realtime_factor %.0f x\n", 1e6 / world_sec);
+    return 0;
+}
