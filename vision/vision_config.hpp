@@ -26,7 +26,7 @@ struct VisionConfig {
     ClassifierKind classifier = ClassifierKind::bruce;
     int resize_factor = 2;             // capture -> work image (160x120 -> 80x60)
     CameraModel camera;                // intrinsics refer to the capture size
-    float ball_radius_cm = 11.0f;      // the ball centre lies this high above the floor
+    float ball_radius_cm = 9.5f;       // ball centre height (a size-3 football, as hal/sim's)
     float line_height_cm = 20.0f;      // height of the purple wall line's centre
     // Artificial Life classifier
     std::uint64_t alife_seed = 1;

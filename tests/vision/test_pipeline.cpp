@@ -164,7 +164,7 @@ TEST(Geometry, ProjectThenLocateReturnsThePoint) {
 TEST(Geometry, PipelineBallDistanceMatchesTheDrawnPosition) {
     // Draw a ball where a ball at a known floor position projects; the Percept must place it.
     vision::CameraModel cam;
-    const float bx = 90, by = 15, br = 11;
+    const float bx = 90, by = 15, br = VisionConfig{}.ball_radius_cm;
     float u, v;
     ASSERT_TRUE(vision::project(cam, bx, by, br, u, v));
     synth::Scene s;

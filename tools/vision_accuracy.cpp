@@ -1,0 +1,150 @@
+// vision_accuracy: pixel recall/precision and object detection of the three classifiers against
+// the simulator's ground truth labels (hal/sim), on video-like sequences over random poses.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "hal/sim/sim_camera.hpp"
+#include "hal/sim/world.hpp"
+#include "tools/vision_tool_io.hpp"
+#include "vision/pipeline.hpp"
+#include "vision/regions.hpp"
+
+namespace {
+
+int usage() {
+    std::fprintf(stderr,
+                 "usage: vision_accuracy SEQUENCES FRAMES SEED [--config FILE.ini] [--dump PREFIX]\n"
+                 "  SEQUENCES random robot/ball placements, each FRAMES frames while the robot\n"
+                 "  turns on the spot (so ALife agents persist); ground truth = the renderer's labels,\n"
+                 "  2x2 majority at work size. --dump writes every frame's capture and label PNG\n"
+                 "  (PREFIX_NNNNN.png, PREFIX_NNNNN_labels.png: 0 none, 1 ball, 2 goal, 3 line) for\n"
+                 "  tools/calibrate.\n");
+    return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 4) return usage();
+    const int seqs = std::atoi(argv[1]), frames = std::atoi(argv[2]);
+    const std::uint32_t seed = static_cast<std::uint32_t>(std::atoi(argv[3]));
+    if (seqs < 1 || frames < 1) return usage();
+    vision::VisionConfig base;
+    std::string dump;
+    for (int i = 4; i < argc; i += 2) {
+        if (i + 1 >= argc) return usage();
+        const std::string a = argv[i];
+        if (a == "--config") {
+            std::string err;
+            if (!tools::load_vision_ini(argv[i + 1], base, err)) {
+                std::fprintf(stderr, "vision_accuracy: %s\n", err.c_str());
+                return 1;
+            }
+        } else if (a == "--dump") {
+            dump = argv[i + 1];
+        } else {
+            return usage();
+        }
+    }
+    hal::sim::SimConfig sc;
+    auto world = std::make_unique<hal::sim::World>(sc.world);
+    auto cam = std::make_unique<hal::sim::SimCamera>(*world, sc.camera);
+    base.camera = sc.camera.model;
+    auto frame = std::make_unique<hal::CameraFrame>();
+    auto labels = std::make_unique<hal::sim::LabelImage>();
+    auto work_labels = std::make_unique<hal::sim::WorkLabelImage>();
+
+    const vision::ClassifierKind kinds[3] = {vision::ClassifierKind::linear, vision::ClassifierKind::bruce,
+                                             vision::ClassifierKind::alife};
+    const char* names[3] = {"linear", "bruce", "alife"};
+    const char* cls[3] = {"ball", "goal", "line"};
+    std::printf("%d sequences x %d frames, seed %u\n", seqs, frames, seed);
+    std::printf("classifier  class  recall  precision  found/present (>= 10 px)  false objects\n");
+    for (int m = 0; m < 3; ++m) {
+        auto pipe = std::make_unique<vision::Pipeline>();
+        vision::VisionConfig cfg = base;
+        cfg.classifier = kinds[m];
+        const char* perr = nullptr;
+        if (!pipe->init(cfg, &perr)) {
+            std::fprintf(stderr, "vision_accuracy: %s\n", perr);
+            return 1;
+        }
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> u(0, 1);
+        long tp[3] = {}, fn[3] = {}, fp[3] = {}, present[3] = {}, found[3] = {}, ghost[3] = {};
+        std::int64_t index = 0;
+        for (int q = 0; q < seqs; ++q) {
+            hal::sim::SceneState s;
+            do {
+                s.robot = hal::sim::Pose2{-80 + 160 * u(rng), -50 + 100 * u(rng), -M_PI + 2 * M_PI * u(rng)};
+            } while (!hal::sim::World::robot_fits(sc.world, s.robot));
+            do {
+                // Mostly in front of the robot, so that the ball is often in view.
+                const double r = 30 + 120 * u(rng), a = s.robot.theta_rad + (-0.6 + 1.2 * u(rng));
+                s.ball_x_cm = s.robot.x_cm + r * std::cos(a);
+                s.ball_y_cm = s.robot.y_cm + r * std::sin(a);
+            } while (!hal::sim::World::ball_fits(sc.world, s.ball_x_cm, s.ball_y_cm) ||
+                     hal::sim::World::ball_clearance(sc.world, s.robot, s.ball_x_cm, s.ball_y_cm) < 1);
+            const double turn = (u(rng) < 0.5 ? -1 : 1) * 0.03;  // rad per frame
+            for (int i = 0; i < frames; ++i, ++index) {
+                s.robot.theta_rad += turn;
+                cam->render_scene(s, index, index * sc.camera.frame_period_us, *frame, labels.get());
+                hal::sim::downsample_labels(*labels, *work_labels);
+                if (m == 0 && !dump.empty()) {
+                    cv::Mat bgr(120, 160, CV_8UC3), lab(60, 80, CV_8U);
+                    for (int y = 0; y < 120; ++y)
+                        for (int x = 0; x < 160; ++x) {
+                            const vision::Rgb8 p = frame->image.at(x, y);
+                            bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(p.b, p.g, p.r);
+                        }
+                    for (int y = 0; y < 60; ++y)
+                        for (int x = 0; x < 80; ++x) {
+                            const int c = vision::resolve_class_bit(work_labels->at(x, y));
+                            lab.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(c < 0 ? 0 : c + 1);
+                        }
+                    char a[600], b[600];
+                    std::snprintf(a, sizeof a, "%s_%05lld.png", dump.c_str(), static_cast<long long>(index));
+                    std::snprintf(b, sizeof b, "%s_%05lld_labels.png", dump.c_str(), static_cast<long long>(index));
+                    if (!cv::imwrite(a, bgr) || !cv::imwrite(b, lab)) {
+                        std::fprintf(stderr, "vision_accuracy: cannot write %s\n", a);
+                        return 1;
+                    }
+                }
+                vision::Percept out;
+                pipe->process(vision::view(static_cast<const vision::CaptureImage&>(frame->image)), index, out);
+                const vision::View<const std::uint8_t> map = pipe->class_map();
+                long truth_px[3] = {};
+                for (int y = 0; y < map.height; ++y)
+                    for (int x = 0; x < map.width; ++x) {
+                        const std::uint8_t t = work_labels->at(x, y), c = map.at(x, y);
+                        for (int k = 0; k < 3; ++k) {
+                            const bool in = (c >> k) & 1, lab = (t >> k) & 1;
+                            tp[k] += in && lab;
+                            fn[k] += !in && lab;
+                            fp[k] += in && !lab;
+                            truth_px[k] += lab;
+                        }
+                    }
+                const bool seen[3] = {out.ball.seen, out.goal.seen, out.line_seen};
+                for (int k = 0; k < 3; ++k) {
+                    if (truth_px[k] >= 10) {
+                        present[k]++;
+                        found[k] += seen[k];
+                    } else if (truth_px[k] == 0 && seen[k]) {
+                        ghost[k]++;
+                    }
+                }
+            }
+        }
+        for (int k = 0; k < 3; ++k)
+            std::printf("%-10s  %-5s  %.4f  %.4f     %5ld/%-5ld                 %ld\n", names[m], cls[k],
+                        tp[k] + fn[k] ? static_cast<double>(tp[k]) / (tp[k] + fn[k]) : 0.0,
+                        tp[k] + fp[k] ? static_cast<double>(tp[k]) / (tp[k] + fp[k]) : 0.0, found[k], present[k],
+                        ghost[k]);
+    }
+    return 0;
+}
