@@ -31,37 +31,42 @@ public:
     std::uint32_t move_count(Move m) const { return moves_[m]; }
 
 private:
+    // The world is kept with a one-pixel frame of wall cells around the image, so neighbour
+    // look-ups need no bounds checks. Positions are indices into that padded grid.
+    static constexpr int kMaxGrid = (160 + 2) * (120 + 2);
+    static constexpr std::int16_t kEmpty = -1;
+    static constexpr std::int16_t kWall = -2;
     struct Agent {
-        std::int16_t x, y;
+        std::int32_t cell;
         bool plus;
     };
     std::uint32_t rand_below(std::uint32_t n);
     void place(int w, int h);
     void turn(int i, View<const Rgb8> rgb, View<const Huv8> huv);
-    std::uint8_t sense(int x, int y, View<const Rgb8> rgb, View<const Huv8> huv) {
-        const int p = y * w_ + x;
-        if (stamp_[p] != frame_) {
-            stamp_[p] = frame_;
-            sensed_[p] = sense_.classify_pixel(rgb.at(x, y), huv.at(x, y));
+    // Class mask of a grid cell, computed once per frame when an agent first looks at it.
+    std::uint8_t sense(int cell, View<const Rgb8> rgb, View<const Huv8> huv) {
+        if (stamp_[cell] != frame_) {
+            stamp_[cell] = frame_;
+            const int x = cell % gw_ - 1, y = cell / gw_ - 1;
+            sensed_[cell] = sense_.classify_pixel(rgb.at(x, y), huv.at(x, y));
         }
-        return sensed_[p];
+        return sensed_[cell];
     }
 
     BruceClassifier sense_;  // how an agent senses the colour under and around it
     Agent agents_[kMaxAgents] = {};
-    std::int16_t occ_[kMaxPixels] = {};  // agent index on each pixel, -1 none
-    // What agents sensed this frame: a pixel's class mask is computed once per frame, when an
-    // agent first looks at it (stamp == frame_).
-    std::uint8_t sensed_[kMaxPixels] = {};
-    std::uint16_t stamp_[kMaxPixels] = {};
+    std::int16_t occ_[kMaxGrid] = {};  // agent index per cell, kEmpty, or kWall (the frame)
+    std::uint8_t sensed_[kMaxGrid] = {};
+    std::uint16_t stamp_[kMaxGrid] = {};
     std::uint16_t frame_ = 0;
+    int nb_[8] = {};                    // neighbour offsets N NE E SE S SW W NW in the grid
     std::uint64_t seed_ = 1;
     std::uint64_t rng_ = 1;
     int want_agents_ = kMaxAgents;
     int steps_ = 1;
     int num_agents_ = 0;
     int num_plus_ = 0;
-    int w_ = 0, h_ = 0;
+    int w_ = 0, h_ = 0, gw_ = 0;
     bool placed_ = false;
     std::uint32_t oversize_ = 0;
     std::uint32_t moves_[kMoveKinds] = {};
