@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "behaviors/j48.hpp"
@@ -34,11 +35,14 @@ struct Outcome {
 Outcome play(const hal::sim::Pose2& robot, double ball_x_cm, double ball_y_cm, double limit_s) {
     Outcome out;
     hal::sim::SimConfig sc;
-    hal::sim::World world(sc.world);
+    // The field and the camera are big (frame, label image, tables): on the heap, not the stack.
+    auto world_p = std::make_unique<hal::sim::World>(sc.world);
+    hal::sim::World& world = *world_p;
     world.reset(1);
     EXPECT_TRUE(world.place_robot(robot));
     EXPECT_TRUE(world.place_ball(ball_x_cm, ball_y_cm));
-    hal::sim::SimCamera cam(world, sc.camera);
+    auto cam_p = std::make_unique<hal::sim::SimCamera>(world, sc.camera);
+    hal::sim::SimCamera& cam = *cam_p;
     hal::sim::SimBase base(world, sc.base);
     static vision::Pipeline vp;
     const char* verr = nullptr;
