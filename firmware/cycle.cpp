@@ -24,7 +24,8 @@ StageResult stage_segment(Blackboard& bb) {
 }
 
 StageResult stage_arbitrate(Blackboard& bb) {
-    bb.command = bb.controller.step(bb.percept, bb.clock->now_us());
+    const bool stalled = bb.base_state.left_stall || bb.base_state.right_stall;
+    bb.command = bb.controller.step(bb.percept, bb.clock->now_us(), stalled);
     return StageResult::ok;
 }
 

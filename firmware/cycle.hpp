@@ -61,7 +61,7 @@ inline constexpr Stage<Blackboard> kCycle[] = {
     {"capture",   stage_capture,     3000,   1,     true,     "camera",                   "frame"},
     {"classify",  stage_classify,    2000,   1,     true,     "frame",                    "class map"},
     {"segment",   stage_segment,     2000,   1,     true,     "class map",                "percept"},
-    {"arbitrate", stage_arbitrate,   1000,   1,     true,     "percept",                  "motion command"},
+    {"arbitrate", stage_arbitrate,   1000,   1,     true,     "percept, stall bits",      "motion command"},
     {"actuate",   stage_actuate,     2000,   1,     true,     "motion command",           "base command, base state"},
     {"telemetry", stage_telemetry,   500,    17,    false,    "percept, command, state",  "status line"},
 };
