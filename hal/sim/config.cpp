@@ -66,6 +66,8 @@ const char* check_config(const SimConfig& c, char* buf, std::size_t n) {
     if (c.base.report_period_us < 0 || c.base.report_period_us > kept)
         return bad("base.report_period_us", double(c.base.report_period_us),
                    "must be >= 0 and within the world history kept");
+    if (k.render_scale != 1 && k.render_scale != 2)
+        return bad("camera.render_scale", k.render_scale, "must be 1 or 2");
     if (!(k.gain > 0)) return bad("camera.gain", k.gain, "must be > 0");
     if (!(k.read_noise_dn >= 0 && k.shot_noise_dn >= 0))
         return bad("camera.read_noise_dn", k.read_noise_dn, "noise must be >= 0");

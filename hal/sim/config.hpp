@@ -100,6 +100,9 @@ struct CameraSimConfig {
     bool motion_blur = false;
     Micros exposure_us = 16683;        // one NTSC field
     int blur_samples = 3;              // odd: the middle sample is the label image's instant
+    // 1: one ray per capture pixel. 2: one ray per 2 x 2 block (the 80 x 60 work size), the
+    // sensor chain at that size, pixels doubled: ~4x cheaper, for mass trials.
+    int render_scale = 1;
     std::uint64_t seed = 1;
 };
 

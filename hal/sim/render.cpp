@@ -43,14 +43,16 @@ Renderer::Renderer(const WorldConfig& world, const CameraSimConfig& cam) : w_(wo
     s_floor_.resize(kCapturePixels);
     const double ct = std::cos(m.tilt_deg * kDeg), st = std::sin(m.tilt_deg * kDeg);
     const double cp = std::cos(m.pan_deg * kDeg), sp = std::sin(m.pan_deg * kDeg);
-    for (int v = 0; v < H; ++v) {
-        for (int u = 0; u < W; ++u) {
-            const double F = 1.0, L = -(u + 0.5 - cx_) / f_, U = -(v + 0.5 - cy_) / f_;
+    scale_ = cam.render_scale;
+    const double half = scale_ / 2.0;  // ray through the centre of each grid cell
+    for (int v = 0; v < H / scale_; ++v) {
+        for (int u = 0; u < W / scale_; ++u) {
+            const double F = 1.0, L = -(u * scale_ + half - cx_) / f_, U = -(v * scale_ + half - cy_) / f_;
             const double x = ct * F - st * U, z = st * F + ct * U;
             const double xr = cp * x - sp * L, yr = sp * x + cp * L;
             double hl = std::sqrt(xr * xr + yr * yr);
             if (hl < 1e-9) hl = 1e-9;
-            const int i = v * W + u;
+            const int i = v * (W / scale_) + u;
             a_[i] = static_cast<float>(xr / hl);
             b_[i] = static_cast<float>(yr / hl);
             k_[i] = static_cast<float>(z / hl);
@@ -129,8 +131,8 @@ bool Renderer::project(const SceneState& s, double x, double y, double z, double
 void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) const {
     const FieldConfig& fc = w_.field;
     const SceneLook& look = cam_.look;
-    const int W = vision::kCaptureWidth, H = vision::kCaptureHeight;
-    if (labels) labels->set_size(W, H);
+    const int W = grid_width(), H = grid_height(), S = scale_;
+    if (labels) labels->set_size(vision::kCaptureWidth, vision::kCaptureHeight);
     const float X = static_cast<float>(fc.length_cm / 2), Y = static_cast<float>(fc.width_cm / 2);
     const float G = static_cast<float>(fc.goal_width_cm / 2);
     const float D = static_cast<float>(fc.goal_depth_cm);
@@ -171,11 +173,11 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
             // Part of the bounding cube is behind the lens: test the whole frame.
             bu1 = W - 1;
             bv1 = H - 1;
-        } else if (umax >= 0 && umin < W && vmax >= 0 && vmin < H) {
-            bu0 = std::max(0, static_cast<int>(std::floor(umin)) - 1);
-            bu1 = std::min(W - 1, static_cast<int>(std::floor(umax)) + 1);
-            bv0 = std::max(0, static_cast<int>(std::floor(vmin)) - 1);
-            bv1 = std::min(H - 1, static_cast<int>(std::floor(vmax)) + 1);
+        } else if (umax >= 0 && umin < W * S && vmax >= 0 && vmin < H * S) {
+            bu0 = std::max(0, static_cast<int>(std::floor(umin / S)) - 1);
+            bu1 = std::min(W - 1, static_cast<int>(std::floor(umax / S)) + 1);
+            bv0 = std::max(0, static_cast<int>(std::floor(vmin / S)) - 1);
+            bv1 = std::min(H - 1, static_cast<int>(std::floor(vmax / S)) + 1);
         }
     }
     float ldx = 0, ldy = 0, ldz = 0;
@@ -206,7 +208,8 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
 
     for (int v = 0; v < H; ++v) {
         const bool ball_row = v >= bv0 && v <= bv1;
-        std::uint8_t* lab_row = labels ? labels->row(v) : nullptr;
+        std::uint8_t* lab_row = labels ? labels->row(v * S) : nullptr;
+        std::uint8_t* lab_row2 = labels && S == 2 ? labels->row(v * S + 1) : nullptr;
         for (int u = 0; u < W; ++u) {
             const int i = v * W + u;
             const float a = a_[i], b = b_[i], k = k_[i], sf = s_floor_[i];
@@ -315,7 +318,14 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
             R[i] = lr;
             Gc[i] = lg;
             B[i] = lb;
-            if (lab_row) lab_row[u] = lab;
+            if (lab_row) {
+                if (S == 1) {
+                    lab_row[u] = lab;
+                } else {
+                    lab_row[2 * u] = lab_row[2 * u + 1] = lab;
+                    lab_row2[2 * u] = lab_row2[2 * u + 1] = lab;
+                }
+            }
         }
     }
 }

@@ -24,7 +24,8 @@ class Renderer {
 public:
     Renderer(const WorldConfig& world, const CameraSimConfig& cam);
 
-    // Renders the instant s; labels may be null.
+    // Renders the instant s into grid_width() x grid_height() radiance values (the capture size,
+    // or half of it with render_scale 2); labels (full capture size) may be null.
     void render(const SceneState& s, Radiance& out, LabelImage* labels) const;
 
     // Continuous pixel coordinates (pixel (u, v) spans [u, u+1) x [v, v+1)) of a field point;
@@ -32,12 +33,16 @@ public:
     bool project(const SceneState& s, double x_cm, double y_cm, double z_cm, double& u,
                  double& v) const;
     double focal_px() const { return f_; }
+    int scale() const { return scale_; }
+    int grid_width() const { return vision::kCaptureWidth / scale_; }
+    int grid_height() const { return vision::kCaptureHeight / scale_; }
 
 private:
     void lens_world(const SceneState& s, float& lx, float& ly) const;
     WorldConfig w_;
     CameraSimConfig cam_;
     double f_ = 0, cx_ = 0, cy_ = 0;
+    int scale_ = 1;
     // Per pixel, robot frame: horizontal unit direction (a, b), rise per horizontal cm k, and the
     // horizontal distance at which the ray meets the floor (huge when it never does).
     std::vector<float> a_, b_, k_, s_floor_;

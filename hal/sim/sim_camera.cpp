@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "hal/sim/rng.hpp"
@@ -36,22 +37,23 @@ const CameraSimConfig& SimCamera::checked(const World& world, const CameraSimCon
 // The check runs in the first member initialiser, before the renderer sizes anything.
 SimCamera::SimCamera(World& world, const CameraSimConfig& cfg)
     : world_(world), cfg_(checked(world, cfg)), renderer_(world.config(), cfg_), vignette_(kCapturePixels) {
-    const int W = vision::kCaptureWidth, H = vision::kCaptureHeight;
+    const int W = vision::kCaptureWidth, H = vision::kCaptureHeight, S = renderer_.scale();
     const double rc2 = (W / 2.0) * (W / 2.0) + (H / 2.0) * (H / 2.0);
-    for (int v = 0; v < H; ++v)
-        for (int u = 0; u < W; ++u) {
-            const double dx = u + 0.5 - W / 2.0, dy = v + 0.5 - H / 2.0;
-            vignette_[v * W + u] = cfg.vignetting
+    for (int v = 0; v < H / S; ++v)
+        for (int u = 0; u < W / S; ++u) {
+            const double dx = (u + 0.5) * S - W / 2.0, dy = (v + 0.5) * S - H / 2.0;
+            vignette_[v * (W / S) + u] = cfg.vignetting
                 ? static_cast<float>(1.0 - cfg.vignetting_strength * (dx * dx + dy * dy) / rc2)
                 : 1.0f;
         }
     for (int i = 0; i < 4096; ++i) {
         const double c = i / 4095.0;
-        const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
-        gamma_dn_[i] = static_cast<float>(255.0 * s);
+        const double srgb = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
+        gamma_dn_[i] = static_cast<float>(255.0 * srgb);
+        gamma_u8_[i] = static_cast<std::uint8_t>(std::lround(255.0 * srgb));
+        sigma_dn_[i] = static_cast<float>(std::sqrt(cfg.read_noise_dn * cfg.read_noise_dn +
+                                                    cfg.shot_noise_dn * 255.0 * srgb));
     }
-    for (int i = 0; i < 256; ++i)
-        sigma_dn_[i] = static_cast<float>(std::sqrt(cfg.read_noise_dn * cfg.read_noise_dn + cfg.shot_noise_dn * i));
     Rng g(mix_seed(cfg.seed, 0xC0FFEE));
     for (float& x : gauss_) x = static_cast<float>(g.normal());
     for (int j = 0; j < 3; ++j) {
@@ -93,20 +95,21 @@ CaptureStatus SimCamera::capture(CameraFrame& out, Micros now_us) {
         finish(rad_, k, t_mid, cached_);
     } else {
         // Average sub-frames across the exposure; labels are those of the middle instant.
+        const int grid = renderer_.grid_width() * renderer_.grid_height();
         std::fill(acc_.r.begin(), acc_.r.end(), 0.0f);
         std::fill(acc_.g.begin(), acc_.g.end(), 0.0f);
         std::fill(acc_.b.begin(), acc_.b.end(), 0.0f);
         for (int j = 0; j < n; ++j) {
             const Micros t = t_mid + (cfg_.exposure_us * (2 * j - (n - 1))) / (2 * (n - 1));
             renderer_.render(world_.sample_at(t).scene, rad_, j == n / 2 ? &labels_ : nullptr);
-            for (int i = 0; i < kCapturePixels; ++i) {
+            for (int i = 0; i < grid; ++i) {
                 acc_.r[i] += rad_.r[i];
                 acc_.g[i] += rad_.g[i];
                 acc_.b[i] += rad_.b[i];
             }
         }
         const float inv = 1.0f / static_cast<float>(n);
-        for (int i = 0; i < kCapturePixels; ++i) {
+        for (int i = 0; i < grid; ++i) {
             acc_.r[i] *= inv;
             acc_.g[i] *= inv;
             acc_.b[i] *= inv;
@@ -127,58 +130,76 @@ void SimCamera::render_scene(const SceneState& s, std::int64_t frame_index, Micr
 void SimCamera::finish(const Radiance& rad, std::int64_t frame_index, Micros t_us,
                        CameraFrame& out) {
     ++frames_rendered_;
-    const int W = vision::kCaptureWidth, H = vision::kCaptureHeight;
-    out.image.set_size(W, H);
+    const int GW = renderer_.grid_width(), GH = renderer_.grid_height(), S = renderer_.scale();
+    out.image.set_size(vision::kCaptureWidth, vision::kCaptureHeight);
     out.t_capture_us = t_us;
     out.sequence = static_cast<std::uint32_t>(frame_index);
-    const float gain = static_cast<float>(gain_at(t_us));
+    const float gain = static_cast<float>(gain_at(t_us)) * 4095.0f;
     // Per-frame noise stream: the same seed and frame number give the same pixels.
     std::uint64_t st = mix_seed(cfg_.seed, static_cast<std::uint64_t>(frame_index)) | 1u;
-    const bool noise = cfg_.noise;
-    for (int v = 0; v < H; ++v) {
-        vision::Rgb8* row = out.image.row(v);
-        for (int u = 0; u < W; ++u) {
-            const int i = v * W + u;
-            const float g = gain * vignette_[i];
-            const float lin[3] = {rad.r[i] * g, rad.g[i] * g, rad.b[i] * g};
-            float dn[3];
-            for (int ch = 0; ch < 3; ++ch) {
-                const float x = lin[ch] >= 1.0f ? 4095.0f : lin[ch] * 4095.0f;
-                dn[ch] = gamma_dn_[static_cast<int>(x + 0.5f)];
+    const bool noise = cfg_.noise, yuyv = cfg_.yuyv_chroma;
+    const float* R = rad.r.data();
+    const float* G = rad.g.data();
+    const float* B = rad.b.data();
+    vision::Rgb8 grid_row[vision::kCaptureWidth];
+    float dn[3][vision::kCaptureWidth];
+    auto index = [](float x) {
+        const int i = static_cast<int>(x + 0.5f);
+        return i > 4095 ? 4095 : i;
+    };
+    for (int v = 0; v < GH; ++v) {
+        vision::Rgb8* row = S == 1 ? out.image.row(v) : grid_row;
+        const int base = v * GW;
+        if (!noise && !yuyv) {
+            for (int u = 0; u < GW; ++u) {
+                const float g = gain * vignette_[base + u];
+                row[u] = vision::Rgb8{gamma_u8_[index(R[base + u] * g)], gamma_u8_[index(G[base + u] * g)],
+                                      gamma_u8_[index(B[base + u] * g)]};
             }
-            if (noise) {
-                st ^= st << 13;
-                st ^= st >> 7;
-                st ^= st << 17;
-                for (int ch = 0; ch < 3; ++ch) {
-                    const int level = static_cast<int>(dn[ch]);
-                    dn[ch] += sigma_dn_[level > 255 ? 255 : level] * gauss_[(st >> (12 * ch + 4)) & 4095];
+        } else {
+            for (int u = 0; u < GW; ++u) {
+                const float g = gain * vignette_[base + u];
+                const int ir = index(R[base + u] * g), ig = index(G[base + u] * g), ib = index(B[base + u] * g);
+                dn[0][u] = gamma_dn_[ir];
+                dn[1][u] = gamma_dn_[ig];
+                dn[2][u] = gamma_dn_[ib];
+                if (noise) {
+                    st ^= st << 13;
+                    st ^= st >> 7;
+                    st ^= st << 17;
+                    dn[0][u] += sigma_dn_[ir] * gauss_[(st >> 4) & 4095];
+                    dn[1][u] += sigma_dn_[ig] * gauss_[(st >> 16) & 4095];
+                    dn[2][u] += sigma_dn_[ib] * gauss_[(st >> 28) & 4095];
                 }
             }
-            row[u] = vision::Rgb8{to_u8(dn[0]), to_u8(dn[1]), to_u8(dn[2])};
-        }
-    }
-    if (!cfg_.yuyv_chroma) return;
-    // YUYV 4:2:2: one Cb/Cr per pixel pair; the odd pixel interpolates toward the next pair.
-    for (int v = 0; v < H; ++v) {
-        vision::Rgb8* row = out.image.row(v);
-        float cb[vision::kCaptureWidth / 2], cr[vision::kCaptureWidth / 2], y[vision::kCaptureWidth];
-        for (int u = 0; u < W; ++u)
-            y[u] = 0.299f * row[u].r + 0.587f * row[u].g + 0.114f * row[u].b;
-        for (int j = 0; j < W / 2; ++j) {
-            const vision::Rgb8 &p = row[2 * j], &q = row[2 * j + 1];
-            cb[j] = 0.5f * (0.564f * (p.b - y[2 * j]) + 0.564f * (q.b - y[2 * j + 1]));
-            cr[j] = 0.5f * (0.713f * (p.r - y[2 * j]) + 0.713f * (q.r - y[2 * j + 1]));
-        }
-        for (int u = 0; u < W; ++u) {
-            const int j = u / 2;
-            float b = cb[j], r = cr[j];
-            if ((u & 1) && j + 1 < W / 2) {
-                b = 0.5f * (cb[j] + cb[j + 1]);
-                r = 0.5f * (cr[j] + cr[j + 1]);
+            if (!yuyv) {
+                for (int u = 0; u < GW; ++u) row[u] = vision::Rgb8{to_u8(dn[0][u]), to_u8(dn[1][u]), to_u8(dn[2][u])};
+            } else {
+                // YUYV 4:2:2: one Cb/Cr per pixel pair; the odd pixel interpolates toward the
+                // next pair, as a grabber's upsampling does.
+                float y[vision::kCaptureWidth], cb[vision::kCaptureWidth / 2], cr[vision::kCaptureWidth / 2];
+                for (int u = 0; u < GW; ++u) y[u] = 0.299f * dn[0][u] + 0.587f * dn[1][u] + 0.114f * dn[2][u];
+                for (int j = 0; j < GW / 2; ++j) {
+                    cb[j] = 0.282f * ((dn[2][2 * j] - y[2 * j]) + (dn[2][2 * j + 1] - y[2 * j + 1]));
+                    cr[j] = 0.3565f * ((dn[0][2 * j] - y[2 * j]) + (dn[0][2 * j + 1] - y[2 * j + 1]));
+                }
+                for (int u = 0; u < GW; ++u) {
+                    const int j = u / 2;
+                    float b = cb[j], r = cr[j];
+                    if ((u & 1) && j + 1 < GW / 2) {
+                        b = 0.5f * (cb[j] + cb[j + 1]);
+                        r = 0.5f * (cr[j] + cr[j + 1]);
+                    }
+                    row[u] = vision::Rgb8{to_u8(y[u] + 1.403f * r), to_u8(y[u] - 0.344f * b - 0.714f * r),
+                                          to_u8(y[u] + 1.773f * b)};
+                }
             }
-            row[u] = vision::Rgb8{to_u8(y[u] + 1.403f * r), to_u8(y[u] - 0.344f * b - 0.714f * r),
-                                  to_u8(y[u] + 1.773f * b)};
+        }
+        if (S == 2) {
+            vision::Rgb8* a = out.image.row(2 * v);
+            vision::Rgb8* b = out.image.row(2 * v + 1);
+            for (int u = 0; u < GW; ++u) a[2 * u] = a[2 * u + 1] = row[u];
+            std::memcpy(b, a, sizeof(vision::Rgb8) * vision::kCaptureWidth);
         }
     }
 }

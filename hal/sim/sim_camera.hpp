@@ -41,8 +41,9 @@ private:
     Renderer renderer_;
     Radiance rad_, acc_;
     std::vector<float> vignette_;
-    float gamma_dn_[4096];     // linear 0..1 -> sRGB DN
-    float sigma_dn_[256];      // noise std at a DN
+    float gamma_dn_[4096];     // linear 0..1 (x 4095) -> sRGB DN
+    std::uint8_t gamma_u8_[4096];
+    float sigma_dn_[4096];     // noise std at the DN of that linear level
     float gauss_[4096];        // standard normal table
     double drift_period_s_[3], drift_phase_[3];
     CameraFrame cached_;

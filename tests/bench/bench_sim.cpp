@@ -127,6 +127,12 @@ BENCHMARK(BM_WorldSecond)->Unit(benchmark::kMicrosecond)->Repetitions(5)->Report
 
 void BM_SimSecondDefault(benchmark::State& st) { sim_second(st, CameraSimConfig{}); }
 void BM_SimSecondClean(benchmark::State& st) { sim_second(st, clean_camera()); }
+void BM_SimSecondHalfRays(benchmark::State& st) {
+    CameraSimConfig c;
+    c.render_scale = 2;
+    sim_second(st, c);
+}
+BENCHMARK(BM_SimSecondHalfRays)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimSecondDefault)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimSecondClean)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
@@ -152,7 +158,7 @@ double get(const Collect& c, const char* name) {
 int main(int argc, char** argv) {
     // Plain text, so the summary lines start at the line start.
     std::vector<char*> args(argv, argv + argc);
-    char no_color[] = "--benchmark_color=false";
+    char no_color[] = "--benchmark_color=false";  // (only honoured by Initialize's flag parser)
     args.insert(args.begin() + 1, no_color);
     int n = static_cast<int>(args.size());
     benchmark::Initialize(&n, args.data());
@@ -170,6 +176,7 @@ int main(int argc, char** argv) {
     std::printf("bench: sim.physics_per_frame_us %.1f us\n", step * steps_per_frame);
     std::printf("bench: sim.realtime_factor_with_camera_clean %.0f x\n", 1e6 / sec_clean);
     std::printf("bench: sim.realtime_factor_with_camera %.0f x\n", 1e6 / sec_def);
+    std::printf("bench: sim.realtime_factor_with_camera_half_rays %.0f x\n", 1e6 / get(rep, "BM_SimSecondHalfRays"));
     std::printf("bench: sim.realtime_factor %.0f x\n", 1e6 / world_sec);
     return 0;
 }

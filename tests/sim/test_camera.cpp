@@ -367,3 +367,29 @@ TEST(SimCamera, RejectsACameraOfAnotherSize) {
     c.model.width_px = 320;
     EXPECT_THROW(SimCamera(w, c), std::invalid_argument);
 }
+
+TEST(SimCamera, HalfRayRenderMatchesTheFullOneAtTheWorkSize) {
+    World w(WorldConfig{});
+    CameraSimConfig half = clean();
+    half.render_scale = 2;
+    SimCamera a(w, clean()), b(w, half);
+    SceneState s;
+    s.robot = Pose2{-40, 5, 0.1};
+    s.ball_x_cm = 40;
+    s.ball_y_cm = 0;
+    CameraFrame fa, fb;
+    LabelImage la, lb;
+    a.render_scene(s, 0, 0, fa, &la);
+    b.render_scene(s, 0, 0, fb, &lb);
+    for (int y = 0; y < 120; y += 2)
+        for (int x = 0; x < 160; x += 2) {
+            ASSERT_EQ(lb.at(x, y), lb.at(x + 1, y + 1));
+            ASSERT_EQ(fb.image.at(x, y).r, fb.image.at(x + 1, y + 1).r);
+        }
+    const Blob ba = blob(la, vision::kBall), bb = blob(lb, vision::kBall);
+    EXPECT_NEAR(ba.cx, bb.cx, 0.5);
+    EXPECT_NEAR(ba.cy, bb.cy, 0.5);
+    EXPECT_NEAR(ba.area, bb.area, 0.05 * ba.area);
+    const Blob ga = blob(la, vision::kGoal), gb = blob(lb, vision::kGoal);
+    EXPECT_NEAR(ga.area, gb.area, 0.05 * ga.area + 8);
+}
