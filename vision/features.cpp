@@ -88,10 +88,10 @@ bool region_features(const RegionFinder& rf, int region, const FeatureScratch& s
     // by Pick's theorem: lattice points inside or on = (2A + B) / 2 + 1.
     int nh = 0;
     {
-        // Lower then upper chain; the input is sorted by (y, x), which is a valid total order.
-        Pt16* h = s.hull;
-        // Work on a copy-free scheme: chains need their own space; the input has at most 2*bh
-        // points, the hull output at most as many + 1, so build the hull in the contour buffer.
+        // Input: the per-row extreme pixels in s.hull, sorted by (y, x) (a valid order for the
+        // monotone chain). Output: the hull in s.contour (free until the contour is traced),
+        // which holds the at most 2 * rows + 1 points the chain needs.
+        const Pt16* h = s.hull;
         Pt16* o = s.contour;
         int k = 0;
         for (int i = 0; i < nrow_pts; ++i) {
