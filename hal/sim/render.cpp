@@ -41,6 +41,8 @@ Renderer::Renderer(const WorldConfig& world, const CameraSimConfig& cam) : w_(wo
     b_.resize(kCapturePixels);
     k_.resize(kCapturePixels);
     s_floor_.resize(kCapturePixels);
+    floor_x_.resize(kCapturePixels);
+    floor_y_.resize(kCapturePixels);
     const double ct = std::cos(m.tilt_deg * kDeg), st = std::sin(m.tilt_deg * kDeg);
     const double cp = std::cos(m.pan_deg * kDeg), sp = std::sin(m.pan_deg * kDeg);
     scale_ = cam.render_scale;
@@ -57,6 +59,8 @@ Renderer::Renderer(const WorldConfig& world, const CameraSimConfig& cam) : w_(wo
             b_[i] = static_cast<float>(yr / hl);
             k_[i] = static_cast<float>(z / hl);
             s_floor_[i] = z < 0 ? static_cast<float>(-m.mount_height_cm / (z / hl)) : kFar;
+            floor_x_[i] = a_[i] * s_floor_[i];
+            floor_y_[i] = b_[i] * s_floor_[i];
         }
     }
 
@@ -201,7 +205,7 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
     const float shadow_r2 = (1.15f * r) * (1.15f * r);
     const float inv_cell = 1.0f / kMapCell;
     const float* fl = floor_light_.data();
-    const int mnx = map_nx_, mny = map_ny_;
+    const int mnx = map_nx_;
     float* R = out.r.data();
     float* Gc = out.g.data();
     float* B = out.b.data();
@@ -212,16 +216,16 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
         std::uint8_t* lab_row2 = labels && S == 2 ? labels->row(v * S + 1) : nullptr;
         for (int u = 0; u < W; ++u) {
             const int i = v * W + u;
-            const float a = a_[i], b = b_[i], k = k_[i], sf = s_floor_[i];
-            const float aw = a * c - b * sn, bw = a * sn + b * c;
-            const float fx = Lx + aw * sf, fy = Ly + bw * sf;
-            float t, lr, lg, lb;
+            const float sf = s_floor_[i];
+            const float fxr = floor_x_[i], fyr = floor_y_[i];
+            const float fx = Lx + fxr * c - fyr * sn, fy = Ly + fxr * sn + fyr * c;
+            float t, lr, lg, lb, aw = 0, bw = 0;
+            const float k = k_[i];
             std::uint8_t lab = 0;
-            auto floor_at = [&](float x, float y, float dim) {
-                int ix = static_cast<int>((x + X) * inv_cell), iy = static_cast<int>((y + Y) * inv_cell);
-                ix = std::clamp(ix, 0, mnx - 1);
-                iy = std::clamp(iy, 0, mny - 1);
-                float e = fl[iy * mnx + ix] * dim;
+            // x, y are inside the field or the goal box, so the map indices are in range.
+            auto floor_at = [&](float x, float y) {
+                const int ix = static_cast<int>((x + X) * inv_cell), iy = static_cast<int>((y + Y) * inv_cell);
+                float e = fl[iy * mnx + ix];
                 const float dx = x - Cx, dy = y - Cy, d2 = dx * dx + dy * dy;
                 if (d2 < shadow_r2) e *= 1.0f - 0.55f * (1.0f - d2 / shadow_r2);
                 lr = floor_alb_[0] * e;
@@ -235,8 +239,11 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
             };
             if (std::fabs(fx) <= X && std::fabs(fy) <= Y) {
                 t = sf;
-                floor_at(fx, fy, 1.0f);
+                floor_at(fx, fy);
             } else {
+                const float a = a_[i], b = b_[i];
+                aw = a * c - b * sn;
+                bw = a * sn + b * c;
                 const float tx = aw > 0 ? (X - Lx) / aw : aw < 0 ? (-X - Lx) / aw : kFar;
                 const float ty = bw > 0 ? (Y - Ly) / bw : bw < 0 ? (-Y - Ly) / bw : kFar;
                 float z;
@@ -253,7 +260,7 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
                 if (goal) {
                     if (sf < kFar && fx <= X + D && std::fabs(fy) <= G) {
                         t = sf;
-                        floor_at(fx, fy, 1.0f);
+                        floor_at(fx, fy);
                     } else {
                         const float tb = (X + D - Lx) / aw;
                         const float yb = Ly + bw * tb;
@@ -286,6 +293,10 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
                 }
             }
             if (ball_row && u >= bu0 && u <= bu1) {
+                if (t == sf) {  // floor hit: the world direction was not needed until now
+                    aw = a_[i] * c - b_[i] * sn;
+                    bw = a_[i] * sn + b_[i] * c;
+                }
                 const float A = 1.0f + k * k;
                 const float Bq = aw * ocx + bw * ocy + k * ocz;
                 const float disc = Bq * Bq - A * cq;

@@ -46,6 +46,7 @@ private:
     // Per pixel, robot frame: horizontal unit direction (a, b), rise per horizontal cm k, and the
     // horizontal distance at which the ray meets the floor (huge when it never does).
     std::vector<float> a_, b_, k_, s_floor_;
+    std::vector<float> floor_x_, floor_y_;  // floor point relative to the lens, robot frame
     // Floor light times carpet texture on a 2 cm grid (field plus goal box).
     std::vector<float> floor_light_;
     int map_nx_ = 0, map_ny_ = 0;

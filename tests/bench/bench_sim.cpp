@@ -136,12 +136,13 @@ BENCHMARK(BM_SimSecondHalfRays)->Unit(benchmark::kMicrosecond)->Repetitions(5)->
 BENCHMARK(BM_SimSecondDefault)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimSecondClean)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
-// Console output as usual, and the medians kept for the summary lines.
+// Console output as usual, and the CPU-time medians kept for the summary lines (the machine is
+// shared: wall time under load is up to 2x the CPU time, CPU time is what a trial costs).
 class Collect : public benchmark::ConsoleReporter {
 public:
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& r : runs)
-            if (r.aggregate_name == "median") median_us[r.benchmark_name()] = r.GetAdjustedRealTime();
+            if (r.aggregate_name == "median") median_us[r.benchmark_name()] = r.GetAdjustedCPUTime();
         ConsoleReporter::ReportRuns(runs);
     }
     std::map<std::string, double> median_us;

@@ -170,7 +170,9 @@ TEST(SimCamera, LabelsAgreeWithTheRenderedColours) {
                     ++seen[2];
                     ASSERT_TRUE(r > g + 20 && b > g + 30) << k << " " << x << "," << y;
                 }
-                if (lab == 0) ASSERT_FALSE(b > r + 40 && g > r + 40) << "unlabelled cyan " << k;
+                if (lab == 0) {
+                    ASSERT_FALSE(b > r + 40 && g > r + 40) << "unlabelled cyan " << k;
+                }
             }
     }
     EXPECT_GT(seen[0], 1000);
@@ -283,7 +285,9 @@ TEST(SimCamera, ChromaSubsamplingKeepsLumaAndFlatAreas) {
                 flat = flat && std::abs(o.r - p.r) <= 1 && std::abs(o.g - p.g) <= 1 && std::abs(o.b - p.b) <= 1;
             }
             const int d = std::abs(p.r - q.r) + std::abs(p.g - q.g) + std::abs(p.b - q.b);
-            if (flat) EXPECT_LE(d, 4) << x << "," << y;
+            if (flat) {
+                EXPECT_LE(d, 4) << x << "," << y;
+            }
             if (d > 12) ++changed;
         }
     EXPECT_GT(changed, 20);  // colour fringes at the ball's edges
