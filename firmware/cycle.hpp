@@ -54,15 +54,17 @@ StageResult stage_telemetry(Blackboard& bb);
 // Motors to zero, through the base, now.
 void safe_state(Blackboard& bb);
 
-// The cycle, in order. Budgets are what each stage may take on the onboard computer; together
-// they use a fraction of the 58,824 us period (docs/architecture.md gives the measured figures).
+// The cycle, in order. Budgets are what each stage may take on the onboard computer (a few times
+// what it takes on the x86 dev machine; docs/architecture.md has the measured figures); they add
+// up to 7.6 ms of the 58,824 us period. capture covers a V4L2 dequeue + copy or, in the
+// simulated field, the physics up to now and the ray-cast render.
 inline constexpr Stage<Blackboard> kCycle[] = {
     // name        function          budget  every  required  inputs                      outputs
-    {"capture",   stage_capture,     3000,   1,     true,     "camera",                   "frame"},
-    {"classify",  stage_classify,    2000,   1,     true,     "frame",                    "class map"},
-    {"segment",   stage_segment,     2000,   1,     true,     "class map",                "percept"},
-    {"arbitrate", stage_arbitrate,   1000,   1,     true,     "percept, stall bits",      "motion command"},
-    {"actuate",   stage_actuate,     2000,   1,     true,     "motion command",           "base command, base state"},
+    {"capture",   stage_capture,     5000,   1,     true,     "camera",                   "frame"},
+    {"classify",  stage_classify,    500,    1,     true,     "frame",                    "class map"},
+    {"segment",   stage_segment,     500,    1,     true,     "class map",                "percept"},
+    {"arbitrate", stage_arbitrate,   100,    1,     true,     "percept, stall bits",      "motion command"},
+    {"actuate",   stage_actuate,     1000,   1,     true,     "motion command",           "base command, base state"},
     {"telemetry", stage_telemetry,   500,    17,    false,    "percept, command, state",  "status line"},
 };
 inline constexpr std::size_t kCycleStages = sizeof(kCycle) / sizeof(kCycle[0]);
