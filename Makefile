@@ -49,8 +49,9 @@ endif
 
 # ---- modules: one static library per room --------------------------------------------------------
 # Order matters for static linking: a library comes before what it uses.
-MODULES := firmware hal_p2os hal_sim hal behaviors vision
+MODULES := firmware hal_hil hal_p2os hal_sim hal behaviors vision
 SRC_firmware  := $(filter-out firmware/main.cpp,$(wildcard firmware/*.cpp))
+SRC_hal_hil   := $(wildcard hal/hil/*.cpp)
 SRC_hal_p2os  := $(wildcard hal/p2os/*.cpp)
 SRC_hal_sim   := $(wildcard hal/sim/*.cpp)
 SRC_hal       := $(wildcard hal/*.cpp)

@@ -19,18 +19,29 @@ struct LoopConfig {
     std::int64_t telemetry_every = 17;  // telemetry stage rate divider (once a second at 17 Hz)
 };
 
-enum class CameraSource : std::int32_t { sim = 0 };
+// sim: the simulated field's camera (the simulated robot's view, or the emulated robot's with
+// [robot] port=emulator). sim_odometry: hardware in the loop, the field rendered from the serial
+// base's odometry placed at the start pose below, with a virtual ball (hal/hil/).
+enum class CameraSource : std::int32_t { sim = 0, sim_odometry = 1 };
 struct CameraConfig {
     CameraSource source = CameraSource::sim;
     vision::CameraModel model;
+    // source=sim-odometry: where the robot stands in the field when its odometry is reset (at
+    // connect), and where the virtual ball rests. Defaults as the simulator's reset: the field
+    // centre facing the goal, the ball 60 cm ahead.
+    double start_x_cm = 0, start_y_cm = 0, start_theta_deg = 0;
+    double ball_x_cm = 60, ball_y_cm = 0;
 };
 
 struct RobotConfig {
-    std::string port = "sim";          // "sim", or the serial device of the Pioneer (P2OS)
+    // "sim"; "emulator" (the real serial driver against an in-process Pioneer emulator on a
+    // pty, rehearsal); or the serial device of the Pioneer (P2OS), e.g. /dev/ttyS0.
+    std::string port = "sim";
     std::int64_t baud = 9600;
     std::int64_t link_timeout_us = 500000;  // no SIP for this long: safe state, reconnect
     bool use_vel2 = false;             // VEL2 wheel speeds instead of VEL + RVEL
     bool simulated() const { return port == "sim"; }
+    bool emulated() const { return port == "emulator"; }
 };
 
 struct BehaviorsSection {

@@ -1,11 +1,30 @@
-// HAL selection from the config: [robot] port=sim (default) or a serial device; [camera] source.
+// HAL selection from the config: [robot] port (sim, emulator, a device) x [camera] source (sim,
+// sim-odometry); see the table in hal_setup.hpp. Every refusal names the keys to change.
 #include "firmware/hal_setup.hpp"
 
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 namespace fw {
 
+void HalSet::clear() {
+    camera_ = nullptr;
+    base_ = nullptr;
+    odo_camera_.reset();
+    sim_base_.reset();
+    sim_camera_.reset();
+    stepped_.reset();
+    p2os_.reset();  // zero, ENABLE 0, CLOSE while the emulator (if any) still listens
+    emu_.reset();
+    world_.reset();
+}
+
 bool HalSet::init(const Config& cfg_in, hal::Micros now_us, std::string& error) {
+    clear();
     Config cfg = cfg_in;
     cfg.apply_camera_model();
     char buf[256];
@@ -13,7 +32,13 @@ bool HalSet::init(const Config& cfg_in, hal::Micros now_us, std::string& error) 
         error = std::string("[sim]: ") + e;
         return false;
     }
+    const bool odometry_camera = cfg.camera.source == CameraSource::sim_odometry;
     if (cfg.robot.simulated()) {
+        if (odometry_camera) {
+            error = "[camera] source=sim-odometry needs a serial base ([robot] port=emulator or a "
+                    "device such as /dev/ttyS0); with [robot] port=sim use [camera] source=sim";
+            return false;
+        }
         try {
             world_ = std::make_unique<hal::sim::World>(cfg.sim.world);
             world_->reset(cfg.sim.world.seed, now_us);
@@ -21,30 +46,130 @@ bool HalSet::init(const Config& cfg_in, hal::Micros now_us, std::string& error) 
             sim_base_ = std::make_unique<hal::sim::SimBase>(*world_, cfg.sim.base);
         } catch (const std::exception& ex) {
             error = std::string("simulated field: ") + ex.what();
+            clear();
             return false;
         }
         camera_ = sim_camera_.get();
         base_ = sim_base_.get();
         return true;
     }
-    // A real Pioneer needs a camera that follows it, and this build's only camera source is the
-    // simulated field's, which shows where the simulated robot is: refuse rather than drive a
-    // real robot on pictures of another one.
-    error = "[robot] port=" + cfg.robot.port +
-            ": no camera source for a real base in this build (source=sim renders the simulated "
-            "robot's view); use port=sim, or rehearse the serial link with tools/pioneer_emu";
-    return false;
+    if (!init_serial(cfg, now_us, error)) {
+        clear();
+        return false;
+    }
+    return true;
+}
+
+bool HalSet::init_serial(const Config& cfg, hal::Micros now_us, std::string& error) {
+    const bool odometry_camera = cfg.camera.source == CameraSource::sim_odometry;
+    const bool emulated = cfg.robot.emulated();
+    const std::string port_key = "[robot] port=" + cfg.robot.port;
+    if (!emulated && !odometry_camera) {
+        // The simulated camera shows where the simulated robot is: refuse rather than drive a
+        // real robot on pictures of another one.
+        error = port_key +
+                " with [camera] source=sim: the simulated robot's view is not the real robot's; use "
+                "[camera] source=sim-odometry (the field rendered from the real base's odometry), or "
+                "[robot] port=emulator to rehearse";
+        return false;
+    }
+    if (!cfg.loop.realtime) {
+        error = port_key +
+                " needs the real clock: set [loop] realtime=true or run soccer --realtime (the serial "
+                "line, the driver's timeouts and the robot run on real time)";
+        return false;
+    }
+    if (!emulated) {
+        struct stat sb;
+        if (stat(cfg.robot.port.c_str(), &sb) != 0) {
+            error = port_key + ": " + std::strerror(errno) +
+                    " (check the cable / USB adapter, dmesg, /dev/serial/by-id/; see docs/hil.md)";
+            return false;
+        }
+        if (!S_ISCHR(sb.st_mode)) {
+            error = port_key + ": not a character device (a serial port is one)";
+            return false;
+        }
+    }
+    hal::hil::OdometryCameraConfig oc;
+    oc.start_x_cm = cfg.camera.start_x_cm;
+    oc.start_y_cm = cfg.camera.start_y_cm;
+    oc.start_theta_deg = cfg.camera.start_theta_deg;
+    oc.ball_x_cm = cfg.camera.ball_x_cm;
+    oc.ball_y_cm = cfg.camera.ball_y_cm;
+    char buf[256];
+    if (odometry_camera) {
+        if (const char* e = hal::hil::check_config(oc, cfg.sim.world, buf, sizeof buf)) {
+            error = std::string("[camera] source=sim-odometry: ") + e;
+            return false;
+        }
+    }
+
+    hal::p2os::P2osConfig pc;
+    if (emulated) {
+        emu_ = std::make_unique<hal::p2os::PioneerEmulator>(hal::p2os::EmulatorConfig{});
+        if (!odometry_camera) {
+            // The emulated robot moves in the simulated field, which the camera renders.
+            hal::sim::WorldConfig wc = cfg.sim.world;
+            wc.robot.watchdog_us = 3'600'000'000LL;  // the emulator runs the P2OS watchdog
+            wc.robot.command_latency_us = 0;         // the serial line is the latency
+            try {
+                world_ = std::make_unique<hal::sim::World>(wc);
+            } catch (const std::exception& ex) {
+                error = std::string("simulated field: ") + ex.what();
+                return false;
+            }
+            world_->reset(wc.seed, now_us);
+            emu_->attach_world(world_.get());
+        }
+        // else: the emulator's kinematic model, a robot on a bare floor, as in the HIL set-up.
+        if (!emu_->open_pty(nullptr)) {
+            error = std::string("[robot] port=emulator: ") + emu_->error();
+            return false;
+        }
+        std::snprintf(pc.port, sizeof pc.port, "%s", emu_->slave_path());
+    } else {
+        if (cfg.robot.port.size() >= sizeof pc.port) {
+            error = port_key + ": path longer than " + std::to_string(sizeof pc.port - 1) + " characters";
+            return false;
+        }
+        std::snprintf(pc.port, sizeof pc.port, "%s", cfg.robot.port.c_str());
+    }
+    pc.baud = static_cast<int>(cfg.robot.baud);
+    pc.link_timeout_us = cfg.robot.link_timeout_us;
+    pc.use_vel2 = cfg.robot.use_vel2;
+    pc.cycle_us = cfg.loop.period_us;
+    p2os_ = std::make_unique<hal::p2os::P2osDriver>(pc);
+    if (!p2os_->open(now_us)) {
+        error = port_key + ": " + p2os_->error();
+        return false;
+    }
+    stepped_ = std::make_unique<hal::hil::SteppedBase>(*p2os_, emu_.get());
+    base_ = stepped_.get();
+    try {
+        if (odometry_camera) {
+            odo_camera_ = std::make_unique<hal::hil::OdometryCamera>(*stepped_, cfg.sim.world, cfg.sim.camera, oc);
+            camera_ = odo_camera_.get();
+        } else {
+            sim_camera_ = std::make_unique<hal::sim::SimCamera>(*world_, cfg.sim.camera);
+            camera_ = sim_camera_.get();
+        }
+    } catch (const std::exception& ex) {
+        error = std::string("camera: ") + ex.what();
+        return false;
+    }
+    return true;
 }
 
 void HalSet::shutdown(hal::Clock& clock, hal::Micros timeout_us) {
     if (!p2os_) return;
     const hal::Micros t0 = clock.now_us();
     p2os_->begin_shutdown(t0);
-    hal::BaseState st;
     while (!p2os_->done() && clock.now_us() - t0 < timeout_us) {
-        p2os_->poll(st, clock.now_us());
         clock.sleep_until_us(clock.now_us() + 10000);
+        stepped_->refresh(clock.now_us());  // also lets the emulator read ENABLE 0 and CLOSE
     }
+    if (emu_) emu_->step(clock.now_us());
 }
 
 }  // namespace fw

@@ -5,6 +5,7 @@
 #include <sys/mman.h>
 
 #include <cerrno>
+#include <cmath>
 
 #include <csignal>
 #include <cstdio>
@@ -143,6 +144,25 @@ int main(int argc, char** argv) {
     firmware.stop();
     hal_set.shutdown(schedule, 500000);
     fw::print_stats(firmware.executive(), stdout);
+    if (const hal::p2os::P2osDriver* d = hal_set.p2os()) {
+        const hal::p2os::DriverCounters& c = d->counters();
+        std::printf("p2os: %s at %d baud, connects %llu, link losses %llu, sips %llu, bad checksums %llu, "
+                    "max bytes per cycle %llu (budget %lld), exit %s\n",
+                    hal_set.emulator() ? "emulator" : cfg.robot.port.c_str(), d->baud(),
+                    static_cast<unsigned long long>(c.connects), static_cast<unsigned long long>(c.link_losses),
+                    static_cast<unsigned long long>(c.sips),
+                    static_cast<unsigned long long>(d->rx_counters().bad_checksum),
+                    static_cast<unsigned long long>(c.max_tx_bytes_per_call),
+                    static_cast<long long>(d->cycle_budget_bytes()),
+                    d->done() ? "ENABLE 0 + CLOSE sent" : hal::p2os::link_state_name(d->state()));
+    }
+    if (const hal::hil::OdometryCamera* oc = hal_set.odometry_camera()) {
+        const hal::hil::VirtualBallState& b = oc->ball();
+        std::printf("sim-odometry: robot at x=%.1f y=%.1f cm theta=%.1f deg in the field; virtual ball at "
+                    "x=%.1f y=%.1f cm, held %s, shots %u, goals %u\n",
+                    oc->pose().x_cm, oc->pose().y_cm, oc->pose().theta_rad * 180.0 / M_PI, b.x_cm, b.y_cm,
+                    b.held ? "yes" : "no", b.releases, b.goals);
+    }
     if (hal::sim::World* w = hal_set.world()) {
         const hal::sim::TrueState& t = w->truth();
         std::printf("simulated field: %.1f s, goals %u (first at %.1f s), ball held %s, robot %s\n",
