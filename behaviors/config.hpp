@@ -74,6 +74,13 @@ struct BehaviorConfig {
     float avoid_turn_deg_s = 60.0f;
     std::int64_t avoid_turn_us = 900000;
     float avoid_line_side_deg = 8.0f;  // line centroid beyond this bearing: turn away from it
+    // Ball first: approaching a ball seen within avoid_ball_ahead_deg of straight ahead and
+    // closer than avoid_ball_ahead_cm, the tree is not asked. The ball is between the fork and
+    // whatever wall is behind it, so the fork meets the ball first; a ball against a wall would
+    // otherwise never be caught (the wall line below it looks like a collision). A fork that
+    // does meet the wall is the stall escape's. 0 = always ask the tree (the thesis).
+    float avoid_ball_ahead_cm = 60.0f;
+    float avoid_ball_ahead_deg = 15.0f;
     // The same manoeuvre when the base reports its wheels stalled (P2OS stall bits) for this
     // long while commanded to move: the fork or a body corner is against a wall the camera
     // cannot see (e.g. turning on the spot next to it). Its turn goes against the blocked one.

@@ -217,7 +217,10 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
     }
 
     // ---- avoiding (horizontal layer): the tree on the line region, then a timed manoeuvre ----
-    if (p.line_seen && tree_ && !avoid_running(now_us)) {
+    const bool ball_first = cfg_.avoid_ball_ahead_cm > 0 && !memory_.ball_held && p.ball.seen &&
+                            p.ball.distance_cm <= cfg_.avoid_ball_ahead_cm &&
+                            std::fabs(p.ball.bearing_deg) <= cfg_.avoid_ball_ahead_deg;
+    if (p.line_seen && tree_ && !avoid_running(now_us) && !ball_first) {
         double x[kLineAttributeCount];
         line_feature_values(p.line_features, x);
         const int c = tree_->classify(x);

@@ -118,6 +118,19 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
                 if (!touched) ++out.avoided;
             }
         }
+        if (spec.trace) {
+            const vision::Percept& pc = firmware.blackboard().percept;
+            const behaviors::MotionCommand& m = firmware.blackboard().command;
+            const behaviors::ArbiterReport& ar = firmware.blackboard().controller.report();
+            std::fprintf(stderr,
+                         "t=%6.2f robot %6.1f %6.1f %6.1f ball %6.1f %6.1f held=%d blk=%d front=%5.1f | %-16s v=%4d w=%4d"
+                         " | ball %c %5.1f %5.1f a=%4d y0=%2d goal %c %5.1f %5.1f line %c row=%4.1f tree=%d esc=%d\n",
+                         static_cast<double>(t.t_us) * 1e-6, t.robot.x_cm, t.robot.y_cm, t.robot.theta_rad * 180 / M_PI,
+                         t.ball_x_cm, t.ball_y_cm, t.ball_held, t.blocked, d, behaviors::behaviour_name(active),
+                         m.trans_mm_s, m.rot_deg_s, pc.ball.seen ? '+' : '-', pc.ball.bearing_deg, pc.ball.distance_cm,
+                         pc.ball.area_px, pc.ball.y0, pc.goal.seen ? '+' : '-', pc.goal.bearing_deg, pc.goal.distance_cm,
+                         pc.line_seen ? '+' : '-', pc.line_features.ic_row, ar.tree_class, ar.stall_escape);
+        }
         if (c % 3 == 0 && out.path_n < TrialResult::kMaxPath) {
             PathPoint& p = out.path[out.path_n++];
             p.t_s = static_cast<float>(static_cast<double>(t.t_us) * 1e-6);

@@ -38,19 +38,23 @@ struct Options {
     std::string out_dir = "out/run";
     bool pictures = true;
     bool progress = true;
+    int only = 0;        // run just this trial of the set (1-based)
+    bool trace = false;
 };
 
 void usage(std::FILE* f) {
     std::fprintf(f,
                  "usage: experiments [--thesis | --random N] [--seed S] [--gain LO:HI] [--noise SIGMA]\n"
                  "                   [--latency-ms L] [-j JOBS] [--config FILE] [--out DIR] [--no-pictures]\n"
-                 "                   [--no-progress]\n"
+                 "                   [--no-progress] [--only K] [--trace]\n"
                  "  --thesis        the thesis's 20 configurations (default)\n"
                  "  --random N      N random (ball cell, robot cell, orientation) configurations\n"
                  "  --gain LO:HI    lighting gain drawn uniformly per trial (default 1:1)\n"
                  "  --noise SIGMA   sensor read noise sigma in 8-bit units (default: the config's)\n"
                  "  --latency-ms L  frame latency (default: the config's)\n"
-                 "  -j JOBS         parallel processes (default 2)\n");
+                 "  -j JOBS         parallel processes (default 2)\n"
+                 "  --only K        run only trial K of the set (same seed as in the whole set)\n"
+                 "  --trace         one line per cycle on stderr: truth, percept, command (use with --only)\n");
 }
 
 // splitmix64: a small, well-mixed deterministic source for the random configurations.
@@ -80,7 +84,8 @@ std::vector<fw::TrialSpec> make_specs(const Options& o) {
         t.gain = o.gain_lo + (o.gain_hi - o.gain_lo) * uniform(s);
         t.read_noise_dn = o.noise;
         t.latency_us = o.latency_ms >= 0 ? static_cast<std::int64_t>(o.latency_ms * 1000) : -1;
-        v.push_back(t);
+        t.trace = o.trace;
+        if (o.only == 0 || o.only == i + 1) v.push_back(t);
     }
     return v;
 }
@@ -203,7 +208,8 @@ int main(int argc, char** argv) {
                            {"noise", required_argument, nullptr, 'n'}, {"latency-ms", required_argument, nullptr, 'l'},
                            {"jobs", required_argument, nullptr, 'j'},  {"config", required_argument, nullptr, 'c'},
                            {"out", required_argument, nullptr, 'o'},   {"no-pictures", no_argument, nullptr, 'P'},
-                           {"no-progress", no_argument, nullptr, 'Q'}, {"help", no_argument, nullptr, 'h'},
+                           {"no-progress", no_argument, nullptr, 'Q'},
+                           {"only", required_argument, nullptr, 'O'},  {"trace", no_argument, nullptr, 'T'}, {"help", no_argument, nullptr, 'h'},
                            {nullptr, 0, nullptr, 0}};
     int c;
     while ((c = getopt_long(argc, argv, "j:h", opts, nullptr)) != -1) {
@@ -237,6 +243,11 @@ int main(int argc, char** argv) {
             case 'o': o.out_dir = optarg; break;
             case 'P': o.pictures = false; break;
             case 'Q': o.progress = false; break;
+            case 'O':
+                o.only = static_cast<int>(std::strtol(optarg, &end, 10));
+                if (*end || o.only < 1) { std::fprintf(stderr, "experiments: --only \"%s\": need K >= 1\n", optarg); return 2; }
+                break;
+            case 'T': o.trace = true; break;
             case 'h': usage(stdout); return 0;
             default: usage(stderr); return 2;
         }
