@@ -248,3 +248,64 @@ TEST(SimWorld, PlacementRejectsPosesThroughWalls) {
     EXPECT_FALSE(w.place_ball(0, 55));
     EXPECT_TRUE(w.place_ball(0, 50));
 }
+
+namespace {
+
+// Ground-truth forward: approach the ball, take it in the fork, turn to the goal, shoot.
+// Returns the time of the first goal, or -1; shot_from_cm: the ball's distance to the goal line
+// when it left the fork last.
+Micros scripted_forward(World& w, Micros limit_us, double& shot_from_cm) {
+    shot_from_cm = -1;
+    const double pocket = World::pocket_x_cm(w.config());
+    int phase = 0;  // 0 approach, 1 turn, 2 run, 3 coast
+    Micros t = w.now_us();
+    while (t < limit_us && w.truth().goals == 0) {
+        const auto& s = w.truth();
+        const double c = std::cos(s.robot.theta_rad), sn = std::sin(s.robot.theta_rad);
+        auto bearing = [&](double x, double y) {
+            const double dx = x - s.robot.x_cm, dy = y - s.robot.y_cm;
+            return std::atan2(-sn * dx + c * dy, c * dx + sn * dy);
+        };
+        double v = 0, rot = 0;
+        if (phase == 0) {
+            const double b = bearing(s.ball_x_cm, s.ball_y_cm);
+            rot = std::clamp(2.0 * b, -0.8, 0.8);
+            v = std::fabs(b) < 0.25 ? 18 : 0;
+            if (s.ball_held) phase = 1;
+        } else if (phase == 1) {
+            const double b = bearing(100, 0);
+            rot = std::clamp(1.5 * b, -0.9, 0.9);
+            if (!s.ball_held) phase = 0;
+            if (std::fabs(b) < 0.04) phase = 2;
+        } else if (phase == 2) {
+            v = 75;
+            if (!s.ball_held) phase = 0;
+            if (s.trans_cm_s > 45 || 90 - (s.robot.x_cm + pocket * c) < 45) phase = 3;
+        } else {
+            v = 0;
+            if (std::hypot(s.ball_vx_cm_s, s.ball_vy_cm_s) < 1 && s.trans_cm_s == 0) phase = 0;
+        }
+        const bool held = w.truth().ball_held;
+        w.command(v, rot, t);
+        t += 58'824;
+        w.advance_to(t);
+        if (held && !w.truth().ball_held) shot_from_cm = 90 - w.truth().ball_x_cm;
+    }
+    return w.truth().first_goal_us;
+}
+
+}  // namespace
+
+TEST(SimWorld, ScriptedForwardTakesTheBallTurnsAndScores) {
+    const double layouts[2][5] = {{-40, 20, 0, 20, -30}, {-60, -30, M_PI / 2, 10, 35}};
+    for (const auto& l : layouts) {
+        World w(WorldConfig{});
+        ASSERT_TRUE(w.place_robot(Pose2{l[0], l[1], l[2]}));
+        ASSERT_TRUE(w.place_ball(l[3], l[4]));
+        double shot_from_cm;
+        const Micros goal = scripted_forward(w, 60'000'000, shot_from_cm);
+        EXPECT_GT(goal, 0) << l[0] << "," << l[1];
+        EXPECT_GT(shot_from_cm, 20.0) << "the ball was shot, not pushed in";
+        EXPECT_FALSE(w.truth().stuck);
+    }
+}
