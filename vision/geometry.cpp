@@ -51,6 +51,27 @@ FloorFix locate(const CameraModel& cam, float u, float v, float plane_z_cm) {
     return fix;
 }
 
+FloorFix locate_sphere_edge(const CameraModel& cam, float u, float v, float radius_cm, bool bottom) {
+    const float f = focal_px(cam);
+    const float cu = 0.5f * static_cast<float>(cam.width_px - 1);
+    const float cv = 0.5f * static_cast<float>(cam.height_px - 1);
+    const Eigen::Vector3f d = camera_axes(cam) * Eigen::Vector3f(1.0f, -(u - cu) / f, -(v - cv) / f);
+    FloorFix fix;
+    fix.bearing_deg = std::atan2(d.y(), d.x()) / kDegToRad;
+    // In the vertical plane of the ray: lens at height h, ray depression a, sphere centre at
+    // horizontal distance X and height r. The ray is tangent when the centre lies r from it:
+    // -X sin a + (h - r) cos a = -r (ray below the centre, lower edge) or +r (upper edge).
+    const float horiz = std::hypot(d.x(), d.y());
+    const float a = std::atan2(-d.z(), horiz);
+    const float h = cam.mount_height_cm, r = radius_cm;
+    if (a <= 1e-4f) return fix;  // at or above the horizon: no finite solution
+    const float x = ((h - r) * std::cos(a) + (bottom ? r : -r)) / std::sin(a);
+    if (x <= 0) return fix;
+    fix.distance_cm = x;
+    fix.hit = true;
+    return fix;
+}
+
 bool project(const CameraModel& cam, float x_cm, float y_cm, float z_cm, float& u, float& v) {
     const Eigen::Vector3f rel = Eigen::Vector3f(x_cm, y_cm, z_cm) -
                                 Eigen::Vector3f(cam.mount_x_cm, cam.mount_y_cm, cam.mount_height_cm);

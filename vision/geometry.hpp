@@ -16,6 +16,12 @@ struct FloorFix {
 // (0 = floor, ball radius for the ball's centre).
 FloorFix locate(const CameraModel& cam, float u, float v, float plane_z_cm);
 
+// A sphere of radius_cm resting on the floor, seen by the ray through (u, v) grazing its
+// silhouette: its lowest image edge (bottom = true) or highest (false). distance_cm is the
+// floor distance from the camera's foot point to the point below the sphere's centre. Used when
+// the ball's region is cut by the image border, where its centroid is no longer its centre.
+FloorFix locate_sphere_edge(const CameraModel& cam, float u, float v, float radius_cm, bool bottom);
+
 // Work-image pixel -> capture pixel for a resize factor (centre of the box it averaged).
 inline float work_to_capture(float w, int factor) {
     return (w + 0.5f) * static_cast<float>(factor) - 0.5f;

@@ -82,6 +82,23 @@ void Pipeline::observe(int region, float plane_z_cm, bool use_bottom, ObjectObse
     o.range_ok = fix.hit;
 }
 
+void Pipeline::observe_ball(int region, ObjectObservation& o) const {
+    observe(region, cfg_.ball_radius_cm, false, o);
+    // A ball cut by the top or bottom border has its centroid off its centre: range it from the
+    // silhouette edge that is still in view (the tangent ray), keep the centroid's bearing.
+    const Region& g = regions_.regions()[region];
+    const bool cut_top = g.y0 == 0, cut_bottom = g.y1 == map_.height - 1;
+    if (cut_top == cut_bottom) return;
+    const float f = static_cast<float>(cfg_.resize_factor);
+    const float u = work_to_capture(o.cx, cfg_.resize_factor);
+    const float v = cut_top ? (static_cast<float>(g.y1) + 1.0f) * f - 0.5f : static_cast<float>(g.y0) * f - 0.5f;
+    const FloorFix fix = locate_sphere_edge(cfg_.camera, u, v, cfg_.ball_radius_cm, cut_top);
+    if (fix.hit) {
+        o.distance_cm = fix.distance_cm;
+        o.range_ok = true;
+    }
+}
+
 void Pipeline::segment(std::int64_t t_us, Percept& out) {
     out = Percept{};
     out.t_us = t_us;
@@ -92,7 +109,7 @@ void Pipeline::segment(std::int64_t t_us, Percept& out) {
     const int ball = regions_.largest(kBallIndex, cfg_.min_area_px[kBallIndex]);
     const int goal = regions_.largest(kGoalIndex, cfg_.min_area_px[kGoalIndex]);
     const int line = regions_.largest(kLineIndex, cfg_.min_area_px[kLineIndex]);
-    if (ball >= 0) observe(ball, cfg_.ball_radius_cm, false, out.ball);
+    if (ball >= 0) observe_ball(ball, out.ball);
     if (goal >= 0) observe(goal, 0.0f, true, out.goal);
     if (line >= 0) {
         observe(line, cfg_.line_height_cm, false, out.line);
