@@ -23,9 +23,10 @@ void LinearClassifier::classify(View<const Rgb8> rgb, View<const Huv8> huv,
             for (int i = 0; i < num_active_; ++i) {
                 const int k = active_[i];
                 const ClassThresholds& c = t_.cls[k];
-                if (in_range(p[x].r, c.lo[kR], c.hi[kR]) && in_range(p[x].g, c.lo[kG], c.hi[kG]) &&
-                    in_range(p[x].b, c.lo[kB], c.hi[kB]) && in_range(q[x].h, c.lo[kH], c.hi[kH]) &&
-                    in_range(q[x].u, c.lo[kU], c.hi[kU]) && in_range(q[x].v, c.lo[kV], c.hi[kV]))
+                // Chroma first: most background pixels (grey walls, floor) fail it at once.
+                if (in_range(q[x].u, c.lo[kU], c.hi[kU]) && in_range(q[x].v, c.lo[kV], c.hi[kV]) &&
+                    in_range(q[x].h, c.lo[kH], c.hi[kH]) && in_range(p[x].r, c.lo[kR], c.hi[kR]) &&
+                    in_range(p[x].g, c.lo[kG], c.hi[kG]) && in_range(p[x].b, c.lo[kB], c.hi[kB]))
                     m = static_cast<std::uint8_t>(m | (1u << k));
             }
             o[x] = m;
