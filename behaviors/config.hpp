@@ -32,6 +32,13 @@ struct BehaviorConfig {
     // ---- finding ball / finding goal: turn on the spot toward the remembered side ----
     float ball_search_rot_deg_s = 50.0f;
     float goal_search_rot_deg_s = 30.0f;   // slower: the ball is only held by a fixed gripper
+    // A search that has turned a whole circle (plus search_wander_margin_us) without the target
+    // in view drives straight on for search_wander_us, then turns again: from a wall or a far
+    // corner the target can be out of the camera's range, or a wall cuts the turn short. The
+    // avoid layer still stops the straight leg at a wall. search_wander_us = 0: turn only.
+    std::int64_t search_wander_us = 1500000;
+    std::int64_t search_wander_margin_us = 1000000;
+    float search_wander_mm_s = 250.0f;
 
     // ---- approaching ball: centre it and drive onto it ----
     float approach_max_mm_s = 400.0f;      // far from the ball

@@ -54,6 +54,7 @@ void Controller::reset() {
     stats_ = ControllerStats{};
     search_drawn_ = Side::unknown;
     search_source_ = -1;
+    search_since_us_ = wander_until_us_ = first_step_us_ = -1;
     shot_start_us_ = shot_kick_end_us_ = shot_end_us_ = -1;
     shot_mm_s_ = 0;
     shot_goal_cm_ = 0;
@@ -74,11 +75,29 @@ void Controller::reset() {
 // Search module: turn on the spot toward its input side. A centred last sighting means "it was
 // straight ahead and is gone": turn toward the last lateral side; no side at all: a random one,
 // drawn once per search so the robot does not dither.
-void Controller::command_search(Side side, Side lateral, float rot_deg_s, bool goal_input, MotionCommand& out) {
+void Controller::command_search(Side side, Side lateral, float rot_deg_s, bool goal_input, std::int64_t now_us,
+                                MotionCommand& out) {
     const int source = goal_input ? 1 : 0;
     if (source != search_source_) {
         search_source_ = source;
         search_drawn_ = Side::unknown;
+    }
+    // Out of sight for a whole circle of turning (avoid manoeuvres included): a straight leg,
+    // then at least another circle of turning before the next.
+    const Sighting& target = goal_input ? memory_.goal : memory_.ball;
+    if (cfg_.search_wander_us > 0 && rot_deg_s > 0) {
+        const auto circle_us = static_cast<std::int64_t>(360.0f / rot_deg_s * 1e6f) + cfg_.search_wander_margin_us;
+        const std::int64_t lost_since = target.last_seen_us >= 0 ? target.last_seen_us : first_step_us_;
+        if (search_since_us_ < lost_since) search_since_us_ = lost_since;
+        if (now_us >= wander_until_us_ && now_us - search_since_us_ >= circle_us) {
+            wander_until_us_ = now_us + cfg_.search_wander_us;
+            search_since_us_ = wander_until_us_;
+        }
+        if (now_us < wander_until_us_) {
+            out.trans_mm_s = static_cast<std::int32_t>(std::lround(cfg_.search_wander_mm_s));
+            out.rot_deg_s = 0;
+            return;
+        }
     }
     Side s = side == Side::centre ? lateral : side;
     if (s == Side::unknown || s == Side::centre) {
@@ -160,6 +179,7 @@ void Controller::start_manoeuvre(std::int64_t now_us, Side turn_to, bool escape)
 }
 
 MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bool base_stalled) {
+    if (first_step_us_ < 0) first_step_us_ = now_us;
     memory_.update(p, now_us, cfg_);
     ArbiterReport r;
     r.t_us = p.t_us;
@@ -290,10 +310,10 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
     out.t_us = p.t_us;
     switch (winner) {
         case Behaviour::finding_ball:
-            command_search(memory_.ball.side, memory_.ball.lateral, cfg_.ball_search_rot_deg_s, false, out);
+            command_search(memory_.ball.side, memory_.ball.lateral, cfg_.ball_search_rot_deg_s, false, now_us, out);
             break;
         case Behaviour::finding_goal:  // runs the search module on its suppressing input
-            command_search(memory_.goal.side, memory_.goal.lateral, cfg_.goal_search_rot_deg_s, true, out);
+            command_search(memory_.goal.side, memory_.goal.lateral, cfg_.goal_search_rot_deg_s, true, now_us, out);
             break;
         case Behaviour::approaching_ball: command_servo(false, out); break;
         case Behaviour::approaching_goal: command_servo(true, out); break;  // on its suppressing input

@@ -104,7 +104,8 @@ public:
     const BehaviorConfig& config() const { return cfg_; }
 
 private:
-    void command_search(Side side, Side lateral, float rot_deg_s, bool goal_input, MotionCommand& out);
+    void command_search(Side side, Side lateral, float rot_deg_s, bool goal_input, std::int64_t now_us,
+                        MotionCommand& out);
     void command_servo(bool goal_input, MotionCommand& out);
     bool avoid_running(std::int64_t now_us) const { return avoid_start_us_ >= 0 && now_us < avoid_end_us_; }
     bool shot_running(std::int64_t now_us) const { return shot_start_us_ >= 0 && now_us < shot_end_us_; }
@@ -120,6 +121,9 @@ private:
     // search module: the random side drawn for the current search, kept until it ends
     Side search_drawn_ = Side::unknown;
     int search_source_ = -1;  // 0 ball, 1 goal: a new source draws a new side
+    std::int64_t search_since_us_ = -1;  // start of the current turn of the search
+    std::int64_t wander_until_us_ = -1;  // straight leg of the search until then
+    std::int64_t first_step_us_ = -1;    // time of the first step since reset
     // shot timers: kick until shot_kick_end_us_, then brake until shot_end_us_
     std::int64_t shot_start_us_ = -1, shot_kick_end_us_ = -1, shot_end_us_ = -1;
     float shot_mm_s_ = 0;

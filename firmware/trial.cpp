@@ -30,6 +30,13 @@ namespace {
 constexpr double kSituationCm = 10.0;  // front this close to a wall: an avoiding situation
 constexpr double kClearCm = 18.0;      // ...that ends when it is this far again
 constexpr double kTouchCm = 0.75;      // closer than this: touching the wall
+// Stuck = pinned: for kPinnedWindowS seconds the robot stayed within kPinnedCm of one position
+// and kPinnedDeg of one heading. The World's own TrueState::stuck (blocked for 3 s while driven)
+// is not used: it also fires while the robot slides along a wall it touches, or reverses out
+// of a start cell 1 cm from a side wall, i.e. while it frees itself.
+constexpr double kPinnedWindowS = 10.0;
+constexpr double kPinnedCm = 5.0;
+constexpr double kPinnedDeg = 15.0;
 
 // Distance from a field point to the nearest wall; the goal mouth is open (no wall there).
 double wall_distance(const hal::sim::FieldConfig& f, double x, double y) {
@@ -95,6 +102,9 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
     const double period_s = static_cast<double>(cfg.loop.period_us) * 1e-6;
     const std::uint64_t max_cycles = static_cast<std::uint64_t>(spec.timeout_us / cfg.loop.period_us);
     bool in_situation = false, touched = false;
+    // The pinned test: where the robot last left the kPinnedCm / kPinnedDeg neighbourhood.
+    hal::sim::Pose2 anchor = poses.robot;
+    hal::Micros anchor_us = world.truth().t_us;
     out.outcome = Outcome::timeout;
     for (std::uint64_t c = 0; c < max_cycles; ++c) {
         firmware.run_cycle();
@@ -145,9 +155,17 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
             out.outcome = Outcome::goal;
             break;
         }
-        if (t.stuck) {
-            out.outcome = Outcome::stuck;
-            break;
+        {
+            double dth = std::fabs(t.robot.theta_rad - anchor.theta_rad);
+            if (dth > M_PI) dth = 2 * M_PI - dth;
+            if (std::hypot(t.robot.x_cm - anchor.x_cm, t.robot.y_cm - anchor.y_cm) >= kPinnedCm ||
+                dth * 180 / M_PI >= kPinnedDeg) {
+                anchor = t.robot;
+                anchor_us = t.t_us;
+            } else if (static_cast<double>(t.t_us - anchor_us) * 1e-6 >= kPinnedWindowS) {
+                out.outcome = Outcome::stuck;
+                break;
+            }
         }
         if (!t.ball_in_play) {
             out.outcome = Outcome::ball_out;
