@@ -2,11 +2,13 @@
 // 17 Hz cycle, and how much faster than real time the world + camera + base run.
 #include <benchmark/benchmark.h>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
-#include <vector>
 
 #include "hal/sim/sim_base.hpp"
 #include "hal/sim/sim_camera.hpp"
@@ -46,6 +48,45 @@ void BM_RenderGeometry(benchmark::State& st) {
     }
 }
 BENCHMARK(BM_RenderGeometry)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// Peer: the classic way to draw a camera's view of a plane, OpenCV's warpPerspective of a top
+// view of the floor through the floor-to-image homography. It draws the floor only (no walls,
+// goal, ball, labels or shading), so it is a lower bound for any renderer of this scene.
+void BM_PeerOpenCvFloorWarp(benchmark::State& st) {
+    const WorldConfig w;
+    const vision::CameraModel m;
+    cv::Mat top(static_cast<int>(w.field.width_cm), static_cast<int>(w.field.length_cm + w.field.goal_depth_cm),
+                CV_8UC3, cv::Scalar(58, 118, 62));
+    cv::randu(top, cv::Scalar(50, 110, 55), cv::Scalar(66, 126, 70));
+    cv::Mat out(120, 160, CV_8UC3);
+    const double f = 80.0 / std::tan(m.hfov_deg * M_PI / 360), t = m.tilt_deg * M_PI / 180;
+    int k = 0;
+    for (auto _ : st) {
+        const SceneState s = scene(k++);
+        const double c = std::cos(s.robot.theta_rad), sn = std::sin(s.robot.theta_rad);
+        // top-view pixel (col, row) -> field (col - 90, row - 60) -> lens-relative robot frame
+        // -> camera (forward F, left L, up U) -> OpenCV (x = -L, y = -U, z = F) -> pixels.
+        cv::Matx33d T(1, 0, -w.field.length_cm / 2, 0, 1, -w.field.width_cm / 2, 0, 0, 1);
+        cv::Matx33d Rw(c, sn, -(c * s.robot.x_cm + sn * s.robot.y_cm) - m.mount_x_cm,
+                       -sn, c, -(-sn * s.robot.x_cm + c * s.robot.y_cm) - m.mount_y_cm,
+                       0, 0, -m.mount_height_cm);  // rows: rel x, rel y, rel z (z = 0 - h)
+        cv::Matx33d Cam(std::cos(t), 0, std::sin(t),   // F
+                        0, 1, 0,                       // L
+                        -std::sin(t), 0, std::cos(t)); // U
+        cv::Matx33d Cv(0, -1, 0, 0, 0, -1, 1, 0, 0);
+        cv::Matx33d K(f, 0, 79.5, 0, f, 59.5, 0, 0, 1);
+        const cv::Matx33d H = K * Cv * Cam * Rw * T;
+        cv::warpPerspective(top, out, cv::Mat(H), out.size(), cv::INTER_NEAREST);
+        benchmark::DoNotOptimize(out.data);
+    }
+    // Sanity of the peer: the floor covers most of the view (a wrong homography would map
+    // most pixels off the top view and make the peer look cheaper than it is).
+    int floor_px = 0;
+    for (int y = 0; y < out.rows; ++y)
+        for (int x = 0; x < out.cols; ++x) floor_px += out.at<cv::Vec3b>(y, x)[1] > 100;
+    st.counters["floor_fraction"] = floor_px / 19200.0;
+}
+BENCHMARK(BM_PeerOpenCvFloorWarp)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 void frame_bench(benchmark::State& st, const CameraSimConfig& c) {
     World w(WorldConfig{});
@@ -140,6 +181,7 @@ BENCHMARK(BM_SimSecondClean)->Unit(benchmark::kMicrosecond)->Repetitions(5)->Rep
 // shared: wall time under load is up to 2x the CPU time, CPU time is what a trial costs).
 class Collect : public benchmark::ConsoleReporter {
 public:
+    Collect() : ConsoleReporter(OO_Tabular) {}  // no colour codes in front of the summary
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& r : runs)
             if (r.aggregate_name == "median") median_us[r.benchmark_name()] = r.GetAdjustedCPUTime();
@@ -157,12 +199,8 @@ double get(const Collect& c, const char* name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    // Plain text, so the summary lines start at the line start.
-    std::vector<char*> args(argv, argv + argc);
-    char no_color[] = "--benchmark_color=false";  // (only honoured by Initialize's flag parser)
-    args.insert(args.begin() + 1, no_color);
-    int n = static_cast<int>(args.size());
-    benchmark::Initialize(&n, args.data());
+    cv::setNumThreads(1);  // CPU time counts this thread only: keep the peer on it too
+    benchmark::Initialize(&argc, argv);
     Collect rep;
     benchmark::RunSpecifiedBenchmarks(&rep);
     const double render = get(rep, "BM_RenderGeometry"), clean = get(rep, "BM_FrameClean");
@@ -170,7 +208,10 @@ int main(int argc, char** argv) {
     const double sec_def = get(rep, "BM_SimSecondDefault"), sec_clean = get(rep, "BM_SimSecondClean");
     const double world_sec = get(rep, "BM_WorldSecond");
     const double steps_per_frame = 1e6 / 17.0 / 1000.0;
+    const double peer = get(rep, "BM_PeerOpenCvFloorWarp");
     std::printf("bench: sim.render_geometry_us %.1f us\n", render);
+    std::printf("bench: sim.peer_opencv_floor_warp_us %.1f us\n", peer);
+    std::printf("bench: sim.render_over_opencv_floor_warp %.2f x\n", render / peer);
     std::printf("bench: sim.frame_clean_us %.1f us\n", clean);
     std::printf("bench: sim.frame_default_us %.1f us\n", def);
     std::printf("bench: sim.physics_step_us %.3f us\n", step);
