@@ -204,10 +204,14 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
     } else {
         static_since_us_ = -1;
     }
-    prev_ball_ = p.ball;
-    prev_goal_ = p.goal;
-    prev_line_ = p.line;
-    prev_valid_ = true;
+    // The comparison frame is the first of the still run, not the previous frame: backing away
+    // from a wall moves its line by under a pixel a frame, which is no stall.
+    if (static_since_us_ < 0 || stall_due) {
+        prev_ball_ = p.ball;
+        prev_goal_ = p.goal;
+        prev_line_ = p.line;
+        prev_valid_ = true;
+    }
     if (stall_due) {
         stalled_since_us_ = -1;
         static_since_us_ = -1;
@@ -334,7 +338,13 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
         case Behaviour::none:
         case Behaviour::count: break;
     }
-    if (winner != Behaviour::finding_ball && winner != Behaviour::finding_goal) search_source_ = -1;
+    // A search interrupted by the avoid layer keeps its source and, where it had to draw a
+    // random side, continues on the side the manoeuvre turned to (away from the wall).
+    if (winner == Behaviour::avoiding) {
+        if (avoid_rot_deg_s_ != 0) search_drawn_ = avoid_rot_deg_s_ > 0 ? Side::left : Side::right;
+    } else if (winner != Behaviour::finding_ball && winner != Behaviour::finding_goal) {
+        search_source_ = -1;
+    }
     out.trans_mm_s = static_cast<std::int32_t>(clampf(static_cast<float>(out.trans_mm_s), cfg_.max_trans_mm_s));
     out.rot_deg_s = static_cast<std::int32_t>(clampf(static_cast<float>(out.rot_deg_s), cfg_.max_rot_deg_s));
     // Carrying the ball, the speed comes down no faster than the fork's lip can hold it (the
