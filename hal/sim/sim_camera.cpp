@@ -78,7 +78,8 @@ CaptureStatus SimCamera::capture(CameraFrame& out, Micros now_us) {
     std::int64_t k;
     Micros t_mid;
     if (cfg_.frame_period_us > 0) {
-        k = floor_div(now_us - cfg_.latency_us, cfg_.frame_period_us);
+        // Before the first frame could have arrived (now < latency) frame 0 stands in.
+        k = std::max<std::int64_t>(0, floor_div(now_us - cfg_.latency_us, cfg_.frame_period_us));
         t_mid = k * cfg_.frame_period_us;
         if (k == cached_index_) {
             out = cached_;
