@@ -25,6 +25,7 @@ void HalSet::clear() {
 
 bool HalSet::init(const Config& cfg_in, hal::Micros now_us, std::string& error) {
     clear();
+    started_us_ = now_us;
     Config cfg = cfg_in;
     cfg.apply_camera_model();
     char buf[256];

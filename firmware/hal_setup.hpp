@@ -41,6 +41,7 @@ public:
     hal::p2os::PioneerEmulator* emulator() { return emu_.get(); }  // port=emulator only
     hal::hil::SteppedBase* serial_base() { return stepped_.get(); }
     hal::hil::OdometryCamera* odometry_camera() { return odo_camera_.get(); }
+    hal::Micros started_us() const { return started_us_; }  // now_us given to the last init()
     // Orderly exit: the P2OS driver's ENABLE 0 then CLOSE (polled, the emulator stepped, up to
     // timeout on clock).
     void shutdown(hal::Clock& clock, hal::Micros timeout_us);
@@ -62,6 +63,7 @@ private:
     std::unique_ptr<hal::hil::OdometryCamera> odo_camera_;
     hal::FrameSource* camera_ = nullptr;
     hal::RobotBase* base_ = nullptr;
+    hal::Micros started_us_ = 0;
 };
 
 }  // namespace fw

@@ -165,9 +165,10 @@ int main(int argc, char** argv) {
     }
     if (hal::sim::World* w = hal_set.world()) {
         const hal::sim::TrueState& t = w->truth();
+        const hal::Micros t0 = hal_set.started_us();  // the world starts at the clock's reading
         std::printf("simulated field: %.1f s, goals %u (first at %.1f s), ball held %s, robot %s\n",
-                    static_cast<double>(t.t_us) * 1e-6, t.goals,
-                    t.first_goal_us >= 0 ? static_cast<double>(t.first_goal_us) * 1e-6 : -1.0,
+                    static_cast<double>(t.t_us - t0) * 1e-6, t.goals,
+                    t.first_goal_us >= 0 ? static_cast<double>(t.first_goal_us - t0) * 1e-6 : -1.0,
                     t.ball_held ? "yes" : "no", t.stuck ? "stuck" : "free");
     }
     return 0;

@@ -30,6 +30,10 @@ const char* check_config(const OdometryCameraConfig& c, const hal::sim::WorldCon
                       c.ball_y_cm);
         return buf;
     }
+    if (!(c.leave_margin_cm >= 0) || c.leave_margin_cm > 1000) {
+        std::snprintf(buf, n, "leave_margin_cm=%g: not in [0, 1000]", c.leave_margin_cm);
+        return buf;
+    }
     if (c.max_extrapolation_us < 0) {
         std::snprintf(buf, n, "max_extrapolation_us=%lld: negative", static_cast<long long>(c.max_extrapolation_us));
         return buf;
@@ -62,7 +66,12 @@ OdometryCamera::OdometryCamera(RobotBase& base, const hal::sim::WorldConfig& wor
       cam_cfg_(camera),
       geometry_(world),
       render_(geometry_, camera),
-      ball_(world) {}
+      ball_(world) {
+    allowed_ = world;
+    allowed_.field.length_cm += 2 * cfg_.leave_margin_cm;
+    allowed_.field.width_cm += 2 * cfg_.leave_margin_cm;
+    allowed_.field.goal_width_cm += 2 * cfg_.leave_margin_cm;  // the goal box is in the area too
+}
 
 void OdometryCamera::place_ball(double x_cm, double y_cm, Micros t_us) {
     ball_.place(x_cm, y_cm, pose_, t_us);
@@ -95,6 +104,10 @@ CaptureStatus OdometryCamera::capture(CameraFrame& out, Micros now_us) {
         p.theta_rad = std::remainder(p.theta_rad + w_rad_s * dt, 2 * M_PI);
     }
     pose_ = p;
+    if (!hal::sim::World::robot_fits(allowed_, pose_)) {
+        ++outside_frames_;
+        return CaptureStatus::dropped;
+    }
     if (!started_) {
         ball_.place(cfg_.ball_x_cm, cfg_.ball_y_cm, pose_, t_frame);
         started_ = true;

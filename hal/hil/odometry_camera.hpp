@@ -25,6 +25,10 @@ struct OdometryCameraConfig {
     // The newest odometry report is moved forward to the frame's instant with the reported wheel
     // speeds, but never by more than this (a stale report after a link loss stays put).
     Micros max_extrapolation_us = 200'000;
+    // The virtual walls do not stop a real robot, so the field (grown by this margin on every
+    // side) is the area it may use: with any part of it farther out, capture() fails and the
+    // firmware's safe state holds the motors at zero until it is carried back or restarted.
+    double leave_margin_cm = 10;
 };
 
 // nullptr when usable; else a message naming the bad field, written into buf.
@@ -45,8 +49,10 @@ public:
 
     // Polls the base, moves the virtual ball to the frame instant (now - camera latency) and
     // renders the field from the odometry pose. The base's link being down is not a camera
-    // fault: the frame shows the last known pose (the actuate stage handles the link).
+    // fault: the frame shows the last known pose (the actuate stage handles the link). A pose
+    // outside the field plus leave_margin_cm gives CaptureStatus::dropped (no frame).
     CaptureStatus capture(CameraFrame& out, Micros now_us) override;
+    std::uint64_t outside_frames() const { return outside_frames_; }
 
     // Puts the virtual ball back at rest (field frame) and the pose history at t_us.
     void place_ball(double x_cm, double y_cm, Micros t_us);
@@ -65,6 +71,7 @@ private:
     OdometryCameraConfig cfg_;
     hal::sim::CameraSimConfig cam_cfg_;
     hal::sim::World geometry_;  // never stepped: the field the renderer and the camera use
+    hal::sim::WorldConfig allowed_;  // the field grown by leave_margin_cm
     hal::sim::SimCamera render_;
     VirtualBall ball_;
     BaseState st_;
@@ -75,6 +82,7 @@ private:
     bool started_ = false;
     hal::sim::LabelImage labels_;
     std::uint64_t frames_ = 0;
+    std::uint64_t outside_frames_ = 0;
 };
 
 }  // namespace hal::hil

@@ -129,6 +129,20 @@ bool VirtualBall::robot_contact(const Pose2& p, const BodySpeed& speed) {
     return true;
 }
 
+// A goal is the whole ball behind the goal line (held or not); each entry counts once, and
+// leaving needs the ball clear of the box by a centimetre, so one goal jittering on the line
+// counts once.
+void VirtualBall::update_goal() {
+    const double X = cfg_.field.length_cm / 2, r = cfg_.ball.radius_cm;
+    if (!was_in_goal_ && s_.x_cm - r > X) {
+        ++s_.goals;
+        was_in_goal_ = true;
+    } else if (was_in_goal_ && s_.x_cm - r < X - 1.0) {
+        was_in_goal_ = false;
+    }
+    s_.in_goal = s_.x_cm - r > X;
+}
+
 void VirtualBall::step(double dt, const Pose2& pose, const BodySpeed& speed, double fwd_accel) {
     const hal::sim::RobotConfig& rc = cfg_.robot;
     const double r = cfg_.ball.radius_cm;
@@ -162,6 +176,7 @@ void VirtualBall::step(double dt, const Pose2& pose, const BodySpeed& speed, dou
                 s_.held = false;
                 capture_armed_ = false;
             }
+            update_goal();
             return;
         }
     }
@@ -181,11 +196,7 @@ void VirtualBall::step(double dt, const Pose2& pose, const BodySpeed& speed, dou
     const bool contact = robot_contact(pose, speed);
     if (contact) walls();
 
-    // Goal: the whole ball behind the goal line.
-    const double X = cfg_.field.length_cm / 2;
-    s_.in_goal = s_.x_cm - r > X;
-    if (s_.in_goal && !was_in_goal_) ++s_.goals;
-    was_in_goal_ = s_.in_goal;
+    update_goal();
 
     const double c = std::cos(pose.theta_rad), sn = std::sin(pose.theta_rad);
     const double dx = s_.x_cm - pose.x_cm, dy = s_.y_cm - pose.y_cm;

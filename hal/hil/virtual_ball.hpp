@@ -43,6 +43,7 @@ public:
 private:
     void step(double dt, const hal::sim::Pose2& pose, const BodySpeed& speed, double fwd_accel);
     void walls();
+    void update_goal();
     bool robot_contact(const hal::sim::Pose2& pose, const BodySpeed& speed);
     void pocket_world(const hal::sim::Pose2& pose, double& x, double& y) const;
 

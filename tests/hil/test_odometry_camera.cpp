@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "firmware/config.hpp"
+#include "firmware/firmware.hpp"
 #include "hal/hil/odometry_camera.hpp"
 #include "hal/hil/virtual_ball.hpp"
 #include "hal/sim/render.hpp"
@@ -17,17 +18,24 @@ using hal::BaseState;
 using hal::Micros;
 using hal::sim::Pose2;
 
-// A base whose odometry the test sets.
+// A base whose odometry the test sets; it records what it is told.
 struct ScriptedBase final : hal::RobotBase {
     BaseState st;
-    int polls = 0;
-    hal::BaseStatus command(const hal::BaseCommand&, Micros) override { return hal::BaseStatus::ok; }
+    int polls = 0, stops = 0;
+    hal::BaseCommand last;
+    hal::BaseStatus command(const hal::BaseCommand& c, Micros) override {
+        last = c;
+        return hal::BaseStatus::ok;
+    }
     hal::BaseStatus poll(BaseState& out, Micros) override {
         ++polls;
         out = st;
         return hal::BaseStatus::ok;
     }
-    void stop(Micros) override {}
+    void stop(Micros) override {
+        ++stops;
+        last = hal::BaseCommand{};
+    }
 };
 
 fw::Config sim_cfg() {
@@ -130,6 +138,37 @@ TEST(OdometryCamera, StaleReportIsMovedToTheFrameInstantWithTheWheelSpeeds) {
     // A report far older than max_extrapolation_us is moved by that much only.
     ASSERT_EQ(cam.capture(f, now + 5'000'000), hal::CaptureStatus::ok);
     EXPECT_NEAR(cam.pose().y_cm, -30 + 2.0, 1e-6);
+}
+
+TEST(OdometryCamera, LeavingTheFieldFailsTheCaptureAndTheFirmwareHoldsZero) {
+    fw::Config c = sim_cfg();
+    ScriptedBase base;
+    hal::hil::OdometryCamera cam(base, c.sim.world, c.sim.camera, facing_ball_cfg());
+    static fw::Firmware firmware;  // big: static
+    hal::SimClock clk(1'000'000);
+    std::string err;
+    ASSERT_TRUE(firmware.init(c, clk, clk, cam, base, err)) << err;
+    base.st.t_us = clk.now_us();
+    firmware.run(3, nullptr);  // ball ahead: the behaviours drive toward it
+    EXPECT_GT(base.last.trans_mm_s, 0);
+    EXPECT_EQ(cam.outside_frames(), 0u);
+    // Odometry says the robot went 75 cm on, through the wall at y = +60 (the real robot is not
+    // stopped by a virtual wall): no frame, safe state, zero.
+    base.st.y_mm = 0;
+    base.st.x_mm = 750 + 10.0 * facing_ball_cfg().leave_margin_cm;
+    base.st.t_us = clk.now_us();
+    hal::CameraFrame f;
+    EXPECT_EQ(cam.capture(f, clk.now_us()), hal::CaptureStatus::dropped);
+    const int stops0 = base.stops;
+    firmware.run(5, nullptr);
+    EXPECT_EQ(base.stops, stops0 + 5);
+    EXPECT_EQ(base.last.trans_mm_s, 0);
+    EXPECT_EQ(base.last.rot_deg_s, 0);
+    EXPECT_EQ(cam.outside_frames(), 6u);
+    EXPECT_EQ(firmware.blackboard().faults.capture[static_cast<int>(hal::CaptureStatus::dropped)], 5u);
+    // Carried back inside: frames again.
+    base.st.x_mm = 200;
+    EXPECT_EQ(cam.capture(f, clk.now_us()), hal::CaptureStatus::ok);
 }
 
 // --- the virtual ball's kinematics ------------------------------------------------------------
