@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "vision/classifier.hpp"
@@ -13,6 +14,11 @@ namespace {
 constexpr float kFar = 1e9f;
 constexpr double kDeg = M_PI / 180.0;
 constexpr float kMapCell = 2.0f;  // cm
+
+// GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM, plain code elsewhere.
+typedef float v4f __attribute__((vector_size(16)));
+typedef int v4i __attribute__((vector_size(16)));
+static_assert(vision::kCaptureWidth % 8 == 0, "rows are processed 4 pixels at a time, at scale 1 and 2");
 
 // Cheap repeatable hash texture in [-1, 1].
 float hash_noise(int x, int y) {
@@ -42,6 +48,7 @@ Renderer::Renderer(const WorldConfig& world, const CameraSimConfig& cam) : w_(wo
     k_.resize(kCapturePixels);
     s_floor_.resize(kCapturePixels);
     floor_x_.resize(kCapturePixels);
+    inv_a_.resize(kCapturePixels);
     floor_y_.resize(kCapturePixels);
     const double ct = std::cos(m.tilt_deg * kDeg), st = std::sin(m.tilt_deg * kDeg);
     const double cp = std::cos(m.pan_deg * kDeg), sp = std::sin(m.pan_deg * kDeg);
@@ -59,6 +66,7 @@ Renderer::Renderer(const WorldConfig& world, const CameraSimConfig& cam) : w_(wo
             b_[i] = static_cast<float>(yr / hl);
             k_[i] = static_cast<float>(z / hl);
             s_floor_[i] = z < 0 ? static_cast<float>(-m.mount_height_cm / (z / hl)) : kFar;
+            inv_a_[i] = static_cast<float>(1.0 / (1.0 + (z / hl) * (z / hl)));
             floor_x_[i] = a_[i] * s_floor_[i];
             floor_y_[i] = b_[i] * s_floor_[i];
         }
@@ -115,6 +123,21 @@ void Renderer::lens_world(const SceneState& s, float& lx, float& ly) const {
     ly = static_cast<float>(s.robot.y_cm + sn * mx + c * my);
 }
 
+void Renderer::to_camera(const SceneState& s, double x, double y, double z, double& X, double& Y,
+                         double& Z) const {
+    const vision::CameraModel& m = cam_.model;
+    const double c = std::cos(s.robot.theta_rad), sn = std::sin(s.robot.theta_rad);
+    const double dx = x - s.robot.x_cm, dy = y - s.robot.y_cm;
+    const double rx = c * dx + sn * dy - m.mount_x_cm, ry = -sn * dx + c * dy - m.mount_y_cm;
+    const double rz = z - m.mount_height_cm;
+    const double cp = std::cos(m.pan_deg * kDeg), sp = std::sin(m.pan_deg * kDeg);
+    const double px = cp * rx + sp * ry, py = -sp * rx + cp * ry;
+    const double ct = std::cos(m.tilt_deg * kDeg), st = std::sin(m.tilt_deg * kDeg);
+    Z = ct * px + st * rz;    // forward
+    X = -py;                  // right
+    Y = -(-st * px + ct * rz);  // down
+}
+
 bool Renderer::project(const SceneState& s, double x, double y, double z, double& u,
                        double& v) const {
     const vision::CameraModel& m = cam_.model;
@@ -160,21 +183,27 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
         bu1 = W - 1;
         bv1 = H - 1;
     } else {
-        double umin = 1e9, umax = -1e9, vmin = 1e9, vmax = -1e9;
-        bool all = true;
-        for (int k = 0; k < 8 && all; ++k) {
-            double u, v;
-            if (!project(s, Cx + ((k & 1) ? r : -r), Cy + ((k & 2) ? r : -r), r + ((k & 4) ? r : -r), u, v)) {
-                all = false;
-                break;
-            }
-            umin = std::min(umin, u);
-            umax = std::max(umax, u);
-            vmin = std::min(vmin, v);
-            vmax = std::max(vmax, v);
-        }
+        // Exact extent of the sphere's outline: the image lines u = const whose planes through
+        // the lens touch the sphere solve (Z^2 - r^2) w^2 - 2 f X Z w + f^2 (X^2 - r^2) = 0,
+        // w = u - cx (camera X right, Y down, Z forward); likewise for v with Y.
+        double umin = 0, umax = 0, vmin = 0, vmax = 0;
+        double cxc, cyc, czc;
+        to_camera(s, Cx, Cy, r, cxc, cyc, czc);
+        const double rr = static_cast<double>(r) * r;
+        const double A = czc * czc - rr;
+        bool all = A > 1e-6 && czc > 0;
+        auto extent = [&](double q, double c0, double& lo, double& hi) {
+            const double Bq = -2 * f_ * q * czc, Cq = f_ * f_ * (q * q - rr);
+            const double disc = Bq * Bq - 4 * A * Cq;
+            if (disc < 0) return false;
+            const double sq = std::sqrt(disc);
+            lo = c0 + (-Bq - sq) / (2 * A);
+            hi = c0 + (-Bq + sq) / (2 * A);
+            return true;
+        };
+        if (all) all = extent(cxc, cx_, umin, umax) && extent(cyc, cy_, vmin, vmax);
         if (!all) {
-            // Part of the bounding cube is behind the lens: test the whole frame.
+            // The sphere reaches behind the lens plane: test the whole frame.
             bu1 = W - 1;
             bv1 = H - 1;
         } else if (umax >= 0 && umin < W * S && vmax >= 0 && vmin < H * S) {
@@ -202,25 +231,52 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
         ldz /= n;
     }
     const float amb = static_cast<float>(look.ambient);
-    const float shadow_r2 = (1.15f * r) * (1.15f * r);
+    const float shadow_r2 = (1.15f * r) * (1.15f * r), inv_shadow_r2 = 1.0f / shadow_r2;
     const float inv_cell = 1.0f / kMapCell;
     const float* fl = floor_light_.data();
     const int mnx = map_nx_;
     float* R = out.r.data();
     float* Gc = out.g.data();
     float* B = out.b.data();
+    // Local copies: stores through R/Gc/B could otherwise alias the member arrays and force
+    // reloads on every pixel.
+    const float floor_alb[3] = {floor_alb_[0], floor_alb_[1], floor_alb_[2]};
+    const float wall_alb[3] = {wall_alb_[0], wall_alb_[1], wall_alb_[2]};
+    const float line_alb[3] = {line_alb_[0], line_alb_[1], line_alb_[2]};
+    const float goal_alb[3] = {goal_alb_[0], goal_alb_[1], goal_alb_[2]};
+    const float ball_alb[3] = {ball_alb_[0], ball_alb_[1], ball_alb_[2]};
+    const float sky_alb[3] = {sky_alb_[0], sky_alb_[1], sky_alb_[2]};
+    const float* const ray_a = a_.data();
+    const float* const ray_b = b_.data();
+    const float* const ray_k = k_.data();
+    const float* const ray_sf = s_floor_.data();
+    const float* const ray_fx = floor_x_.data();
+    const float* const ray_fy = floor_y_.data();
+    const bool highlight = look.ball_highlight;
+    const float* const ray_inv_a = inv_a_.data();
+    const float inv_r = 1.0f / r;
 
     for (int v = 0; v < H; ++v) {
         const bool ball_row = v >= bv0 && v <= bv1;
         std::uint8_t* lab_row = labels ? labels->row(v * S) : nullptr;
         std::uint8_t* lab_row2 = labels && S == 2 ? labels->row(v * S + 1) : nullptr;
-        for (int u = 0; u < W; ++u) {
+        auto put_label = [&](int u, std::uint8_t lab) {
+            if (!lab_row) return;
+            if (S == 1) {
+                lab_row[u] = lab;
+            } else {
+                lab_row[2 * u] = lab_row[2 * u + 1] = lab;
+                lab_row2[2 * u] = lab_row2[2 * u + 1] = lab;
+            }
+        };
+        // Any pixel: floor, walls, goal box, ball.
+        auto full = [&](int u) __attribute__((always_inline)) {
             const int i = v * W + u;
-            const float sf = s_floor_[i];
-            const float fxr = floor_x_[i], fyr = floor_y_[i];
+            const float sf = ray_sf[i];
+            const float fxr = ray_fx[i], fyr = ray_fy[i];
             const float fx = Lx + fxr * c - fyr * sn, fy = Ly + fxr * sn + fyr * c;
             float t, lr, lg, lb, aw = 0, bw = 0;
-            const float k = k_[i];
+            const float k = ray_k[i];
             std::uint8_t lab = 0;
             // x, y are inside the field or the goal box, so the map indices are in range.
             auto floor_at = [&](float x, float y) {
@@ -228,9 +284,9 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
                 float e = fl[iy * mnx + ix];
                 const float dx = x - Cx, dy = y - Cy, d2 = dx * dx + dy * dy;
                 if (d2 < shadow_r2) e *= 1.0f - 0.55f * (1.0f - d2 / shadow_r2);
-                lr = floor_alb_[0] * e;
-                lg = floor_alb_[1] * e;
-                lb = floor_alb_[2] * e;
+                lr = floor_alb[0] * e;
+                lg = floor_alb[1] * e;
+                lb = floor_alb[2] * e;
             };
             auto paint = [&](const float* alb, float e) {
                 lr = alb[0] * e;
@@ -241,7 +297,7 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
                 t = sf;
                 floor_at(fx, fy);
             } else {
-                const float a = a_[i], b = b_[i];
+                const float a = ray_a[i], b = ray_b[i];
                 aw = a * c - b * sn;
                 bw = a * sn + b * c;
                 const float tx = aw > 0 ? (X - Lx) / aw : aw < 0 ? (-X - Lx) / aw : kFar;
@@ -274,45 +330,46 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
                         }
                         z = h + k * t;
                         if (z > gh) {
-                            paint(sky_alb_, 0.8f);
+                            paint(sky_alb, 0.8f);
                         } else {
-                            paint(goal_alb_, e + 0.1f * z / gh);
+                            paint(goal_alb, e + 0.1f * z / gh);
                             lab = vision::kGoal;
                         }
                     }
                 } else if (z > wh) {
-                    paint(sky_alb_, 0.8f);
+                    paint(sky_alb, 0.8f);
                 } else {
                     const float e = 0.56f + 0.14f * z / wh;
                     if (z >= line_lo && z <= line_hi) {
-                        paint(line_alb_, e);
+                        paint(line_alb, e);
                         lab = vision::kLine;
                     } else {
-                        paint(wall_alb_, e);
+                        paint(wall_alb, e);
                     }
                 }
             }
             if (ball_row && u >= bu0 && u <= bu1) {
                 if (t == sf) {  // floor hit: the world direction was not needed until now
-                    aw = a_[i] * c - b_[i] * sn;
-                    bw = a_[i] * sn + b_[i] * c;
+                    aw = ray_a[i] * c - ray_b[i] * sn;
+                    bw = ray_a[i] * sn + ray_b[i] * c;
                 }
                 const float A = 1.0f + k * k;
                 const float Bq = aw * ocx + bw * ocy + k * ocz;
                 const float disc = Bq * Bq - A * cq;
                 if (disc >= 0) {
-                    const float sb = (Bq - std::sqrt(disc)) / A;
+                    const float inv_a = ray_inv_a[i];
+                    const float sb = (Bq - std::sqrt(disc)) * inv_a;
                     if (sb > 0 && sb < t) {
-                        const float nx = (aw * sb - ocx) / r, ny = (bw * sb - ocy) / r,
-                                    nz = (k * sb - ocz) / r;
+                        const float nx = (aw * sb - ocx) * inv_r, ny = (bw * sb - ocy) * inv_r,
+                                    nz = (k * sb - ocz) * inv_r;
                         const float ndl = std::max(0.0f, nx * ldx + ny * ldy + nz * ldz);
                         // Floor bounce and occlusion make the underside dimmer than ambient.
                         const float occ = 0.55f + 0.45f * (0.5f + 0.5f * nz);
                         float e = (amb * occ + (1.0f - amb) * 1.1f * ndl);
-                        paint(ball_alb_, e);
-                        if (look.ball_highlight) {
+                        paint(ball_alb, e);
+                        if (highlight) {
                             // Blinn highlight: view vector is minus the ray.
-                            const float il = 1.0f / std::sqrt(A);
+                            const float il = std::sqrt(inv_a);
                             float hx = ldx - aw * il, hy = ldy - bw * il, hz = ldz - k * il;
                             const float hn = 1.0f / std::sqrt(hx * hx + hy * hy + hz * hz);
                             const float ndh = std::max(0.0f, (nx * hx + ny * hy + nz * hz) * hn);
@@ -329,12 +386,34 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
             R[i] = lr;
             Gc[i] = lg;
             B[i] = lb;
-            if (lab_row) {
-                if (S == 1) {
-                    lab_row[u] = lab;
+            put_label(u, lab);
+        };
+        // Four pixels at a time find the plain floor hits (most of the image) with vector
+        // arithmetic; the rest, and anything the ball may cover, take the full path.
+        const int base = v * W;
+        for (int u0 = 0; u0 < W; u0 += 4) {
+            v4f fxr, fyr;
+            std::memcpy(&fxr, &ray_fx[base + u0], sizeof fxr);
+            std::memcpy(&fyr, &ray_fy[base + u0], sizeof fyr);
+            v4f fx = Lx + fxr * c - fyr * sn, fy = Ly + fxr * sn + fyr * c;
+            const v4i inside = (fx <= X) & (fx >= -X) & (fy <= Y) & (fy >= -Y);
+            fx = fx < -X ? -X : fx > X ? X : fx;  // keep the index conversion in range
+            fy = fy < -Y ? -Y : fy > Y ? Y : fy;
+            const v4i ix = __builtin_convertvector((fx + X) * inv_cell, v4i);
+            const v4i iy = __builtin_convertvector((fy + Y) * inv_cell, v4i);
+            const v4i idx = iy * mnx + ix;
+            const v4f dx = fx - Cx, dy = fy - Cy, d2 = dx * dx + dy * dy;
+            const v4f shade = d2 < shadow_r2 ? 1.0f - 0.55f * (1.0f - d2 * inv_shadow_r2) : 1.0f;
+            for (int j = 0; j < 4; ++j) {
+                const int u = u0 + j;
+                if (inside[j] && !(ball_row && u >= bu0 && u <= bu1)) {
+                    const float e = fl[idx[j]] * shade[j];
+                    R[base + u] = floor_alb[0] * e;
+                    Gc[base + u] = floor_alb[1] * e;
+                    B[base + u] = floor_alb[2] * e;
+                    put_label(u, 0);
                 } else {
-                    lab_row[2 * u] = lab_row[2 * u + 1] = lab;
-                    lab_row2[2 * u] = lab_row2[2 * u + 1] = lab;
+                    full(u);
                 }
             }
         }

@@ -39,6 +39,9 @@ public:
 
 private:
     void lens_world(const SceneState& s, float& lx, float& ly) const;
+    // Field point -> camera coordinates (X right, Y down, Z forward), cm.
+    void to_camera(const SceneState& s, double x, double y, double z, double& X, double& Y,
+                   double& Z) const;
     WorldConfig w_;
     CameraSimConfig cam_;
     double f_ = 0, cx_ = 0, cy_ = 0;
@@ -47,6 +50,7 @@ private:
     // horizontal distance at which the ray meets the floor (huge when it never does).
     std::vector<float> a_, b_, k_, s_floor_;
     std::vector<float> floor_x_, floor_y_;  // floor point relative to the lens, robot frame
+    std::vector<float> inv_a_;              // 1 / (1 + k^2): the ray's squared length inverted
     // Floor light times carpet texture on a 2 cm grid (field plus goal box).
     std::vector<float> floor_light_;
     int map_nx_ = 0, map_ny_ = 0;
