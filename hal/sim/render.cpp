@@ -258,17 +258,10 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
 
     for (int v = 0; v < H; ++v) {
         const bool ball_row = v >= bv0 && v <= bv1;
-        std::uint8_t* lab_row = labels ? labels->row(v * S) : nullptr;
-        std::uint8_t* lab_row2 = labels && S == 2 ? labels->row(v * S + 1) : nullptr;
-        auto put_label = [&](int u, std::uint8_t lab) {
-            if (!lab_row) return;
-            if (S == 1) {
-                lab_row[u] = lab;
-            } else {
-                lab_row[2 * u] = lab_row[2 * u + 1] = lab;
-                lab_row2[2 * u] = lab_row2[2 * u + 1] = lab;
-            }
-        };
+        // Labels go to a local row first: byte stores through an outside pointer may alias
+        // anything and would force the compiler to reload every value on every pixel.
+        std::uint8_t lab_buf[vision::kCaptureWidth];
+        auto put_label = [&](int u, std::uint8_t lab) { lab_buf[u] = lab; };
         // Any pixel: floor, walls, goal box, ball.
         auto full = [&](int u) __attribute__((always_inline)) {
             const int i = v * W + u;
@@ -415,6 +408,15 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
                 } else {
                     full(u);
                 }
+            }
+        }
+        if (labels) {
+            if (S == 1) {
+                std::memcpy(labels->row(v), lab_buf, static_cast<std::size_t>(W));
+            } else {
+                std::uint8_t* l0 = labels->row(2 * v);
+                for (int u = 0; u < W; ++u) l0[2 * u] = l0[2 * u + 1] = lab_buf[u];
+                std::memcpy(labels->row(2 * v + 1), l0, static_cast<std::size_t>(2 * W));
             }
         }
     }

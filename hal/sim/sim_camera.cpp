@@ -143,34 +143,39 @@ void SimCamera::finish(const Radiance& rad, std::int64_t frame_index, Micros t_u
     const float* G = rad.g.data();
     const float* B = rad.b.data();
     vision::Rgb8 grid_row[vision::kCaptureWidth];
+    const float* const vig = vignette_.data();
+    const float* const gdn = gamma_dn_;
+    const std::uint8_t* const gu8 = gamma_u8_;
+    const float* const sig = sigma_dn_;
+    const float* const gss = gauss_;
     float dn[3][vision::kCaptureWidth];
     auto index = [](float x) {
         const int i = static_cast<int>(x + 0.5f);
         return i > 4095 ? 4095 : i;
     };
     for (int v = 0; v < GH; ++v) {
-        vision::Rgb8* row = S == 1 ? out.image.row(v) : grid_row;
+        vision::Rgb8* row = grid_row;  // local: byte stores to the frame would alias everything
         const int base = v * GW;
         if (!noise && !yuyv) {
             for (int u = 0; u < GW; ++u) {
-                const float g = gain * vignette_[base + u];
-                row[u] = vision::Rgb8{gamma_u8_[index(R[base + u] * g)], gamma_u8_[index(G[base + u] * g)],
-                                      gamma_u8_[index(B[base + u] * g)]};
+                const float g = gain * vig[base + u];
+                row[u] = vision::Rgb8{gu8[index(R[base + u] * g)], gu8[index(G[base + u] * g)],
+                                      gu8[index(B[base + u] * g)]};
             }
         } else {
             for (int u = 0; u < GW; ++u) {
-                const float g = gain * vignette_[base + u];
+                const float g = gain * vig[base + u];
                 const int ir = index(R[base + u] * g), ig = index(G[base + u] * g), ib = index(B[base + u] * g);
-                dn[0][u] = gamma_dn_[ir];
-                dn[1][u] = gamma_dn_[ig];
-                dn[2][u] = gamma_dn_[ib];
+                dn[0][u] = gdn[ir];
+                dn[1][u] = gdn[ig];
+                dn[2][u] = gdn[ib];
                 if (noise) {
                     st ^= st << 13;
                     st ^= st >> 7;
                     st ^= st << 17;
-                    dn[0][u] += sigma_dn_[ir] * gauss_[(st >> 4) & 4095];
-                    dn[1][u] += sigma_dn_[ig] * gauss_[(st >> 16) & 4095];
-                    dn[2][u] += sigma_dn_[ib] * gauss_[(st >> 28) & 4095];
+                    dn[0][u] += sig[ir] * gss[(st >> 4) & 4095];
+                    dn[1][u] += sig[ig] * gss[(st >> 16) & 4095];
+                    dn[2][u] += sig[ib] * gss[(st >> 28) & 4095];
                 }
             }
             if (!yuyv) {
@@ -196,7 +201,9 @@ void SimCamera::finish(const Radiance& rad, std::int64_t frame_index, Micros t_u
                 }
             }
         }
-        if (S == 2) {
+        if (S == 1) {
+            std::memcpy(out.image.row(v), grid_row, sizeof(vision::Rgb8) * vision::kCaptureWidth);
+        } else {
             vision::Rgb8* a = out.image.row(2 * v);
             vision::Rgb8* b = out.image.row(2 * v + 1);
             for (int u = 0; u < GW; ++u) a[2 * u] = a[2 * u + 1] = row[u];
