@@ -59,6 +59,11 @@ V4l2Camera::V4l2Camera(const V4l2Settings& s, Sys& sys) : settings_(s), sys_(sys
 
 V4l2Camera::~V4l2Camera() { teardown(); }
 
+void V4l2Camera::refuse(const char* what) {
+    fail(what, 0);
+    incompatible_ = true;
+}
+
 void V4l2Camera::fail(const char* what, int err) {
     char eb[96];
     if (err != 0)
@@ -123,6 +128,7 @@ void V4l2Camera::teardown() {
 
 bool V4l2Camera::try_open(Micros) {
     teardown();
+    incompatible_ = false;
     const char* path = settings_.device.c_str();
     const int fd = sys_.open(path, O_RDWR | O_NONBLOCK);
     if (fd < 0) {
@@ -137,7 +143,7 @@ bool V4l2Camera::try_open(Micros) {
         return false;
     }
     if (!S_ISCHR(st.st_mode)) {
-        fail("not a character device (a V4L2 node is /dev/videoN)", 0);
+        refuse("not a character device (a V4L2 node is /dev/videoN)");
         teardown();
         return false;
     }
@@ -146,7 +152,7 @@ bool V4l2Camera::try_open(Micros) {
     if (xioctl(VIDIOC_QUERYCAP, &cap) < 0) {
         const int e = errno;
         if (e == EINVAL || e == ENOTTY)
-            fail("VIDIOC_QUERYCAP refused: not a V4L2 device", 0);
+            refuse("VIDIOC_QUERYCAP refused: not a V4L2 device");
         else
             fail("VIDIOC_QUERYCAP", e);
         teardown();
@@ -164,7 +170,7 @@ bool V4l2Camera::try_open(Micros) {
         std::snprintf(m, sizeof m,
                       "device_caps 0x%08x lack %s (need VIDEO_CAPTURE and STREAMING)", caps,
                       (caps & V4L2_CAP_VIDEO_CAPTURE) ? "STREAMING" : "VIDEO_CAPTURE");
-        fail(m, 0);
+        refuse(m);
         teardown();
         return false;
     }
@@ -172,7 +178,7 @@ bool V4l2Camera::try_open(Micros) {
         char m[128];
         std::snprintf(m, sizeof m, "bus_info is \"%s\", settings want \"%s\"", neg_.bus_info,
                       settings_.bus_info.c_str());
-        fail(m, 0);
+        refuse(m);
         teardown();
         return false;
     }
@@ -181,6 +187,7 @@ bool V4l2Camera::try_open(Micros) {
         int idx = settings_.input;
         if (xioctl(VIDIOC_S_INPUT, &idx) < 0) {
             fail("VIDIOC_S_INPUT", errno);
+            incompatible_ = true;
             teardown();
             return false;
         }
@@ -196,6 +203,7 @@ bool V4l2Camera::try_open(Micros) {
         v4l2_std_id id = settings_.standard == TvStandard::ntsc ? V4L2_STD_NTSC : V4L2_STD_PAL;
         if (xioctl(VIDIOC_S_STD, &id) < 0) {
             fail("VIDIOC_S_STD", errno);
+            incompatible_ = true;
             teardown();
             return false;
         }
@@ -246,7 +254,7 @@ bool V4l2Camera::negotiate_format() {
         else if (k < static_cast<int>(sizeof m))
             std::snprintf(m + k, sizeof m - static_cast<std::size_t>(k),
                           "; none is BGR3/YUYV/RGB3 from the settings' list");
-        fail(m, 0);
+        refuse(m);
         return false;
     }
 
@@ -270,7 +278,7 @@ bool V4l2Camera::negotiate_format() {
         char m[128];
         std::snprintf(m, sizeof m, "VIDIOC_S_FMT: driver switched to %s, which is not decoded",
                       fourcc_str(p.pixelformat, fc));
-        fail(m, 0);
+        refuse(m);
         return false;
     }
     layout_ = FrameLayout{};
@@ -282,14 +290,14 @@ bool V4l2Camera::negotiate_format() {
     if (!plan_layout(layout_, why, sizeof why)) {
         char m[200];
         std::snprintf(m, sizeof m, "VIDIOC_S_FMT: %s", why);
-        fail(m, 0);
+        refuse(m);
         return false;
     }
     if (p.sizeimage < min_frame_bytes(layout_)) {
         char m[128];
         std::snprintf(m, sizeof m, "VIDIOC_S_FMT: sizeimage %u is smaller than %zu", p.sizeimage,
                       min_frame_bytes(layout_));
-        fail(m, 0);
+        refuse(m);
         return false;
     }
     neg_.pixelformat = p.pixelformat;
@@ -324,6 +332,7 @@ bool V4l2Camera::setup_buffers() {
     if (xioctl(VIDIOC_REQBUFS, &rb) < 0) {
         const int e = errno;
         fail(e == EINVAL ? "VIDIOC_REQBUFS: no memory-mapped streaming" : "VIDIOC_REQBUFS", e);
+        incompatible_ = e == EINVAL;
         return false;
     }
     buffers_allocated_ = rb.count > 0;
@@ -332,7 +341,7 @@ bool V4l2Camera::setup_buffers() {
         char m[96];
         std::snprintf(m, sizeof m, "VIDIOC_REQBUFS: driver granted %u buffers, 2 needed",
                       rb.count);
-        fail(m, 0);
+        refuse(m);
         return false;
     }
     // Extra buffers the driver insists on stay unmapped and unqueued (allowed by the API).
@@ -351,7 +360,7 @@ bool V4l2Camera::setup_buffers() {
             char m[96];
             std::snprintf(m, sizeof m, "VIDIOC_QUERYBUF: buffer %d holds %u bytes, a frame %zu", i,
                           b.length, min_frame_bytes(layout_));
-            fail(m, 0);
+            refuse(m);
             return false;
         }
         void* a = sys_.mmap(nullptr, b.length, PROT_READ | PROT_WRITE, MAP_SHARED, fd_,
@@ -452,7 +461,7 @@ CaptureStatus V4l2Camera::capture(CameraFrame& out, Micros now_us) {
         if (xioctl(VIDIOC_DQBUF, &b) < 0) {
             const int e = errno;
             if (e == EAGAIN) break;
-            if (held >= 0 && !queue(held)) return lose_device("VIDIOC_QBUF", errno, now_us);
+            // A held buffer needs no requeue: STREAMOFF (restart) or close reclaims it.
             if (e == ENODEV) return lose_device("VIDIOC_DQBUF", e, now_us);
             if (e == EIO) ++counters_.eio;
             fail("VIDIOC_DQBUF", e);
@@ -485,7 +494,6 @@ CaptureStatus V4l2Camera::capture(CameraFrame& out, Micros now_us) {
         }
         if (give_back >= 0 && !queue(give_back)) {
             const int e = errno;
-            if (held >= 0 && held != give_back) queue(held);
             if (e == ENODEV) return lose_device("VIDIOC_QBUF", e, now_us);
             if (e == EIO) ++counters_.eio;
             fail("VIDIOC_QBUF", e);

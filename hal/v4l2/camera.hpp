@@ -109,6 +109,11 @@ public:
     // The last failure, naming the device and the call ("/dev/video0: VIDIOC_S_FMT: Device or
     // resource busy ..."); empty when none yet.
     const char* last_error() const { return err_; }
+    // The last open failed because this device cannot do what the settings ask (not V4L2, no
+    // streaming, no decodable format, a size that is no multiple of 160x120, < 2 buffers, bad
+    // input/standard, other bus_info): retrying will not help, the firmware should stop with
+    // last_error(). false for transient failures (absent, busy, unplugged).
+    bool incompatible() const { return incompatible_; }
     // Writes the counters as one line of "name=value" pairs into buf; returns buf.
     const char* format_counters(char* buf, std::size_t len) const;
 
@@ -129,6 +134,7 @@ private:
     CaptureStatus recover_stream(Micros now_us);
     CaptureStatus lose_device(const char* what, int err, Micros now_us);
     void fail(const char* what, int err);
+    void refuse(const char* what);  // fail() and mark incompatible
 
     V4l2Settings settings_;
     Sys& sys_;
@@ -149,6 +155,7 @@ private:
     std::uint32_t next_out_seq_ = 0;
     V4l2Counters counters_;
     char err_[256] = {};
+    bool incompatible_ = false;
 };
 
 }  // namespace hal::v4l2

@@ -121,6 +121,7 @@ TEST(V4l2Open, RefusesANonCharacterDevice) {
     Rig r(dc);
     EXPECT_FALSE(r.open());
     EXPECT_TRUE(contains(r.cam->last_error(), "not a character device")) << r.cam->last_error();
+    EXPECT_TRUE(r.cam->incompatible());
     EXPECT_EQ(r.drv.open_fds(), 0);
 }
 
@@ -131,6 +132,7 @@ TEST(V4l2Open, MissingNodeNamesThePath) {
     EXPECT_FALSE(r.open());
     EXPECT_TRUE(contains(r.cam->last_error(), "/dev/video7: open: No such file"))
         << r.cam->last_error();
+    EXPECT_FALSE(r.cam->incompatible());  // may still be plugged in
     EXPECT_EQ(r.cam->counters().open_failures, 1u);
 }
 
@@ -174,6 +176,7 @@ TEST(V4l2Open, NoDecodableFormatListsWhatTheDriverOffers) {
     Rig r(dc);
     EXPECT_FALSE(r.open());
     EXPECT_TRUE(contains(r.cam->last_error(), "MJPG H264")) << r.cam->last_error();
+    EXPECT_TRUE(r.cam->incompatible());
     EXPECT_EQ(r.drv.s_fmt_calls, 0);
 }
 
@@ -185,6 +188,7 @@ TEST(V4l2Open, NonMultipleSizeIsAClearError) {
     EXPECT_FALSE(r.open());
     EXPECT_TRUE(contains(r.cam->last_error(), "176x144")) << r.cam->last_error();
     EXPECT_TRUE(contains(r.cam->last_error(), "integer multiple")) << r.cam->last_error();
+    EXPECT_TRUE(r.cam->incompatible());
     EXPECT_EQ(r.drv.open_fds(), 0);
     EXPECT_EQ(r.drv.mapped(), 0);
 }
@@ -195,6 +199,7 @@ TEST(V4l2Open, SfmtBusyWhenAnotherProgramOwnsTheQueue) {
     EXPECT_FALSE(r.open());
     EXPECT_TRUE(contains(r.cam->last_error(), "VIDIOC_S_FMT")) << r.cam->last_error();
     EXPECT_TRUE(contains(r.cam->last_error(), "busy")) << r.cam->last_error();
+    EXPECT_FALSE(r.cam->incompatible());  // the other program may stop
 }
 
 TEST(V4l2Open, FewerThanTwoBuffersIsFatal) {
@@ -203,6 +208,7 @@ TEST(V4l2Open, FewerThanTwoBuffersIsFatal) {
     Rig r(dc);
     EXPECT_FALSE(r.open());
     EXPECT_TRUE(contains(r.cam->last_error(), "granted 1 buffers")) << r.cam->last_error();
+    EXPECT_TRUE(r.cam->incompatible());
     EXPECT_EQ(r.drv.open_fds(), 0);
     EXPECT_EQ(r.drv.mapped(), 0);
 }
