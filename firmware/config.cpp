@@ -150,6 +150,15 @@ const Key kKeys[] = {
     I64("sim", "command_latency_us", sim.world.robot.command_latency_us, 0, 1000000, "setpoint latency"),
     F64("sim", "slip_sigma", sim.world.robot.slip_sigma, 0, 1, "wheel slip fraction sigma"),
     F64("sim", "odom_error", sim.world.robot.odom_error, 0, 1, "odometry error per m and per rad"),
+    I32("sim", "render_scale", sim.camera.render_scale, 1, 2, "1: a ray per pixel; 2: a ray per 2x2 block (mass trials)"),
+    I64("sim", "frame_period_us", sim.camera.frame_period_us, 0, 1000000, "camera frame period (33367 = NTSC); 0 = a frame per capture"),
+    I64("sim", "exposure_us", sim.camera.exposure_us, 0, 100000, "exposure the motion blur averages over"),
+    I32("sim", "blur_samples", sim.camera.blur_samples, 1, 9, "sub-frames of the motion blur (odd)"),
+    F64("sim", "vignetting_strength", sim.camera.vignetting_strength, 0, 0.9, "relative fall-off at the corners"),
+    F64("sim", "gain_drift_amplitude", sim.camera.gain_drift_amplitude, 0, 0.5, "std of the lighting drift"),
+    F64("sim", "shot_noise_dn", sim.camera.shot_noise_dn, 0, 10, "shot-noise variance per DN of signal"),
+    I64("sim", "step_us", sim.world.step_us, 100, 20000, "physics step"),
+    I64("sim", "stuck_after_us", sim.world.robot.stuck_after_us, 0, 60000000, "blocked this long: the robot is stuck"),
 };
 
 #undef FIELD
