@@ -3,6 +3,7 @@
 #include "firmware/hal_setup.hpp"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -89,6 +90,13 @@ bool HalSet::init_serial(const Config& cfg, hal::Micros now_us, std::string& err
         }
         if (!S_ISCHR(sb.st_mode)) {
             error = port_key + ": not a character device (a serial port is one)";
+            return false;
+        }
+        if (access(cfg.robot.port.c_str(), R_OK | W_OK) != 0) {
+            // The driver would retry the open forever with the motors at zero: say why now.
+            error = port_key + ": " + std::strerror(errno) +
+                    " (serial devices belong to group dialout: sudo usermod -aG dialout $USER, then "
+                    "log in again)";
             return false;
         }
     }
