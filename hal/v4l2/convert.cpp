@@ -69,52 +69,84 @@ inline std::uint8_t clamp8(int v) {
     return static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
 }
 
-// One source row, converted, accumulated into per-output-pixel sums (sx source pixels each).
-void accumulate_row(const std::uint8_t* s, PixFmt f, int width, int sx, std::uint32_t* sum) {
+// YUYV pair -> two RGB pixels; the chroma terms are shared by both.
+inline void yuyv_pair(const std::uint8_t* s, vision::Rgb8& a, vision::Rgb8& b) {
+    const int d = s[1] - 128, e = s[3] - 128;
+    const int rv = 409 * e + 128, guv = -100 * d - 208 * e + 128, bu = 516 * d + 128;
+    const int c0 = 298 * (s[0] - 16), c1 = 298 * (s[2] - 16);
+    a = vision::Rgb8{clamp8((c0 + rv) >> 8), clamp8((c0 + guv) >> 8), clamp8((c0 + bu) >> 8)};
+    b = vision::Rgb8{clamp8((c1 + rv) >> 8), clamp8((c1 + guv) >> 8), clamp8((c1 + bu) >> 8)};
+}
+
+// Scale 1: straight conversion of one row.
+void convert_row(const std::uint8_t* s, PixFmt f, vision::Rgb8* o, int width) {
     switch (f) {
         case PixFmt::bgr24:
-            for (int x = 0; x < width; ++x, s += 3) {
-                std::uint32_t* o = sum + 3 * (x / sx);
-                o[0] += s[2];
-                o[1] += s[1];
-                o[2] += s[0];
-            }
+            for (int x = 0; x < width; ++x, s += 3) o[x] = vision::Rgb8{s[2], s[1], s[0]};
             break;
         case PixFmt::rgb24:
-            for (int x = 0; x < width; ++x, s += 3) {
-                std::uint32_t* o = sum + 3 * (x / sx);
-                o[0] += s[0];
-                o[1] += s[1];
-                o[2] += s[2];
-            }
+            for (int x = 0; x < width; ++x, s += 3) o[x] = vision::Rgb8{s[0], s[1], s[2]};
             break;
         case PixFmt::yuyv:
-            for (int x = 0; x < width; x += 2, s += 4) {
-                const vision::Rgb8 a = yuv_to_rgb(s[0], s[1], s[3]);
-                const vision::Rgb8 b = yuv_to_rgb(s[2], s[1], s[3]);
-                std::uint32_t* oa = sum + 3 * (x / sx);
-                std::uint32_t* ob = sum + 3 * ((x + 1) / sx);
-                oa[0] += a.r; oa[1] += a.g; oa[2] += a.b;
-                ob[0] += b.r; ob[1] += b.g; ob[2] += b.b;
-            }
+            for (int x = 0; x < width; x += 2, s += 4) yuyv_pair(s, o[x], o[x + 1]);
             break;
+    }
+}
+
+inline void add(std::uint32_t* o, vision::Rgb8 c) {
+    o[0] += c.r;
+    o[1] += c.g;
+    o[2] += c.b;
+}
+
+// One source row, converted, accumulated into per-output-pixel sums (sx source pixels each).
+// The output index advances by counting, not dividing.
+void accumulate_row(const std::uint8_t* s, PixFmt f, int width, int sx, std::uint32_t* sum) {
+    std::uint32_t* o = sum;
+    int left = sx;  // source pixels still going into o
+    auto next = [&] {
+        if (--left == 0) {
+            left = sx;
+            o += 3;
+        }
+    };
+    if (f == PixFmt::yuyv) {
+        for (int x = 0; x < width; x += 2, s += 4) {
+            vision::Rgb8 a, b;
+            yuyv_pair(s, a, b);
+            add(o, a);
+            next();
+            add(o, b);
+            next();
+        }
+        return;
+    }
+    const bool bgr = f == PixFmt::bgr24;
+    for (int x = 0; x < width; ++x, s += 3) {
+        add(o, bgr ? vision::Rgb8{s[2], s[1], s[0]} : vision::Rgb8{s[0], s[1], s[2]});
+        next();
     }
 }
 
 }  // namespace
 
 vision::Rgb8 yuv_to_rgb(int y, int u, int v) {
-    const int c = 298 * (y - 16);
-    const int d = u - 128;
-    const int e = v - 128;
-    return vision::Rgb8{clamp8((c + 409 * e + 128) >> 8),
-                        clamp8((c - 100 * d - 208 * e + 128) >> 8),
-                        clamp8((c + 516 * d + 128) >> 8)};
+    const std::uint8_t s[4] = {static_cast<std::uint8_t>(y), static_cast<std::uint8_t>(u),
+                               static_cast<std::uint8_t>(y), static_cast<std::uint8_t>(v)};
+    vision::Rgb8 a, b;
+    yuyv_pair(s, a, b);
+    return a;
 }
 
 void convert_frame(const std::uint8_t* src, const FrameLayout& l, vision::CaptureImage& out) {
     constexpr int W = vision::kCaptureWidth, H = vision::kCaptureHeight;
     out.set_size(W, H);
+    if (l.scale_x == 1 && l.scale_y == 1) {
+        for (int y = 0; y < H; ++y)
+            convert_row(src + static_cast<std::size_t>(y) * static_cast<std::size_t>(l.bytesperline),
+                        l.format, out.row(y), W);
+        return;
+    }
     const int n = l.scale_x * l.scale_y;
     const std::uint32_t half = static_cast<std::uint32_t>(n / 2);
     std::uint32_t sum[3 * W];
