@@ -73,6 +73,10 @@ struct BehaviorConfig {
 
     // ---- carrying the ball: a fixed gripper loses it when the robot brakes hard ----
     float hold_decel_mm_s2 = 300.0f;       // with the ball held, commanded speed falls no faster
+    // With the ball held, no behaviour (the avoid manoeuvre included) turns faster than this:
+    // the base stops a turn at ~1.74 rad/s^2, which at the pocket (36.5 cm out) is more than the
+    // fork's lip holds once the pocket moves faster than ~25 cm/s (~39 deg/s).
+    float hold_max_rot_deg_s = 35.0f;
 
     // ---- avoiding: when the tree says collision, back off then turn, for set times ----
     std::string avoid_collision_label = "1";  // the tree's class meaning "collision" (Fig. 4.1)

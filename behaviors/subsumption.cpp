@@ -347,6 +347,8 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
     }
     out.trans_mm_s = static_cast<std::int32_t>(clampf(static_cast<float>(out.trans_mm_s), cfg_.max_trans_mm_s));
     out.rot_deg_s = static_cast<std::int32_t>(clampf(static_cast<float>(out.rot_deg_s), cfg_.max_rot_deg_s));
+    if (memory_.ball_held && winner != Behaviour::shooting)
+        out.rot_deg_s = static_cast<std::int32_t>(clampf(static_cast<float>(out.rot_deg_s), cfg_.hold_max_rot_deg_s));
     // Carrying the ball, the speed comes down no faster than the fork's lip can hold it (the
     // shot's stop and the avoid manoeuvre are meant to be abrupt).
     if (memory_.ball_held && winner != Behaviour::shooting && winner != Behaviour::avoiding &&

@@ -178,6 +178,8 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
     out.regained = out.corner && out.ball_ever_held;
     out.duration_s = static_cast<double>(out.cycles) * period_s;
     out.safe_states = firmware.executive().loop_stats().safe_states;
+    out.avoid_triggers = firmware.blackboard().controller.stats().avoid_triggers;
+    out.stall_escapes = firmware.blackboard().controller.stats().stall_escapes;
     firmware.stop();
 }
 

@@ -46,6 +46,8 @@ struct TrialResult {
     bool regained = false;            // corner trial: the robot got the ball into its gripper
     bool ball_ever_held = false;
     std::uint64_t cycles = 0;
+    std::uint64_t avoid_triggers = 0;  // avoid manoeuvres the tree started
+    std::uint64_t stall_escapes = 0;   // ... and the stall rules (wheel or camera)
     std::uint64_t safe_states = 0;
     double start_robot_x_cm = 0, start_robot_y_cm = 0, start_robot_theta_rad = 0;
     double start_ball_x_cm = 0, start_ball_y_cm = 0;

@@ -341,6 +341,7 @@ int main(int argc, char** argv) {
                 "appr_goal", "shooting", "avoiding", "duration", "outcome");
     double tot[kB] = {}, total_s = 0, goal_s = 0, sim_s = 0;
     int goals = 0, situations = 0, avoided = 0, corners = 0, regains = 0, errors = 0;
+    std::uint64_t tree_manoeuvres = 0, stall_manoeuvres = 0;
     for (const fw::TrialResult& r : results) {
         if (r.outcome == fw::Outcome::setup_error) {
             std::printf("%-5d setup error: %s\n", r.spec.index, r.error);
@@ -366,6 +367,8 @@ int main(int argc, char** argv) {
             goal_s += r.duration_s;
         }
         situations += r.avoid_situations;
+        tree_manoeuvres += r.avoid_triggers;
+        stall_manoeuvres += r.stall_escapes;
         avoided += r.avoided;
         if (r.corner) {
             ++corners;
@@ -385,6 +388,8 @@ int main(int argc, char** argv) {
                 rate, mean_goal);
     std::printf("avoiding situations %d, avoided %d; thesis: 10 of 12\n", situations, avoided);
     std::printf("corner trials %d, ball regained %d; thesis: 4 of 5\n", corners, regains);
+    std::printf("avoid manoeuvres: %llu started by the tree, %llu by the stall rules\n",
+                static_cast<unsigned long long>(tree_manoeuvres), static_cast<unsigned long long>(stall_manoeuvres));
     if (o.pictures) std::printf("pictures: %s/trial_NNN.png, %s/summary.png\n", o.out_dir.c_str(), o.out_dir.c_str());
     if (o.pictures) summary_png(results, o.out_dir + "/summary.png");
     std::printf("simulated %.1f s in %.2f s wall clock with %d processes\n", sim_s, wall_s, jobs);
