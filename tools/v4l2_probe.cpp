@@ -1,0 +1,163 @@
+// v4l2_probe: bench check of a camera through the firmware's own V4L2 grabber. Opens the device
+// with the given settings, prints what the driver agreed to, captures at the firmware's 17 Hz
+// for a while, prints each status change, the cost of capture() and every counter, and saves
+// the last good frame as a PNG. Exit 0 when frames arrived, 1 when none did, 2 on bad usage or
+// a device that cannot do what was asked.
+#include <linux/videodev2.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
+
+#include "hal/clock.hpp"
+#include "hal/v4l2/camera.hpp"
+
+namespace {
+
+int usage() {
+    std::fprintf(stderr,
+                 "usage: v4l2_probe [--device PATH] [--size WxH] [--format BGR3|YUYV|RGB3]\n"
+                 "                  [--input N] [--std ntsc|pal] [--interval NUM/DEN]\n"
+                 "                  [--timeout-ms T] [--buffers N] [--frames N] [--hz F] [--png FILE]\n"
+                 "  Defaults: /dev/video0, 160x120, BGR3 then YUYV then RGB3, input and standard\n"
+                 "  as the driver has them, 3 ms poll timeout, 4 buffers, 100 cycles at 17 Hz,\n"
+                 "  last frame to v4l2_probe.png.\n");
+    return 2;
+}
+
+bool parse_fourcc(const char* s, std::uint32_t& out) {
+    if (std::strlen(s) != 4) return false;
+    out = v4l2_fourcc(s[0], s[1], s[2], s[3]);
+    hal::v4l2::PixFmt f;
+    return hal::v4l2::pixfmt_from_fourcc(out, f);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    hal::v4l2::V4l2Settings s;
+    int frames = 100;
+    double hz = 17.0;
+    std::string png = "v4l2_probe.png";
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+        if (!v) return usage();
+        ++i;
+        if (a == "--device") {
+            s.device = v;
+        } else if (a == "--size") {
+            if (std::sscanf(v, "%dx%d", &s.width, &s.height) != 2) return usage();
+        } else if (a == "--format") {
+            std::uint32_t f;
+            if (!parse_fourcc(v, f)) {
+                std::fprintf(stderr, "v4l2_probe: --format %s: BGR3, YUYV or RGB3\n", v);
+                return 2;
+            }
+            s.formats[0] = f;
+            s.formats[1] = s.formats[2] = 0;
+        } else if (a == "--input") {
+            s.input = std::atoi(v);
+        } else if (a == "--std") {
+            if (std::strcmp(v, "ntsc") == 0) s.standard = hal::v4l2::TvStandard::ntsc;
+            else if (std::strcmp(v, "pal") == 0) s.standard = hal::v4l2::TvStandard::pal;
+            else return usage();
+        } else if (a == "--interval") {
+            if (std::sscanf(v, "%u/%u", &s.interval_num, &s.interval_den) != 2) return usage();
+        } else if (a == "--timeout-ms") {
+            s.poll_timeout_ms = std::atoi(v);
+        } else if (a == "--buffers") {
+            s.buffer_count = std::atoi(v);
+        } else if (a == "--frames") {
+            frames = std::atoi(v);
+        } else if (a == "--hz") {
+            hz = std::atof(v);
+        } else if (a == "--png") {
+            png = v;
+        } else {
+            return usage();
+        }
+    }
+    if (const char* why = hal::v4l2::check_settings(s); *why) {
+        std::fprintf(stderr, "v4l2_probe: %s\n", why);
+        return 2;
+    }
+    if (frames <= 0 || hz <= 0) return usage();
+
+    hal::MonotonicClock clock;
+    hal::v4l2::V4l2Camera cam(s);
+    if (!cam.open(clock.now_us())) {
+        std::fprintf(stderr, "v4l2_probe: %s\n", cam.last_error());
+        if (cam.incompatible()) return 2;
+        std::fprintf(stderr, "v4l2_probe: not available yet; retrying with backoff\n");
+    } else {
+        const hal::v4l2::V4l2Negotiated& n = cam.negotiated();
+        char fc[5];
+        std::printf("device: %s driver=%s card=\"%s\" bus=%s caps=0x%08x\n", s.device.c_str(),
+                    n.driver, n.card, n.bus_info, n.device_caps);
+        std::printf("format: %s %dx%d bytesperline=%d sizeimage=%u field=%u interval=%u/%u "
+                    "buffers=%d\n",
+                    hal::v4l2::fourcc_str(n.pixelformat, fc), n.width, n.height, n.bytesperline,
+                    n.sizeimage, n.field, n.interval_num, n.interval_den, n.buffers);
+    }
+
+    auto frame = std::make_unique<hal::CameraFrame>();
+    auto last = std::make_unique<hal::CameraFrame>();
+    bool have = false;
+    std::vector<double> cost_us;
+    std::vector<double> age_us;
+    const hal::Micros period_us = static_cast<hal::Micros>(1e6 / hz);
+    hal::Micros next = clock.now_us();
+    int prev = -1;
+    for (int i = 0; i < frames; ++i) {
+        clock.sleep_until_us(next);
+        next += period_us;
+        const hal::Micros t0 = clock.now_us();
+        const hal::CaptureStatus st = cam.capture(*frame, t0);
+        const hal::Micros t1 = clock.now_us();
+        cost_us.push_back(static_cast<double>(t1 - t0));
+        if (static_cast<int>(st) != prev) {
+            std::printf("cycle %d: %s%s%s\n", i, hal::capture_status_name(st),
+                        st == hal::CaptureStatus::ok ? "" : "  ",
+                        st == hal::CaptureStatus::ok ? "" : cam.last_error());
+            prev = static_cast<int>(st);
+        }
+        if (st == hal::CaptureStatus::ok) {
+            age_us.push_back(static_cast<double>(t0 - frame->t_capture_us));
+            std::swap(frame, last);
+            have = true;
+        }
+    }
+    auto median = [](std::vector<double> v) {
+        if (v.empty()) return 0.0;
+        std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+        return v[v.size() / 2];
+    };
+    const double worst = cost_us.empty() ? 0.0 : *std::max_element(cost_us.begin(), cost_us.end());
+    std::printf("capture(): median %.0f us, max %.0f us over %d calls\n", median(cost_us), worst,
+                frames);
+    std::printf("frame age at capture(): median %.0f us\n", median(age_us));
+    char line[512];
+    std::printf("counters: %s\n", cam.format_counters(line, sizeof line));
+    if (!have) {
+        std::fprintf(stderr, "v4l2_probe: no frame in %d cycles\n", frames);
+        return 1;
+    }
+    cv::Mat rgb(last->image.height, last->image.width, CV_8UC3, last->image.px,
+                sizeof(vision::Rgb8) * vision::CaptureImage::kStride);
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    if (!cv::imwrite(png, bgr)) {
+        std::fprintf(stderr, "v4l2_probe: cannot write %s\n", png.c_str());
+        return 1;
+    }
+    std::printf("last frame (sequence %u): %s\n", last->sequence, png.c_str());
+    return 0;
+}
