@@ -33,8 +33,10 @@ StageResult stage_actuate(Blackboard& bb) {
     const Micros now = bb.clock->now_us();
     bb.sent.trans_mm_s = bb.command.trans_mm_s;
     bb.sent.rot_deg_s = bb.command.rot_deg_s;
-    hal::BaseStatus s = bb.base->command(bb.sent, now);
-    if (s == hal::BaseStatus::ok) s = bb.base->poll(bb.base_state, now);
+    // Poll first: it reads the newest report and moves a serial link through its handshake;
+    // then the setpoint goes out in the same cycle.
+    hal::BaseStatus s = bb.base->poll(bb.base_state, now);
+    if (s == hal::BaseStatus::ok) s = bb.base->command(bb.sent, now);
     if (s == hal::BaseStatus::ok) return StageResult::ok;
     if (s == hal::BaseStatus::link_down)
         ++bb.faults.base_link_down;
