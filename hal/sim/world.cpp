@@ -579,7 +579,18 @@ void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& block
     bx_ += bvx_ * dt;
     by_ += bvy_ * dt;
     ball_walls(bx_, by_, bvx_, bvy_, cfg_.ball.wall_restitution);
-    if (ball_robot(pose, v_, w_, bx_, by_, bvx_, bvy_) && ball_hits_wall(bx_, by_, 0.3)) {
+    bool squeezed = false;
+    if (ball_robot(pose, v_, w_, bx_, by_, bvx_, bvy_) && ball_hits_wall(bx_, by_, 0.0)) {
+        // Between robot and wall: alternate the two contacts so that an oblique push slides the
+        // ball along the wall; only when they keep fighting (a squeeze) does the ball stop the
+        // robot.
+        for (int k = 0; k < 4; ++k) {
+            ball_walls(bx_, by_, bvx_, bvy_, cfg_.ball.wall_restitution);
+            if (!ball_robot(pose, v_, w_, bx_, by_, bvx_, bvy_)) break;
+        }
+        squeezed = ball_hits_wall(bx_, by_, 0.3);
+    }
+    if (squeezed) {
         // Squeezed against a wall: the ball stops the robot.
         pose = old_pose;
         v_ = w_ = 0;
