@@ -217,22 +217,7 @@ bool set_value(Parse& p, const Key& k, const char* value) {
         return false;
     };
     switch (k.type) {
-        case Type::i64: {
-            errno = 0;
-            char* end = nullptr;
-            const long long x = std::strtoll(value, &end, 10);
-            if (v.empty() || *end != '\0' || errno == ERANGE) return bad("not an integer");
-            if (x < k.min || x > k.max) {
-                std::ostringstream os;
-                os << "out of range [" << static_cast<long long>(k.min) << ", "
-                   << static_cast<long long>(k.max) << "]";
-                return bad(os.str());
-            }
-            if (std::strcmp(k.name, "baud") == 0 && !valid_baud(x))
-                return bad("not a supported baud rate (9600, 19200, 38400, 57600, 115200)");
-            *static_cast<std::int64_t*>(f) = x;
-            return true;
-        }
+        case Type::i64:
         case Type::i32:
         case Type::u64: {
             errno = 0;
@@ -245,7 +230,11 @@ bool set_value(Parse& p, const Key& k, const char* value) {
                    << static_cast<long long>(k.max) << "]";
                 return bad(os.str());
             }
-            if (k.type == Type::i32)
+            if (std::strcmp(k.name, "baud") == 0 && !valid_baud(x))
+                return bad("not a supported baud rate (9600, 19200, 38400, 57600, 115200)");
+            if (k.type == Type::i64)
+                *static_cast<std::int64_t*>(f) = x;
+            else if (k.type == Type::i32)
                 *static_cast<std::int32_t*>(f) = static_cast<std::int32_t>(x);
             else
                 *static_cast<std::uint64_t*>(f) = static_cast<std::uint64_t>(x);
