@@ -85,6 +85,8 @@ BENCH_BINS := $(patsubst tests/bench/%.cpp,$(BUILD)/bench/%,$(BENCH_SRC))
 .PHONY: all firmware tools tests bench-bins test run bench cross install clean deps check-deps \
         check-san fuzz
 .DEFAULT_GOAL := all
+# Keep the objects of tools and benchmarks (make would delete them as intermediates and rebuild).
+.SECONDARY:
 all: firmware tools
 firmware: $(FIRMWARE_BIN)
 tools: $(TOOL_BINS)
