@@ -309,3 +309,17 @@ TEST(SimWorld, ScriptedForwardTakesTheBallTurnsAndScores) {
         EXPECT_FALSE(w.truth().stuck);
     }
 }
+
+TEST(SimWorld, BallPushedObliquelyAlongAWallSlidesInsteadOfBlocking) {
+    World w(quiet());
+    ASSERT_TRUE(w.place_robot(Pose2{-60, 35, 0}));  // body's left edge at y = 54, wall at 60
+    ASSERT_TRUE(w.place_ball(-20, 60 - 9.5 - 0.1));  // against the wall, in the way of the corner
+    for (int k = 0; k < 4; ++k) {
+        w.command(20, 0, w.now_us());
+        w.advance_to(w.now_us() + 1'000'000);
+    }
+    EXPECT_GT(w.truth().ball_x_cm, 0.0);  // shoved along the wall
+    EXPECT_NEAR(w.truth().ball_y_cm, 60 - 9.5, 0.5);
+    EXPECT_FALSE(w.truth().blocked);
+    EXPECT_GT(w.truth().robot.x_cm, -30.0);
+}
