@@ -1,0 +1,92 @@
+// End to end in the simulated field: the whole firmware (config/soccer.ini, the vision pipeline,
+// the behaviours with the simulator's avoid tree, the simulated camera and base) plays one
+// experiment trial through fw::run_trial, the harness of `make run`. Run from the repository root.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "firmware/config.hpp"
+#include "firmware/trial.hpp"
+#include "hal/sim/cells.hpp"
+
+namespace {
+
+fw::Config soccer_config() {
+    fw::Config cfg;
+    std::string err;
+    EXPECT_TRUE(fw::load_config("config/soccer.ini", cfg, err)) << err;
+    return cfg;
+}
+
+std::unique_ptr<fw::TrialResult> play(const fw::Config& cfg, int ball_cell, int robot_cell, int orientation,
+                                      std::uint64_t seed, std::int64_t timeout_us = 120000000) {
+    fw::TrialSpec spec;
+    spec.index = 1;
+    spec.triplet.ball_cell = ball_cell;
+    spec.triplet.robot_cell = robot_cell;
+    spec.triplet.orientation = orientation;
+    spec.seed = seed;
+    spec.timeout_us = timeout_us;
+    auto r = std::make_unique<fw::TrialResult>();
+    fw::run_trial(cfg, spec, *r);
+    return r;
+}
+
+// Thesis trial 14 (11,9,1): ball mid-field ahead, robot facing the goal.
+TEST(E2E, ScoresFromAnEasyConfiguration) {
+    const fw::Config cfg = soccer_config();
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        auto r = play(cfg, 11, 9, 1, seed);
+        EXPECT_EQ(r->outcome, fw::Outcome::goal) << "seed " << seed << ": " << fw::outcome_name(r->outcome) << " "
+                                                  << r->error;
+        EXPECT_TRUE(r->ball_ever_held) << "seed " << seed;
+        EXPECT_LT(r->duration_s, 20.0) << "seed " << seed;
+        EXPECT_EQ(r->safe_states, 0u) << "seed " << seed;
+    }
+}
+
+// Ball cells 1 and 4 are the corners at the goal end (15 cm from both walls); the robot starts
+// mid-field. The corner must be regained (ball in the fork) before the goal.
+TEST(E2E, RegainsABallFromACornerAndScores) {
+    const fw::Config cfg = soccer_config();
+    const hal::sim::Triplet cases[] = {{1, 2, 1}, {4, 5, 1}};
+    for (const hal::sim::Triplet& t : cases) {
+        ASSERT_TRUE(fw::is_corner_cell(t.ball_cell));
+        for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+            auto r = play(cfg, t.ball_cell, t.robot_cell, t.orientation, seed);
+            const std::string what = "(" + std::to_string(t.ball_cell) + "," + std::to_string(t.robot_cell) + "," +
+                                     std::to_string(t.orientation) + ") seed " + std::to_string(seed);
+            EXPECT_TRUE(r->corner) << what;
+            EXPECT_TRUE(r->regained) << what;
+            EXPECT_EQ(r->outcome, fw::Outcome::goal) << what << ": " << fw::outcome_name(r->outcome);
+            EXPECT_LT(r->duration_s, 60.0) << what;
+        }
+    }
+}
+
+// The harness's stop rule: a robot that cannot move at all is stuck once it has stayed put for
+// 10 s (every command clamped to zero here).
+TEST(E2E, APinnedRobotIsStuckAfterTenSeconds) {
+    fw::Config cfg = soccer_config();
+    cfg.behaviors.params.max_trans_mm_s = 0;
+    cfg.behaviors.params.max_rot_deg_s = 0;
+    auto r = play(cfg, 11, 9, 1, 1);
+    EXPECT_EQ(r->outcome, fw::Outcome::stuck);
+    EXPECT_GE(r->duration_s, 10.0);
+    EXPECT_LT(r->duration_s, 10.5);
+}
+
+// Thesis trial 5 (18,7,3) starts 1 cm from a side wall: the robot slides along it while it backs
+// off, which the World reports as blocked (its own 3 s "stuck"). The harness must not stop there.
+TEST(E2E, ARobotThatFreesItselfIsNotStuck) {
+    const fw::Config cfg = soccer_config();
+    auto r = play(cfg, 18, 7, 3, 1000003ull * 1 + 5, 12000000);
+    EXPECT_NE(r->outcome, fw::Outcome::stuck) << "after " << r->duration_s << " s";
+    EXPECT_GT(std::hypot(r->path[r->path_n - 1].robot_x_cm - r->start_robot_x_cm,
+                         r->path[r->path_n - 1].robot_y_cm - r->start_robot_y_cm),
+              10.0);
+}
+
+}  // namespace
