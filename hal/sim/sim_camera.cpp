@@ -18,9 +18,10 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) {
     return q;
 }
 
+// Clamp in float (branch-free min/max), then round half up: no libm call, no branches.
 std::uint8_t to_u8(float v) {
-    const int r = static_cast<int>(v + 0.5f) - (v < -0.5f);  // round half up, no libm call
-    return static_cast<std::uint8_t>(r < 0 ? 0 : r > 255 ? 255 : r);
+    v = std::min(std::max(v, 0.0f), 255.0f);
+    return static_cast<std::uint8_t>(static_cast<int>(v + 0.5f));
 }
 
 }  // namespace
