@@ -211,3 +211,16 @@ fuzz-short: $(FUZZ_P2OS_BIN)
 	    { tail -40 $(FUZZ_BUILD)/fuzz-short.log; echo "fuzz_p2os: FAILED"; exit 1; }
 	@echo "fuzz_p2os: $(FUZZ_RUNS) runs, no crash"
 # ==== end fuzz (hal/p2os) ========================================================================
+
+# ==== v4l2 LD_PRELOAD fake driver (owner: hal/v4l2) ==============================================
+# The in-process fake of tests/v4l2 as a shared object for running unchanged binaries, e.g.
+# LD_PRELOAD=build/x86_64/lib/libfakev4l2.so build/x86_64/bin/v4l2_probe. See docs/v4l2.md.
+V4L2_SHIM := $(BUILD)/lib/libfakev4l2.so
+$(V4L2_SHIM): tests/v4l2/shim/fake_v4l2_preload.cpp tests/v4l2/fake_v4l2.cpp tests/v4l2/fake_v4l2.hpp
+	@mkdir -p $(@D)
+	@echo "  SO      $@"
+	$(Q)$(CXX) -I. -std=c++17 $(OPT) -Wall -Wextra -Wshadow -fPIC -shared -o $@ $< -ldl
+
+.PHONY: v4l2-shim
+v4l2-shim: $(V4L2_SHIM)
+# ==== end v4l2 shim (hal/v4l2) ===================================================================

@@ -90,6 +90,9 @@ public:
     int open_fds() const { return fd_open_ ? 1 : 0; }
     int mapped() const { return mapped_; }
     int queued() const;  // buffers owned by the driver (queued or done)
+    int done() const { return static_cast<int>(done_order_.size()); }
+    bool plugged() const { return plugged_; }
+    bool fd_lost() const { return fd_stale_ || !plugged_; }  // open fd sees ENODEV
     bool streaming() const { return streaming_; }
     bool opened_nonblocking = false;
     int opens = 0, s_fmt_calls = 0, streamons = 0, streamoffs = 0, qbufs = 0, dqbufs = 0;
