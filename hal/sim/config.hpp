@@ -45,8 +45,8 @@ struct RobotConfig {
     double fork_pad_cm = 1.0;          // backstop face this far ahead of the bumper
     double fork_slot_cm = 21.0;        // clear width between the prongs
     double fork_length_cm = 14.0;      // prong tips this far ahead of the backstop face
-    double fork_flare_cm = 2.0;        // each tip bends outward by this much (a funnel that
-                                       // still lets a ball 14 cm from a wall be taken along it)
+    double fork_flare_cm = 2.0;        // each tip bends outward by this much (a funnel whose
+                                       // tips stay inside the body's width)
     double fork_thickness_cm = 1.5;
     double capture_speed_cm_s = 40.0;  // the pad soaks up impacts slower than this: ball held
     double hold_accel_cm_s2 = 50.0;    // pocket lip holds the ball against this much pull-out...
