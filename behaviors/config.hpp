@@ -100,6 +100,9 @@ struct BehaviorConfig {
     // Camera-only stall sign: commanded to move, yet every object in view (a held ball aside)
     // stays put in the image, frame after frame, for this long: same escape. 0 = off.
     std::int64_t visual_stall_us = 1000000;
+    // An escape that drives forward curves toward its turn side at this rate (a radius of about
+    // 1.4 m at avoid_back_mm_s): the rear corner of a robot alongside a wall then clears it.
+    float avoid_arc_deg_s = 8.0f;
     float visual_stall_px = 1.0f;          // centroid moves no more than this per frame
     float visual_stall_area_frac = 0.03f;  // area changes no more than this fraction per frame
 };

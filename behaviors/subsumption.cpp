@@ -329,7 +329,12 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
         case Behaviour::avoiding:
             if (now_us < avoid_turn_at_us_) {
                 out.trans_mm_s = static_cast<std::int32_t>(std::lround(avoid_trans_sign_ * cfg_.avoid_back_mm_s));
-                out.rot_deg_s = 0;
+                // Driving forward out of a jam, curve gently toward the turn side: alongside a
+                // wall neither turn on the spot fits, a wide arc away from it does.
+                out.rot_deg_s = avoid_trans_sign_ > 0 && avoid_rot_deg_s_ != 0
+                                    ? static_cast<std::int32_t>(std::lround(avoid_rot_deg_s_ > 0 ? cfg_.avoid_arc_deg_s
+                                                                                                 : -cfg_.avoid_arc_deg_s))
+                                    : 0;
             } else {
                 out.trans_mm_s = 0;
                 out.rot_deg_s = static_cast<std::int32_t>(std::lround(avoid_rot_deg_s_));
