@@ -2,6 +2,7 @@
 // (priorities, inhibition / suppression masks, avoid overriding all, determinism).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -379,7 +380,10 @@ TEST(Avoiding, CollisionOverridesEveryOtherBehaviourForItsManoeuvre) {
                 EXPECT_EQ(turn, 0) << "backed off again after turning";
                 ++back;
             } else {
-                EXPECT_EQ(std::abs(m.rot_deg_s), static_cast<int>(cfg.avoid_turn_deg_s));
+                // With the ball held the turn is capped (hold_max_rot_deg_s), or its stop throws it.
+                const float lim = r.c.memory().ball_held ? std::min(cfg.avoid_turn_deg_s, cfg.hold_max_rot_deg_s)
+                                                         : cfg.avoid_turn_deg_s;
+                EXPECT_EQ(std::abs(m.rot_deg_s), static_cast<int>(lim));
                 EXPECT_EQ(m.trans_mm_s, 0);
                 ++turn;
             }
@@ -602,4 +606,86 @@ TEST(StallEscape, AnImageThatStopsMovingWhileTurningIsAStall) {
     // A held ball is always still in the image: alone it is no evidence of a stall.
     Rig held(cfg);
     for (int j = 0; j < 60; ++j) EXPECT_NE(held.step(holding(false)).active, Behaviour::avoiding) << j;
+}
+
+// ---- the rules added for the simulated field (docs/experiments.md) ----
+
+TEST(Avoiding, ANearBallStraightAheadComesFirst) {
+    // The collision line under a ball 40 cm ahead is the wall behind the ball: approach it.
+    Rig r;
+    MotionCommand m = r.step(with_line(ball_at(0, 40), collision_line()));
+    EXPECT_EQ(m.active, Behaviour::approaching_ball);
+    EXPECT_EQ(r.c.report().tree_class, -1);  // the tree was not asked
+    // Off to the side, or farther than avoid_ball_ahead_cm, the tree decides as before.
+    Rig side;
+    EXPECT_EQ(side.step(with_line(ball_at(30, 40), collision_line())).active, Behaviour::avoiding);
+    Rig far;
+    EXPECT_EQ(far.step(with_line(ball_at(0, 100), collision_line())).active, Behaviour::avoiding);
+    // Switched off (0), the thesis's rule: avoiding overrides everything.
+    BehaviorConfig cfg = scripted();
+    cfg.avoid_ball_ahead_cm = 0;
+    Rig thesis(cfg);
+    EXPECT_EQ(thesis.step(with_line(ball_at(0, 40), collision_line())).active, Behaviour::avoiding);
+}
+
+TEST(Carrying, NoTurnFasterThanTheHoldLimitWithTheBall) {
+    BehaviorConfig cfg = scripted();
+    cfg.goal_search_rot_deg_s = 80;  // asks for more than the fork holds
+    Rig r(cfg);
+    for (int i = 0; i < 5; ++i) {
+        const MotionCommand m = r.step(holding(false));
+        EXPECT_EQ(m.active, Behaviour::finding_goal);
+        EXPECT_EQ(std::abs(m.rot_deg_s), static_cast<int>(cfg.hold_max_rot_deg_s));
+    }
+    // Without the ball the same search turns at its own rate.
+    BehaviorConfig b = scripted();
+    b.ball_search_rot_deg_s = 80;
+    Rig free_robot(b);
+    EXPECT_EQ(std::abs(free_robot.step(nothing()).rot_deg_s), 80);
+}
+
+TEST(FindingBall, DrivesAStraightLegAfterACircleWithoutTheBall) {
+    BehaviorConfig cfg = scripted();
+    Rig r(cfg);
+    const std::int64_t circle_us =
+        static_cast<std::int64_t>(360.0f / cfg.ball_search_rot_deg_s * 1e6f) + cfg.search_wander_margin_us;
+    int turning = 0, straight = 0, turning_after = 0;
+    for (std::int64_t t = 0; t < circle_us + cfg.search_wander_us + 2000000; t += kPeriodUs) {
+        const MotionCommand m = r.step(nothing());
+        ASSERT_EQ(m.active, Behaviour::finding_ball);
+        if (m.trans_mm_s == 0) {
+            EXPECT_EQ(std::abs(m.rot_deg_s), static_cast<int>(cfg.ball_search_rot_deg_s));
+            (straight ? turning_after : turning)++;
+        } else {
+            EXPECT_EQ(m.trans_mm_s, static_cast<int>(cfg.search_wander_mm_s));
+            EXPECT_EQ(m.rot_deg_s, 0);
+            EXPECT_EQ(turning_after, 0) << "a second straight leg before another circle";
+            ++straight;
+        }
+    }
+    EXPECT_NEAR(turning * kPeriodUs, circle_us, kPeriodUs);
+    EXPECT_NEAR(straight * kPeriodUs, cfg.search_wander_us, kPeriodUs);
+    EXPECT_GT(turning_after, 0);
+    // A ball seen restarts the count: it was just in view, turning finds it again.
+    Rig seen(cfg);
+    for (std::int64_t t = 0; t < circle_us - kPeriodUs; t += kPeriodUs) seen.step(nothing());
+    seen.step(ball_at(60, 200));  // far to the side: approaching turns toward it
+    for (int i = 0; i < 10; ++i) EXPECT_EQ(seen.step(nothing()).trans_mm_s, 0);
+}
+
+TEST(StallEscape, SlowDriftIsNoVisualStall) {
+    // Backing away from a wall moves its line less than a pixel a frame; over a second that is
+    // several pixels, so the image is not still.
+    BehaviorConfig cfg;  // the camera-only stall rule on
+    Rig r(cfg);
+    for (int i = 0; i < 40; ++i) {
+        vision::Percept p = with_line(nothing(), clear_line());
+        p.line.cy = 20.0f + 0.4f * static_cast<float>(i);
+        r.step(p);
+    }
+    EXPECT_EQ(r.c.stats().visual_stalls, 0u);
+    // The same line standing still is one.
+    Rig still(cfg);
+    for (int i = 0; i < 40; ++i) still.step(with_line(nothing(), clear_line()));
+    EXPECT_GE(still.c.stats().visual_stalls, 1u);
 }
