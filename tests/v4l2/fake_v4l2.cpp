@@ -149,10 +149,30 @@ void FakeDriver::adjust(v4l2_pix_format& p) const {
     p.bytesperline = static_cast<std::uint32_t>(w * bpp_of(p.pixelformat) + cfg_.bpl_pad);
     p.sizeimage = p.bytesperline * p.height;
     p.colorspace = V4L2_COLORSPACE_SMPTE170M;
+    p.ycbcr_enc = V4L2_YCBCR_ENC_DEFAULT;
+    p.quantization = V4L2_QUANTIZATION_DEFAULT;
+    p.xfer_func = V4L2_XFER_FUNC_DEFAULT;
+    p.flags = 0;
+    p.priv = V4L2_PIX_FMT_PRIV_MAGIC;  // the core sets it for every single-planar format
 }
+
+namespace {
+bool known_ioctl(unsigned long r) {
+    switch (r) {
+        case VIDIOC_QUERYCAP: case VIDIOC_ENUM_FMT: case VIDIOC_G_FMT: case VIDIOC_TRY_FMT:
+        case VIDIOC_S_FMT: case VIDIOC_G_PARM: case VIDIOC_S_PARM: case VIDIOC_G_INPUT:
+        case VIDIOC_S_INPUT: case VIDIOC_ENUMINPUT: case VIDIOC_S_STD: case VIDIOC_REQBUFS:
+        case VIDIOC_QUERYBUF: case VIDIOC_QBUF: case VIDIOC_DQBUF: case VIDIOC_STREAMON:
+        case VIDIOC_STREAMOFF: return true;
+        default: return false;
+    }
+}
+}  // namespace
 
 int FakeDriver::ioctl(int fd, unsigned long request, void* arg) {
     if (const int e = check_fd(fd)) return fail(e);
+    if (request == VIDIOC_LOG_STATUS) return 0;          // the V4L2 core answers it (no argument)
+    if (!known_ioctl(request)) return fail(ENOTTY);      // the core checks the command first
     if (arg == nullptr) return fail(EFAULT);
     int err = 0;
     if (take_fault(request, err)) return fail(err);
@@ -176,7 +196,17 @@ int FakeDriver::do_ioctl(unsigned long request, void* arg) {
             auto* d = static_cast<v4l2_fmtdesc*>(arg);
             if (d->type != V4L2_BUF_TYPE_VIDEO_CAPTURE || d->index >= cfg_.formats.size())
                 return fail(EINVAL);
-            d->pixelformat = cfg_.formats[d->index];
+            const std::uint32_t index = d->index;
+            std::memset(d, 0, sizeof *d);
+            d->index = index;
+            d->type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+            d->pixelformat = cfg_.formats[index];
+            // The names the V4L2 core fills in (v4l_fill_fmtdesc).
+            const char* name = d->pixelformat == V4L2_PIX_FMT_YUYV    ? "YUYV 4:2:2"
+                               : d->pixelformat == V4L2_PIX_FMT_BGR24 ? "24-bit BGR 8-8-8"
+                               : d->pixelformat == V4L2_PIX_FMT_RGB24 ? "24-bit RGB 8-8-8"
+                                                                      : "Fake format";
+            set_str(d->description, sizeof d->description, name);
             return 0;
         }
         case VIDIOC_G_FMT: {
@@ -216,7 +246,7 @@ int FakeDriver::do_ioctl(unsigned long request, void* arg) {
             std::memset(&p->parm, 0, sizeof p->parm);
             p->parm.capture.capability = V4L2_CAP_TIMEPERFRAME;
             p->parm.capture.timeperframe = interval_;
-            p->parm.capture.readbuffers = 2;
+            p->parm.capture.readbuffers = 0;  // no read() I/O
             return 0;
         }
         case VIDIOC_G_INPUT: *static_cast<int*>(arg) = input_; return 0;
@@ -231,6 +261,10 @@ int FakeDriver::do_ioctl(unsigned long request, void* arg) {
         case VIDIOC_ENUMINPUT: {
             auto* in = static_cast<v4l2_input*>(arg);
             if (in->index >= static_cast<std::uint32_t>(cfg_.inputs)) return fail(EINVAL);
+            const std::uint32_t index = in->index;
+            std::memset(in, 0, sizeof *in);
+            in->index = index;
+            set_str(in->name, sizeof in->name, index == 0 ? "Composite0" : "S-Video");
             in->type = V4L2_INPUT_TYPE_CAMERA;
             in->status = (cfg_.no_signal && in->index == static_cast<std::uint32_t>(input_))
                              ? V4L2_IN_ST_NO_SIGNAL
@@ -249,6 +283,9 @@ int FakeDriver::do_ioctl(unsigned long request, void* arg) {
             if (rb->type != V4L2_BUF_TYPE_VIDEO_CAPTURE || rb->memory != V4L2_MEMORY_MMAP)
                 return fail(EINVAL);
             if (streaming_ || other_owner) return fail(EBUSY);
+            rb->capabilities = V4L2_BUF_CAP_SUPPORTS_MMAP | V4L2_BUF_CAP_SUPPORTS_ORPHANED_BUFS;
+            rb->flags = 0;
+            std::memset(rb->reserved, 0, sizeof rb->reserved);
             n_bufs_ = 0;
             queue_order_.clear();
             done_order_.clear();
@@ -265,6 +302,7 @@ int FakeDriver::do_ioctl(unsigned long request, void* arg) {
                 b.info.memory = V4L2_MEMORY_MMAP;
                 b.info.length = fmt_.sizeimage;
                 b.info.m.offset = static_cast<std::uint32_t>(i) * kOffsetStep;
+                b.info.flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
             }
             n_bufs_ = n;
             rb->count = static_cast<std::uint32_t>(n);
@@ -274,7 +312,12 @@ int FakeDriver::do_ioctl(unsigned long request, void* arg) {
             auto* b = static_cast<v4l2_buffer*>(arg);
             if (b->type != V4L2_BUF_TYPE_VIDEO_CAPTURE || b->index >= static_cast<std::uint32_t>(n_bufs_))
                 return fail(EINVAL);
-            *b = bufs_[b->index].info;
+            const Buf& q = bufs_[b->index];
+            *b = q.info;
+            b->flags &= ~(V4L2_BUF_FLAG_QUEUED | V4L2_BUF_FLAG_DONE);
+            if (q.state == BufState::queued) b->flags |= V4L2_BUF_FLAG_QUEUED;
+            if (q.state == BufState::done) b->flags |= V4L2_BUF_FLAG_DONE;
+            if (q.mapped) b->flags |= V4L2_BUF_FLAG_MAPPED;
             return 0;
         }
         case VIDIOC_QBUF: {
@@ -287,6 +330,9 @@ int FakeDriver::do_ioctl(unsigned long request, void* arg) {
             if (buf.state != BufState::user) return fail(EINVAL);
             buf.state = BufState::queued;
             queue_order_.push_back(static_cast<int>(b->index));
+            *b = buf.info;  // no cache hints supported: the hint flags come back cleared
+            b->flags = (b->flags & ~(V4L2_BUF_FLAG_DONE | V4L2_BUF_FLAG_ERROR)) |
+                       V4L2_BUF_FLAG_QUEUED | (buf.mapped ? V4L2_BUF_FLAG_MAPPED : 0u);
             return 0;
         }
         case VIDIOC_DQBUF: {
@@ -300,6 +346,8 @@ int FakeDriver::do_ioctl(unsigned long request, void* arg) {
             done_order_.erase(done_order_.begin());
             bufs_[i].state = BufState::user;
             *b = bufs_[i].info;
+            b->flags &= ~(V4L2_BUF_FLAG_DONE | V4L2_BUF_FLAG_QUEUED);  // now the program's
+            if (bufs_[i].mapped) b->flags |= V4L2_BUF_FLAG_MAPPED;
             return 0;
         }
         case VIDIOC_STREAMON: {

@@ -25,8 +25,9 @@ std::uint8_t pattern_v(std::uint32_t n, int x_pair, int y);
 struct DeviceConfig {
     std::string path = "/dev/video0";
     std::uint32_t capabilities = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_STREAMING |
-                                 V4L2_CAP_DEVICE_CAPS;
-    std::uint32_t device_caps = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_STREAMING;
+                                 V4L2_CAP_EXT_PIX_FORMAT | V4L2_CAP_DEVICE_CAPS;
+    std::uint32_t device_caps =
+        V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_STREAMING | V4L2_CAP_EXT_PIX_FORMAT;
     std::string driver = "fakegrab", card = "Fake BT878 grabber", bus_info = "PCI:0000:03:00.0";
     std::vector<std::uint32_t> formats = {V4L2_PIX_FMT_BGR24, V4L2_PIX_FMT_YUYV};
     // Analog-style free scaling within [min, max] (width rounded down to even), or, when

@@ -19,6 +19,7 @@
 
 #include <cerrno>
 #include <cstdarg>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -43,6 +44,11 @@ using munmap_t = int (*)(void*, size_t);
 using fstat_t = int (*)(int, struct stat*);
 using stat_t = int (*)(const char*, struct stat*);
 using poll_t = int (*)(struct pollfd*, nfds_t, int);
+using fopen_t = FILE* (*)(const char*, const char*);
+
+// v4l-utils find out what a node is from sysfs (the uevent of its char major:minor).
+constexpr char kUeventPath[] = "/sys/dev/char/81:0/uevent";
+constexpr char kUevent[] = "MAJOR=81\nMINOR=0\nDEVNAME=video0\n";
 
 struct Shim {
     fake_v4l2::FakeDriver* drv = nullptr;
@@ -148,6 +154,18 @@ int open_fake(const char* path, int flags) {
     s.fake_fd = ffd;
     if (s.first_open_us < 0) s.first_open_us = mono_us();
     return tfd;
+}
+
+// A real fd behind the FILE: libstdc++'s ifstream reads with read(fileno(f)).
+FILE* uevent_file() {
+    const int fd = memfd_create("fake-v4l2-uevent", MFD_CLOEXEC);
+    if (fd < 0) return nullptr;
+    if (write(fd, kUevent, sizeof kUevent - 1) != static_cast<ssize_t>(sizeof kUevent - 1) ||
+        lseek(fd, 0, SEEK_SET) != 0) {
+        ::close(fd);
+        return nullptr;
+    }
+    return fdopen(fd, "r");
 }
 
 int mode_arg(int flags, va_list ap) {
@@ -270,6 +288,20 @@ int stat(const char* path, struct stat* st) {
 
 int stat64(const char* path, struct stat64* st) {
     return stat(path, reinterpret_cast<struct stat*>(st));
+}
+
+FILE* fopen(const char* path, const char* mode) {
+    if (path != nullptr && std::strcmp(path, kUeventPath) == 0)
+        return uevent_file();
+    static fopen_t real = next_fn<fopen_t>("fopen");
+    return real(path, mode);
+}
+
+FILE* fopen64(const char* path, const char* mode) {
+    if (path != nullptr && std::strcmp(path, kUeventPath) == 0)
+        return uevent_file();
+    static fopen_t real = next_fn<fopen_t>("fopen64");
+    return real(path, mode);
 }
 
 int poll(struct pollfd* fds, nfds_t n, int timeout_ms) {
