@@ -73,6 +73,7 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
     cfg.sim.camera.gain = spec.gain;
     if (spec.read_noise_dn >= 0) cfg.sim.camera.read_noise_dn = spec.read_noise_dn;
     if (spec.latency_us >= 0) cfg.sim.camera.latency_us = spec.latency_us;
+    if (spec.render_scale > 0) cfg.sim.camera.render_scale = spec.render_scale;
     cfg.apply_camera_model();
 
     hal::sim::InitialPoses poses;

@@ -21,6 +21,7 @@ struct TrialSpec {
     double read_noise_dn = -1;        // sensor noise sigma; < 0 keeps the config's
     std::int64_t latency_us = -1;     // frame latency; < 0 keeps the config's
     std::int64_t timeout_us = 120000000;
+    int render_scale = 0;             // simulated camera's rays per pixel block; 0 keeps the config's
     bool trace = false;               // one line per cycle on stderr (truth, percept, command)
 };
 

@@ -38,6 +38,7 @@ struct Options {
     std::string out_dir = "out/run";
     bool pictures = true;
     bool progress = true;
+    int render_scale = 0;  // 0: the config's (1: a ray per capture pixel)
     int only = 0;        // run just this trial of the set (1-based)
     bool trace = false;
 };
@@ -46,13 +47,14 @@ void usage(std::FILE* f) {
     std::fprintf(f,
                  "usage: experiments [--thesis | --random N] [--seed S] [--gain LO:HI] [--noise SIGMA]\n"
                  "                   [--latency-ms L] [-j JOBS] [--config FILE] [--out DIR] [--no-pictures]\n"
-                 "                   [--no-progress] [--only K] [--trace]\n"
+                 "                   [--no-progress] [--only K] [--trace] [--render-scale S]\n"
                  "  --thesis        the thesis's 20 configurations (default)\n"
                  "  --random N      N random (ball cell, robot cell, orientation) configurations\n"
                  "  --gain LO:HI    lighting gain drawn uniformly per trial (default 1:1)\n"
                  "  --noise SIGMA   sensor read noise sigma in 8-bit units (default: the config's)\n"
                  "  --latency-ms L  frame latency (default: the config's)\n"
                  "  -j JOBS         parallel processes (default 2)\n"
+                 "  --render-scale S  1: a ray per capture pixel (default); 2: a ray per 2x2 block, ~4x cheaper\n"
                  "  --only K        run only trial K of the set (same seed as in the whole set)\n"
                  "  --trace         one line per cycle on stderr: truth, percept, command (use with --only)\n");
 }
@@ -85,6 +87,7 @@ std::vector<fw::TrialSpec> make_specs(const Options& o) {
         t.read_noise_dn = o.noise;
         t.latency_us = o.latency_ms >= 0 ? static_cast<std::int64_t>(o.latency_ms * 1000) : -1;
         t.trace = o.trace;
+        t.render_scale = o.render_scale;
         if (o.only == 0 || o.only == i + 1) v.push_back(t);
     }
     return v;
@@ -209,7 +212,7 @@ int main(int argc, char** argv) {
                            {"jobs", required_argument, nullptr, 'j'},  {"config", required_argument, nullptr, 'c'},
                            {"out", required_argument, nullptr, 'o'},   {"no-pictures", no_argument, nullptr, 'P'},
                            {"no-progress", no_argument, nullptr, 'Q'},
-                           {"only", required_argument, nullptr, 'O'},  {"trace", no_argument, nullptr, 'T'}, {"help", no_argument, nullptr, 'h'},
+                           {"only", required_argument, nullptr, 'O'},  {"render-scale", required_argument, nullptr, 'R'},  {"trace", no_argument, nullptr, 'T'}, {"help", no_argument, nullptr, 'h'},
                            {nullptr, 0, nullptr, 0}};
     int c;
     while ((c = getopt_long(argc, argv, "j:h", opts, nullptr)) != -1) {
@@ -248,6 +251,10 @@ int main(int argc, char** argv) {
                 if (*end || o.only < 1) { std::fprintf(stderr, "experiments: --only \"%s\": need K >= 1\n", optarg); return 2; }
                 break;
             case 'T': o.trace = true; break;
+            case 'R':
+                o.render_scale = static_cast<int>(std::strtol(optarg, &end, 10));
+                if (*end || (o.render_scale != 1 && o.render_scale != 2)) { std::fprintf(stderr, "experiments: --render-scale \"%s\": need 1 or 2\n", optarg); return 2; }
+                break;
             case 'h': usage(stdout); return 0;
             default: usage(stderr); return 2;
         }
