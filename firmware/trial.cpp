@@ -114,6 +114,12 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
         out.behaviour_s[static_cast<int>(active)] += period_s;
         out.cycles = c + 1;
         if (t.ball_held) out.ball_ever_held = true;
+        {
+            double turned = std::fabs(t.robot.theta_rad - poses.robot.theta_rad);
+            turned = std::fmod(turned, 2 * M_PI);
+            if (turned > M_PI) turned = 2 * M_PI - turned;
+            out.max_turn_deg = std::max(out.max_turn_deg, turned * 180 / M_PI);
+        }
 
         const double d = front_wall_distance(cfg.sim.world, t.robot);
         const bool shooting = active == behaviors::Behaviour::shooting;

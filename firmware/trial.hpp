@@ -47,6 +47,7 @@ struct TrialResult {
     bool regained = false;            // corner trial: the robot got the ball into its gripper
     bool ball_ever_held = false;
     std::uint64_t cycles = 0;
+    double max_turn_deg = 0;          // largest heading change from the start heading
     std::uint64_t avoid_triggers = 0;  // avoid manoeuvres the tree started
     std::uint64_t stall_escapes = 0;   // ... and the stall rules (wheel or camera)
     std::uint64_t safe_states = 0;

@@ -349,6 +349,7 @@ int main(int argc, char** argv) {
     double tot[kB] = {}, total_s = 0, goal_s = 0, sim_s = 0;
     int goals = 0, situations = 0, avoided = 0, corners = 0, regains = 0, errors = 0;
     std::uint64_t tree_manoeuvres = 0, stall_manoeuvres = 0;
+    int never_turned = 0;  // lost trials in which the robot never turned 10 degrees
     for (const fw::TrialResult& r : results) {
         if (r.outcome == fw::Outcome::setup_error) {
             std::printf("%-5d setup error: %s\n", r.spec.index, r.error);
@@ -369,6 +370,7 @@ int main(int argc, char** argv) {
         std::printf(" %8.1f  %s\n", r.duration_s, fw::outcome_name(r.outcome));
         sim_s += r.duration_s;
         total_s += r.duration_s;
+        if (r.outcome != fw::Outcome::goal && r.max_turn_deg < 10) ++never_turned;
         if (r.outcome == fw::Outcome::goal) {
             ++goals;
             goal_s += r.duration_s;
@@ -395,6 +397,7 @@ int main(int argc, char** argv) {
                 rate, mean_goal);
     std::printf("avoiding situations %d, avoided %d; thesis: 10 of 12\n", situations, avoided);
     std::printf("corner trials %d, ball regained %d; thesis: 4 of 5\n", corners, regains);
+    std::printf("lost trials in which the robot never turned 10 deg from its start heading: %d\n", never_turned);
     std::printf("avoid manoeuvres: %llu started by the tree, %llu by the stall rules\n",
                 static_cast<unsigned long long>(tree_manoeuvres), static_cast<unsigned long long>(stall_manoeuvres));
     if (o.pictures) std::printf("pictures: %s/trial_NNN.png, %s/summary.png\n", o.out_dir.c_str(), o.out_dir.c_str());
