@@ -22,10 +22,17 @@ struct LoopConfig {
 // sim: the simulated field's camera (the simulated robot's view, or the emulated robot's with
 // [robot] port=emulator). sim_odometry: hardware in the loop, the field rendered from the serial
 // base's odometry placed at the start pose below, with a virtual ball (hal/hil/).
-enum class CameraSource : std::int32_t { sim = 0, sim_odometry = 1 };
+enum class CameraSource : std::int32_t { sim = 0, sim_odometry = 1, v4l2 = 2 };
 struct CameraConfig {
     CameraSource source = CameraSource::sim;
     vision::CameraModel model;
+    // source=v4l2: the frame grabber (hal/v4l2, docs/v4l2.md)
+    std::string device = "/dev/video0";   // a /dev/v4l/by-id name survives re-enumeration
+    std::int32_t input = -1;              // VIDIOC_S_INPUT index; -1 leaves the driver's
+    std::int32_t standard = 0;            // 0 leave, 1 NTSC, 2 PAL
+    std::int32_t poll_timeout_ms = 3;     // longest wait for a frame inside the capture stage
+    std::int32_t buffer_count = 4;
+    std::int64_t timestamp_offset_us = 0; // added to the driver's stamp (about -16000: mid-exposure)
     // source=sim-odometry: where the robot stands in the field when its odometry is reset (at
     // connect), and where the virtual ball rests. Defaults as the simulator's reset: the field
     // centre facing the goal, the ball 60 cm ahead.

@@ -15,6 +15,7 @@ namespace fw {
 void HalSet::clear() {
     camera_ = nullptr;
     base_ = nullptr;
+    v4l2_.reset();
     odo_camera_.reset();
     sim_base_.reset();
     sim_camera_.reset();
@@ -35,6 +36,12 @@ bool HalSet::init(const Config& cfg_in, hal::Micros now_us, std::string& error) 
         return false;
     }
     const bool odometry_camera = cfg.camera.source == CameraSource::sim_odometry;
+    if (cfg.camera.source == CameraSource::v4l2 && (cfg.robot.simulated() || cfg.robot.emulated())) {
+        error = "[camera] source=v4l2 with [robot] port=" + cfg.robot.port +
+                ": a real camera sees the real field, not the simulated robot's; use a serial device "
+                "(e.g. [robot] port=/dev/ttyS0), or check the grabber alone with tools/v4l2_probe";
+        return false;
+    }
     if (cfg.robot.simulated()) {
         if (odometry_camera) {
             error = "[camera] source=sim-odometry needs a serial base ([robot] port=emulator or a "
@@ -64,15 +71,16 @@ bool HalSet::init(const Config& cfg_in, hal::Micros now_us, std::string& error) 
 
 bool HalSet::init_serial(const Config& cfg, hal::Micros now_us, std::string& error) {
     const bool odometry_camera = cfg.camera.source == CameraSource::sim_odometry;
+    const bool grabber = cfg.camera.source == CameraSource::v4l2;
     const bool emulated = cfg.robot.emulated();
     const std::string port_key = "[robot] port=" + cfg.robot.port;
-    if (!emulated && !odometry_camera) {
+    if (!emulated && !odometry_camera && !grabber) {
         // The simulated camera shows where the simulated robot is: refuse rather than drive a
         // real robot on pictures of another one.
         error = port_key +
                 " with [camera] source=sim: the simulated robot's view is not the real robot's; use "
-                "[camera] source=sim-odometry (the field rendered from the real base's odometry), or "
-                "[robot] port=emulator to rehearse";
+                "[camera] source=v4l2 (the frame grabber), [camera] source=sim-odometry (the field "
+                "rendered from the real base's odometry), or [robot] port=emulator to rehearse";
         return false;
     }
     if (!cfg.loop.realtime) {
@@ -156,7 +164,23 @@ bool HalSet::init_serial(const Config& cfg, hal::Micros now_us, std::string& err
     stepped_ = std::make_unique<hal::hil::SteppedBase>(*p2os_, emu_.get());
     base_ = stepped_.get();
     try {
-        if (odometry_camera) {
+        if (grabber) {
+            hal::v4l2::V4l2Settings vs;
+            vs.device = cfg.camera.device;
+            vs.input = cfg.camera.input;
+            vs.standard = static_cast<hal::v4l2::TvStandard>(cfg.camera.standard);
+            vs.poll_timeout_ms = cfg.camera.poll_timeout_ms;
+            vs.buffer_count = cfg.camera.buffer_count;
+            vs.timestamp_offset_us = cfg.camera.timestamp_offset_us;
+            v4l2_ = std::make_unique<hal::v4l2::V4l2Camera>(vs);
+            // A camera that is absent now is retried by capture() with backoff (the motors stay
+            // at zero meanwhile); one that can never work stops start-up.
+            if (!v4l2_->open(now_us) && v4l2_->incompatible()) {
+                error = std::string("[camera] source=v4l2: ") + v4l2_->last_error();
+                return false;
+            }
+            camera_ = v4l2_.get();
+        } else if (odometry_camera) {
             odo_camera_ = std::make_unique<hal::hil::OdometryCamera>(*stepped_, cfg.sim.world, cfg.sim.camera, oc);
             camera_ = odo_camera_.get();
         } else {

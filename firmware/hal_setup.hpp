@@ -16,6 +16,7 @@
 #include "hal/sim/sim_base.hpp"
 #include "hal/sim/sim_camera.hpp"
 #include "hal/sim/world.hpp"
+#include "hal/v4l2/camera.hpp"
 
 namespace fw {
 
@@ -26,7 +27,9 @@ namespace fw {
 //   emulator   x sim-odometry   real driver, emulator with its bare-floor kinematic model, camera
 //                               from odometry + virtual ball: the HIL set-up rehearsed (real clock)
 //   /dev/...   x sim-odometry   real Pioneer on a bare floor (real clock)
-// Refused: a real base with source=sim (the simulated robot's view is not the real robot's),
+//   /dev/...   x v4l2           real Pioneer, real camera through the frame grabber: the robot
+// Refused: v4l2 with a simulated or emulated base (the camera would not see that robot's field),
+// a real base with source=sim (the simulated robot's view is not the real robot's),
 // port=sim with sim-odometry, a serial base on the simulated clock, a device path that is absent.
 class HalSet {
 public:
@@ -41,6 +44,7 @@ public:
     hal::p2os::PioneerEmulator* emulator() { return emu_.get(); }  // port=emulator only
     hal::hil::SteppedBase* serial_base() { return stepped_.get(); }
     hal::hil::OdometryCamera* odometry_camera() { return odo_camera_.get(); }
+    hal::v4l2::V4l2Camera* v4l2_camera() { return v4l2_.get(); }
     hal::Micros started_us() const { return started_us_; }  // now_us given to the last init()
     // Orderly exit: the P2OS driver's ENABLE 0 then CLOSE (polled, the emulator stepped, up to
     // timeout on clock).
@@ -61,6 +65,7 @@ private:
     std::unique_ptr<hal::sim::SimCamera> sim_camera_;
     std::unique_ptr<hal::sim::SimBase> sim_base_;
     std::unique_ptr<hal::hil::OdometryCamera> odo_camera_;
+    std::unique_ptr<hal::v4l2::V4l2Camera> v4l2_;
     hal::FrameSource* camera_ = nullptr;
     hal::RobotBase* base_ = nullptr;
     hal::Micros started_us_ = 0;

@@ -144,6 +144,10 @@ int main(int argc, char** argv) {
     firmware.stop();
     hal_set.shutdown(schedule, 500000);
     fw::print_stats(firmware.executive(), stdout);
+    if (const hal::v4l2::V4l2Camera* cam = hal_set.v4l2_camera()) {
+        char buf[512];
+        std::printf("v4l2: %s\n", cam->format_counters(buf, sizeof buf));
+    }
     if (const hal::p2os::P2osDriver* d = hal_set.p2os()) {
         const hal::p2os::DriverCounters& c = d->counters();
         std::printf("p2os: %s at %d baud, connects %llu, link losses %llu, sips %llu, bad checksums %llu, "
