@@ -85,6 +85,11 @@ struct BehaviorConfig {
     float avoid_turn_deg_s = 60.0f;
     std::int64_t avoid_turn_us = 900000;
     float avoid_line_side_deg = 8.0f;  // line centroid beyond this bearing: turn away from it
+    // Tried first: the line band's inner circle (its thickest part, the nearest wall) more than
+    // this many pixels off the middle column: turn away from that side (ball not held). 0 = off:
+    // with 8, --random 300 --seed 7 avoided 440/557 wall situations (264/382 without) but scored
+    // 250 goals (268 without); docs/experiments.md.
+    float avoid_near_side_px = 0.0f;
     // Ball first: approaching a ball seen within avoid_ball_ahead_deg of straight ahead and
     // closer than avoid_ball_ahead_cm, the tree is not asked. The ball is between the fork and
     // whatever wall is behind it, so the fork meets the ball first; a ball against a wall would

@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "behaviors/line_schema.hpp"
+#include "vision/image.hpp"
 
 namespace behaviors {
 
@@ -253,7 +254,12 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
         r.tree_class = static_cast<std::int8_t>(c);
         if (c == collision_class_) {
             Side away = Side::unknown;
-            if (p.line.seen && std::fabs(p.line.bearing_deg) > cfg_.avoid_line_side_deg)
+            // The band is thickest where the wall is nearest: its inner circle's column says
+            // which side that is; turn away from it.
+            const float mid_x = 0.5f * static_cast<float>(vision::kWorkWidth - 1);
+            if (cfg_.avoid_near_side_px > 0 && !memory_.ball_held && std::fabs(p.line_features.ic_col - mid_x) > cfg_.avoid_near_side_px)
+                away = p.line_features.ic_col < mid_x ? Side::right : Side::left;
+            if (away == Side::unknown && p.line.seen && std::fabs(p.line.bearing_deg) > cfg_.avoid_line_side_deg)
                 away = p.line.bearing_deg > 0 ? Side::right : Side::left;  // turn away from it
             if (away == Side::unknown) {
                 const Sighting& target = memory_.ball_held ? memory_.goal : memory_.ball;

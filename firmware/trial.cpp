@@ -30,6 +30,7 @@ namespace {
 constexpr double kSituationCm = 10.0;  // front this close to a wall: an avoiding situation
 constexpr double kClearCm = 18.0;      // ...that ends when it is this far again
 constexpr double kTouchCm = 0.75;      // closer than this: touching the wall
+constexpr double kBallNearCm = 30.0;   // ball centre this close to the fork pocket: a ball situation
 // Stuck = pinned: for kPinnedWindowS seconds the robot stayed within kPinnedCm of one position
 // and kPinnedDeg of one heading. The World's own TrueState::stuck (blocked for 3 s while driven)
 // is not used: it also fires while the robot slides along a wall it touches, or reverses out
@@ -103,6 +104,8 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
     const double period_s = static_cast<double>(cfg.loop.period_us) * 1e-6;
     const std::uint64_t max_cycles = static_cast<std::uint64_t>(spec.timeout_us / cfg.loop.period_us);
     bool in_situation = false, touched = false;
+    int situation_kind = 0;  // 0 the wall alone, 1 the ball at the fork, 2 placed there
+    const double pocket_cm = hal::sim::World::pocket_x_cm(cfg.sim.world);
     // The pinned test: where the robot last left the kPinnedCm / kPinnedDeg neighbourhood.
     hal::sim::Pose2 anchor = poses.robot;
     hal::Micros anchor_us = world.truth().t_us;
@@ -126,13 +129,24 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
         if (!in_situation && d < kSituationCm && !shooting) {
             in_situation = true;
             touched = false;
-            ++out.avoid_situations;
+            situation_kind = 0;
+            if (c == 0) {
+                situation_kind = 2;
+                out.placed_against_wall = true;
+            } else {
+                const double cs = std::cos(t.robot.theta_rad), sn = std::sin(t.robot.theta_rad);
+                const double px = t.robot.x_cm + cs * pocket_cm, py = t.robot.y_cm + sn * pocket_cm;
+                if (t.ball_held || std::hypot(t.ball_x_cm - px, t.ball_y_cm - py) < kBallNearCm) situation_kind = 1;
+            }
+            if (situation_kind == 0) ++out.avoid_situations;
+            if (situation_kind == 1) ++out.ball_situations;
         }
         if (in_situation) {
             if (d < kTouchCm) touched = true;
             if (d > kClearCm) {
                 in_situation = false;
-                if (!touched) ++out.avoided;
+                if (!touched && situation_kind == 0) ++out.avoided;
+                if (!touched && situation_kind == 1) ++out.ball_avoided;
             }
         }
         if (spec.trace) {
@@ -181,7 +195,10 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
     }
     // A situation still open at the end counts as avoided only if it never touched and the trial
     // did not end stuck against the wall.
-    if (in_situation && !touched && out.outcome != Outcome::stuck) ++out.avoided;
+    if (in_situation && !touched && out.outcome != Outcome::stuck) {
+        if (situation_kind == 0) ++out.avoided;
+        if (situation_kind == 1) ++out.ball_avoided;
+    }
     out.regained = out.corner && out.ball_ever_held;
     out.duration_s = static_cast<double>(out.cycles) * period_s;
     out.safe_states = firmware.executive().loop_stats().safe_states;

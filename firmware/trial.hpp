@@ -39,10 +39,17 @@ struct TrialResult {
     Outcome outcome = Outcome::setup_error;
     double duration_s = 0;
     double behaviour_s[static_cast<int>(behaviors::Behaviour::count)] = {};
-    // Avoiding situations: the robot's front came within situation_cm of a wall (the goal mouth
-    // excepted) while not carrying the ball to a shot; avoided = it left again without touching.
+    // Avoiding situations: the robot's front came within 10 cm of a wall (the goal mouth
+    // excepted) while not shooting; avoided = it got 18 cm clear again without touching (0.75 cm).
+    // Split by what brought it there: the wall alone (avoid_situations / avoided, the run line's
+    // figure), or the ball within 30 cm of the fork pocket (a ball at the wall: going there is
+    // the job; ball_situations / ball_avoided). A robot placed against a wall at the start is
+    // neither (placed_against_wall).
     int avoid_situations = 0;
     int avoided = 0;
+    int ball_situations = 0;
+    int ball_avoided = 0;
+    bool placed_against_wall = false;
     bool corner = false;              // the ball started in a corner cell
     bool regained = false;            // corner trial: the robot got the ball into its gripper
     bool ball_ever_held = false;

@@ -349,7 +349,8 @@ int main(int argc, char** argv) {
     double tot[kB] = {}, total_s = 0, goal_s = 0, sim_s = 0;
     int goals = 0, situations = 0, avoided = 0, corners = 0, regains = 0, errors = 0;
     std::uint64_t tree_manoeuvres = 0, stall_manoeuvres = 0;
-    int never_turned = 0;  // lost trials in which the robot never turned 10 degrees
+    int never_turned = 0;
+    int ball_situations = 0, ball_avoided = 0, placed = 0;  // lost trials in which the robot never turned 10 degrees
     for (const fw::TrialResult& r : results) {
         if (r.outcome == fw::Outcome::setup_error) {
             std::printf("%-5d setup error: %s\n", r.spec.index, r.error);
@@ -379,6 +380,9 @@ int main(int argc, char** argv) {
         tree_manoeuvres += r.avoid_triggers;
         stall_manoeuvres += r.stall_escapes;
         avoided += r.avoided;
+        ball_situations += r.ball_situations;
+        ball_avoided += r.ball_avoided;
+        placed += r.placed_against_wall ? 1 : 0;
         if (r.corner) {
             ++corners;
             if (r.regained) ++regains;
@@ -395,7 +399,10 @@ int main(int argc, char** argv) {
     const double mean_goal = goals ? goal_s / goals : 0.0;
     std::printf("goals %d of %d (%.1f%%), mean %.2f s per goal; thesis: 18 of 20 (90%%), 35.11 s per goal\n", goals, ran,
                 rate, mean_goal);
-    std::printf("avoiding situations %d, avoided %d; thesis: 10 of 12\n", situations, avoided);
+    std::printf("avoiding situations %d, avoided %d; thesis: 10 of 12 (front within 10 cm of a wall, the ball not at the fork)\n",
+                situations, avoided);
+    std::printf("  with the ball at the fork (a ball at a wall) %d, left without touching %d; trials placed against a wall %d\n",
+                ball_situations, ball_avoided, placed);
     std::printf("corner trials %d, ball regained %d; thesis: 4 of 5\n", corners, regains);
     std::printf("lost trials in which the robot never turned 10 deg from its start heading: %d\n", never_turned);
     std::printf("avoid manoeuvres: %llu started by the tree, %llu by the stall rules\n",
