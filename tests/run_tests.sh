@@ -11,7 +11,8 @@ while [ $# -gt 0 ] && [ "$1" != "--" ]; do
   "$t" --gtest_brief=1 >"$log" 2>&1
   rc=$?
   p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
-  f=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
+  # --gtest_brief prints one "[  FAILED  ] Suite.Name (N ms)" line per failed test
+  f=$(grep -c '^\[  FAILED  \] [^0-9].* ([0-9]* ms)$' "$log")
   p=${p:-0}; f=${f:-0}
   if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
     # crashed or exited without a gtest summary: count the binary as one failure

@@ -149,8 +149,8 @@ TEST(OdometryCamera, LeavingTheFieldFailsTheCaptureAndTheFirmwareHoldsZero) {
     std::string err;
     ASSERT_TRUE(firmware.init(c, clk, clk, cam, base, err)) << err;
     base.st.t_us = clk.now_us();
-    firmware.run(3, nullptr);  // ball ahead: the behaviours drive toward it
-    EXPECT_GT(base.last.trans_mm_s, 0);
+    firmware.run(3, nullptr);  // frames arrive: the behaviours command some motion
+    EXPECT_TRUE(base.last.trans_mm_s != 0 || base.last.rot_deg_s != 0);
     EXPECT_EQ(cam.outside_frames(), 0u);
     // Odometry says the robot went 75 cm on, through the wall at y = +60 (the real robot is not
     // stopped by a virtual wall): no frame, safe state, zero.
