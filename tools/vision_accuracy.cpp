@@ -1,11 +1,13 @@
-// vision_accuracy: pixel recall/precision and object detection of the three classifiers against
-// the simulator's ground truth labels (hal/sim), on video-like sequences over random poses.
+// vision_accuracy: pixel recall/precision/IoU and object detection of the three classifiers
+// against the simulator's ground truth labels (hal/sim), on video-like sequences over random
+// poses, optionally under lighting gain and read noise drawn per placement (Table 4.1 accuracy).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "hal/sim/sim_camera.hpp"
 #include "hal/sim/world.hpp"
@@ -18,12 +20,48 @@ namespace {
 int usage() {
     std::fprintf(stderr,
                  "usage: vision_accuracy SEQUENCES FRAMES SEED [--config FILE.ini] [--dump PREFIX]\n"
+                 "                       [--gain LO:HI] [--noise LO:HI]\n"
                  "  SEQUENCES random robot/ball placements, each FRAMES frames while the robot\n"
                  "  turns on the spot (so ALife agents persist); ground truth = the renderer's labels,\n"
                  "  2x2 majority at work size. --dump writes every frame's capture and label PNG\n"
                  "  (PREFIX_NNNNN.png, PREFIX_NNNNN_labels.png: 0 none, 1 ball, 2 goal, 3 line) for\n"
-                 "  tools/calibrate.\n");
+                 "  tools/calibrate.\n"
+                 "  --gain LO:HI  lighting gain per placement, uniform in [LO, HI] (a single value\n"
+                 "                fixes it; default: the simulator's camera.gain, 1). Slow drift and\n"
+                 "                vignetting stay on top of it.\n"
+                 "  --noise LO:HI Gaussian read noise sigma (8-bit DN) per placement, uniform in\n"
+                 "                [LO, HI] (default: camera.read_noise_dn, 2). Shot noise unchanged.\n"
+                 "  Gain and noise come from their own stream of SEED, so the placements are the\n"
+                 "  same with or without them and every classifier sees the same frames.\n");
     return 2;
+}
+
+struct Range {
+    double lo, hi;
+};
+
+// "V" or "LO:HI" with lo <= hi and lo >= min_lo (strictly above when strict). false with a
+// message naming the option and the text otherwise.
+bool parse_range(const char* opt, const char* text, double min_lo, bool strict, Range& out) {
+    const std::string t = text;
+    const std::size_t colon = t.find(':');
+    const std::string a = t.substr(0, colon), b = colon == std::string::npos ? a : t.substr(colon + 1);
+    char* end = nullptr;
+    const double lo = std::strtod(a.c_str(), &end);
+    const bool a_ok = !a.empty() && *end == '\0';
+    const double hi = std::strtod(b.c_str(), &end);
+    const bool b_ok = !b.empty() && *end == '\0';
+    if (!a_ok || !b_ok || !std::isfinite(lo) || !std::isfinite(hi)) {
+        std::fprintf(stderr, "vision_accuracy: %s '%s': expected a number or LO:HI\n", opt, text);
+        return false;
+    }
+    if (lo > hi || (strict ? !(lo > min_lo) : !(lo >= min_lo))) {
+        std::fprintf(stderr, "vision_accuracy: %s '%s': need LO <= HI and LO %s %g\n", opt, text,
+                     strict ? ">" : ">=", min_lo);
+        return false;
+    }
+    out = Range{lo, hi};
+    return true;
 }
 
 }  // namespace
@@ -35,6 +73,8 @@ int main(int argc, char** argv) {
     if (seqs < 1 || frames < 1) return usage();
     vision::VisionConfig base;
     std::string dump;
+    hal::sim::SimConfig sc;
+    Range gain{sc.camera.gain, sc.camera.gain}, noise{sc.camera.read_noise_dn, sc.camera.read_noise_dn};
     for (int i = 4; i < argc; i += 2) {
         if (i + 1 >= argc) return usage();
         const std::string a = argv[i];
@@ -46,14 +86,27 @@ int main(int argc, char** argv) {
             }
         } else if (a == "--dump") {
             dump = argv[i + 1];
+        } else if (a == "--gain") {
+            if (!parse_range("--gain", argv[i + 1], 0.0, true, gain)) return 1;
+        } else if (a == "--noise") {
+            if (!parse_range("--noise", argv[i + 1], 0.0, false, noise)) return 1;
         } else {
             return usage();
         }
     }
-    hal::sim::SimConfig sc;
     auto world = std::make_unique<hal::sim::World>(sc.world);
-    auto cam = std::make_unique<hal::sim::SimCamera>(*world, sc.camera);
     base.camera = sc.camera.model;
+
+    // Lighting and noise of each placement, drawn once so all classifiers see the same frames.
+    std::vector<hal::sim::CameraSimConfig> looks(static_cast<std::size_t>(seqs), sc.camera);
+    {
+        std::mt19937 crng(seed ^ 0x9E3779B9u);
+        std::uniform_real_distribution<double> u(0, 1);
+        for (hal::sim::CameraSimConfig& c : looks) {
+            c.gain = gain.lo + (gain.hi - gain.lo) * u(crng);
+            c.read_noise_dn = noise.lo + (noise.hi - noise.lo) * u(crng);
+        }
+    }
     auto frame = std::make_unique<hal::CameraFrame>();
     auto labels = std::make_unique<hal::sim::LabelImage>();
     auto work_labels = std::make_unique<hal::sim::WorkLabelImage>();
@@ -62,8 +115,9 @@ int main(int argc, char** argv) {
                                              vision::ClassifierKind::alife};
     const char* names[3] = {"linear", "bruce", "alife"};
     const char* cls[3] = {"ball", "goal", "line"};
-    std::printf("%d sequences x %d frames, seed %u\n", seqs, frames, seed);
-    std::printf("classifier  class  recall  precision  found/present (>= 10 px)  false objects\n");
+    std::printf("%d sequences x %d frames, seed %u, gain %g:%g, read noise %g:%g DN\n", seqs, frames, seed,
+                gain.lo, gain.hi, noise.lo, noise.hi);
+    std::printf("classifier  class  recall  precision  IoU     found/present (>= 10 px)  false objects\n");
     for (int m = 0; m < 3; ++m) {
         auto pipe = std::make_unique<vision::Pipeline>();
         vision::VisionConfig cfg = base;
@@ -78,6 +132,8 @@ int main(int argc, char** argv) {
         long tp[3] = {}, fn[3] = {}, fp[3] = {}, present[3] = {}, found[3] = {}, ghost[3] = {};
         std::int64_t index = 0;
         for (int q = 0; q < seqs; ++q) {
+            // Init-time for this tool: a camera per placement carries its gain and noise tables.
+            auto cam = std::make_unique<hal::sim::SimCamera>(*world, looks[static_cast<std::size_t>(q)]);
             hal::sim::SceneState s;
             do {
                 s.robot = hal::sim::Pose2{-80 + 160 * u(rng), -50 + 100 * u(rng), -M_PI + 2 * M_PI * u(rng)};
@@ -140,11 +196,14 @@ int main(int argc, char** argv) {
                 }
             }
         }
+        // IoU over the pooled pixels of all frames (TP / (TP + FP + FN)), so frames with much of a
+        // class weigh more than frames with a few pixels of it.
         for (int k = 0; k < 3; ++k)
-            std::printf("%-10s  %-5s  %.4f  %.4f     %5ld/%-5ld                 %ld\n", names[m], cls[k],
+            std::printf("%-10s  %-5s  %.4f  %.4f     %.4f  %5ld/%-5ld                 %ld\n", names[m], cls[k],
                         tp[k] + fn[k] ? static_cast<double>(tp[k]) / (tp[k] + fn[k]) : 0.0,
-                        tp[k] + fp[k] ? static_cast<double>(tp[k]) / (tp[k] + fp[k]) : 0.0, found[k], present[k],
-                        ghost[k]);
+                        tp[k] + fp[k] ? static_cast<double>(tp[k]) / (tp[k] + fp[k]) : 0.0,
+                        tp[k] + fp[k] + fn[k] ? static_cast<double>(tp[k]) / (tp[k] + fp[k] + fn[k]) : 0.0,
+                        found[k], present[k], ghost[k]);
     }
     return 0;
 }
