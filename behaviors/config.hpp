@@ -95,7 +95,7 @@ struct BehaviorConfig {
     // whatever wall is behind it, so the fork meets the ball first; a ball against a wall would
     // otherwise never be caught (the wall line below it looks like a collision). A fork that
     // does meet the wall is the stall escape's. 0 = always ask the tree (the thesis).
-    float avoid_ball_ahead_cm = 60.0f;
+    float avoid_ball_ahead_cm = 90.0f;
     float avoid_ball_ahead_deg = 15.0f;
     // The same manoeuvre when the base reports its wheels stalled (P2OS stall bits) for this
     // long while commanded to move: the fork or a body corner is against a wall the camera
