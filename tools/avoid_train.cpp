@@ -32,11 +32,14 @@ int usage() {
     std::fprintf(stderr,
                  "usage: avoid_train [--config FILE] [--paths N] [--seed S] [--collide-cm D]\n"
                  "                   [--step-cm S] [--min-leaf M] [--cf C] [--out FILE.j48] [--arff FILE]\n"
+                 "                   [--test MODEL.j48]\n"
                  "  N straight drives (default 600) from random poses at random headings, one frame\n"
                  "  every S cm (default 2.4: 40 cm/s at 17 Hz); a frame is a collision (class 1) when\n"
                  "  the robot can drive less than D cm (default 22) straight on before touching a\n"
                  "  wall. The tree: C4.5 with gain ratio, at least M (2) instances per leaf, pessimistic\n"
-                 "  pruning at confidence C (0.25), as Weka's J48 -C 0.25 -M 2 without subtree raising.\n");
+                 "  pruning at confidence C (0.25), as Weka's J48 -C 0.25 -M 2 without subtree raising.\n"
+                 "  --test: no learning; the given model's answers on the frames (held-out data with\n"
+                 "  another --seed).\n");
     return 2;
 }
 
@@ -211,7 +214,7 @@ int main(int argc, char** argv) {
     unsigned seed = 1;
     double collide_cm = 22, step_cm = 2.4, cf = 0.25;
     int min_leaf = 2;
-    std::string out_path, arff_path;
+    std::string out_path, arff_path, test_path;
     for (int i = 1; i < argc; i += 2) {
         if (i + 1 >= argc) return usage();
         const std::string a = argv[i];
@@ -225,6 +228,7 @@ int main(int argc, char** argv) {
         else if (a == "--cf") cf = std::atof(v);
         else if (a == "--out") out_path = v;
         else if (a == "--arff") arff_path = v;
+        else if (a == "--test") test_path = v;
         else return usage();
     }
     if (paths < 1 || step_cm <= 0 || collide_cm <= 0 || min_leaf < 1 || cf <= 0 || cf >= 0.5) return usage();
@@ -313,6 +317,23 @@ int main(int argc, char** argv) {
         std::fclose(f);
     }
 
+    if (!test_path.empty()) {
+        behaviors::J48Tree model;
+        if (!model.load(test_path.c_str(), behaviors::line_feature_schema(), err)) {
+            std::fprintf(stderr, "%s\n", err.c_str());
+            return 2;
+        }
+        const int k1 = model.class_index("1");
+        long tp = 0, fp = 0, fn = 0, tn = 0;
+        for (const Sample& smp : data) {
+            const bool say = model.classify(smp.x) == k1;
+            (smp.cls ? (say ? tp : fn) : (say ? fp : tn))++;
+        }
+        std::printf("%s on %zu frames with a line: collisions caught %ld/%ld (%.1f%%), false collisions %ld/%ld (%.1f%%)\n",
+                    test_path.c_str(), data.size(), tp, tp + fn, tp + fn ? 100.0 * tp / (tp + fn) : 0.0, fp, fp + tn,
+                    fp + tn ? 100.0 * fp / (fp + tn) : 0.0);
+        return 0;
+    }
     Learner L;
     L.min_leaf = min_leaf;
     L.cf = cf;
