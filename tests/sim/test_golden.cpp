@@ -1,0 +1,123 @@
+// Pins the simulated camera's output bit for bit: hashes of frames and labels recorded from the
+// renderer before its speed-ups, so any optimisation that changes one pixel fails here.
+// The hashes are of the x86-64 build (-O2, no FMA contraction); other targets may round
+// differently and are not checked against them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+
+#include "hal/sim/sim_camera.hpp"
+#include "hal/sim/world.hpp"
+
+using hal::CameraFrame;
+using hal::sim::CameraSimConfig;
+using hal::sim::LabelImage;
+using hal::sim::Pose2;
+using hal::sim::SceneState;
+using hal::sim::SimCamera;
+using hal::sim::World;
+using hal::sim::WorldConfig;
+
+namespace {
+
+struct Fnv {
+    std::uint64_t h = 1469598103934665603ull;
+    void add(const void* p, std::size_t n) {
+        const auto* b = static_cast<const std::uint8_t*>(p);
+        for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+    }
+};
+
+CameraSimConfig config(int which, std::uint64_t seed) {
+    CameraSimConfig c;
+    c.seed = seed;
+    switch (which) {
+    case 0: break;  // the defaults
+    case 1: c.noise = c.gain_drift = c.vignetting = c.yuyv_chroma = false; break;
+    case 2: c.render_scale = 2; break;
+    case 3: c.yuyv_chroma = false; break;
+    case 4: c.noise = false; break;
+    case 5: c.look.ball_highlight = false; c.vignetting = false; c.gain = 1.7; break;
+    case 6: c.model.tilt_deg = 0; c.model.pan_deg = 20; c.gain = 0.6; break;
+    }
+    return c;
+}
+
+// Posed scenes: ball ahead, in the fork, touching the lens side, in the goal box, behind the
+// robot; robot facing a wall corner, the goal, away from it.
+SceneState posed(int k) {
+    static const double kScenes[][5] = {
+        {-40, 10, 0.3, 30, -5},   {-60, 0, 0, -25, 0},      {0, 0, 1.2, 10, 25},
+        {40, 10, 0.1, 100, 5},    {0, 0, 3.1, 40, 0},       {70, 45, 0.7, 0, 0},
+        {-80, -50, -2.4, -60, 0}, {20, -30, -0.5, 40, -45}, {-30, 0, 0, -20, 0},
+        {0, 0, 0, 85, 52},
+    };
+    const double* p = kScenes[k % 10];
+    SceneState s;
+    s.robot = Pose2{p[0], p[1], p[2]};
+    s.ball_x_cm = p[3];
+    s.ball_y_cm = p[4];
+    return s;
+}
+
+std::uint64_t posed_hash(int which, std::uint64_t seed) {
+    World w(WorldConfig{});
+    SimCamera cam(w, config(which, seed));
+    Fnv h;
+    CameraFrame f;
+    LabelImage labels;
+    for (int k = 0; k < 10; ++k) {
+        cam.render_scene(posed(k), k * 7 + 3, k * 1'234'567, f, &labels);
+        h.add(f.image.px, sizeof f.image.px);
+        h.add(labels.px, sizeof labels.px);
+    }
+    return h.h;
+}
+
+// Frames over the world's history (frame clock, latency, physics), with or without blur.
+std::uint64_t run_hash(bool blur, int scale) {
+    WorldConfig wc;
+    wc.seed = 11;
+    World w(wc);
+    CameraSimConfig c;
+    c.seed = 11;
+    c.motion_blur = blur;
+    c.render_scale = scale;
+    SimCamera cam(w, c);
+    w.place_robot(Pose2{-50, 5, 0.1});
+    w.place_ball(20, -10, -30, 15);
+    Fnv h;
+    CameraFrame f;
+    for (int k = 1; k <= 30; ++k) {
+        w.command(35 * std::sin(k * 0.2), 0.6 * std::cos(k * 0.15), w.now_us());
+        cam.capture(f, k * 58'824);
+        h.add(f.image.px, sizeof f.image.px);
+        h.add(cam.labels().px, sizeof cam.labels().px);
+    }
+    return h.h;
+}
+
+}  // namespace
+
+TEST(SimGolden, PosedFramesMatchTheRecordedHashes) {
+    static const std::uint64_t kExpected[7][2] = {
+        {0xb6d877f3dc4c6dc3ull, 0x6ed13907459fc935ull}, {0x34e5d1230421a000ull, 0x34e5d1230421a000ull},
+        {0x2478063ac96e859bull, 0x4f7e27378f34b937ull}, {0xc7dc1a01c4aedf76ull, 0x5ee019faf934239cull},
+        {0x0fcd206fad34eee5ull, 0xbb538363c56653faull}, {0x64b4bef3da46650full, 0xe7a135e2de7dc4e5ull},
+        {0x1ada55574c557939ull, 0x96494e1cefa962b6ull},
+    };
+    for (int which = 0; which < 7; ++which)
+        for (int si = 0; si < 2; ++si) {
+            const std::uint64_t got = posed_hash(which, si == 0 ? 1 : 77);
+            EXPECT_EQ(got, kExpected[which][si]) << "config " << which << " seed index " << si;
+        }
+}
+
+TEST(SimGolden, CapturedRunsMatchTheRecordedHashes) {
+    static const std::uint64_t kExpected[3] = {0xc7e001d28148a942ull, 0x3b91b960105e6db8ull, 0x5c2e5cbaa12c155full};
+    const std::uint64_t got[3] = {run_hash(false, 1), run_hash(true, 1), run_hash(true, 2)};
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(got[i], kExpected[i]) << "run " << i;
+    }
+}
