@@ -18,10 +18,29 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) {
     return q;
 }
 
-// Clamp in float (branch-free min/max), then round half up: no libm call, no branches.
-std::uint8_t to_u8(float v) {
-    v = std::min(std::max(v, 0.0f), 255.0f);
-    return static_cast<std::uint8_t>(static_cast<int>(v + 0.5f));
+// GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM, plain code elsewhere.
+typedef float v4f __attribute__((vector_size(16)));
+typedef int v4i __attribute__((vector_size(16)));
+static_assert(vision::kCaptureWidth % 16 == 0, "rows run 8 pixels at a time, at scale 1 and 2");
+
+v4f load4(const float* p) {
+    v4f x;
+    std::memcpy(&x, p, sizeof x);
+    return x;
+}
+template <class V, class T> void store4(T* p, V x) { std::memcpy(p, &x, sizeof x); }
+
+// Linear level x 4095 -> table index, rounded half up, clamped at the top.
+v4i lut_index(v4f x) {
+    const v4i i = __builtin_convertvector(x + 0.5f, v4i);
+    return i > 4095 ? 4095 : i;
+}
+
+// Clamp to 0..255 in float, then round half up (as an int 0..255).
+v4i to_u8x4(v4f x) {
+    x = x < 0.0f ? 0.0f : x;
+    x = 255.0f < x ? 255.0f : x;
+    return __builtin_convertvector(x + 0.5f, v4i);
 }
 
 }  // namespace
@@ -149,58 +168,81 @@ void SimCamera::finish(const Radiance& rad, std::int64_t frame_index, Micros t_u
     const std::uint8_t* const gu8 = gamma_u8_;
     const float* const sig = sigma_dn_;
     const float* const gss = gauss_;
-    float dn[3][vision::kCaptureWidth];
-    auto index = [](float x) {
-        const int i = static_cast<int>(x + 0.5f);
-        return i > 4095 ? 4095 : i;
-    };
+    // Row buffers: the arithmetic runs four pixels at a time in vector registers, only the
+    // table look-ups and the noise generator (a serial chain) stay scalar. Every float
+    // operation is the one the scalar chain did, in the same order, so the bits are the same.
+    alignas(16) float dn[3][vision::kCaptureWidth];
+    alignas(16) int idx[3][vision::kCaptureWidth];
+    alignas(16) int q[3][vision::kCaptureWidth];
     for (int v = 0; v < GH; ++v) {
         vision::Rgb8* row = grid_row;  // local: byte stores to the frame would alias everything
         const int base = v * GW;
+        for (int u = 0; u < GW; u += 4) {
+            const v4f g = gain * load4(vig + base + u);
+            store4(idx[0] + u, lut_index(load4(R + base + u) * g));
+            store4(idx[1] + u, lut_index(load4(G + base + u) * g));
+            store4(idx[2] + u, lut_index(load4(B + base + u) * g));
+        }
         if (!noise && !yuyv) {
-            for (int u = 0; u < GW; ++u) {
-                const float g = gain * vig[base + u];
-                row[u] = vision::Rgb8{gu8[index(R[base + u] * g)], gu8[index(G[base + u] * g)],
-                                      gu8[index(B[base + u] * g)]};
-            }
+            for (int u = 0; u < GW; ++u) row[u] = vision::Rgb8{gu8[idx[0][u]], gu8[idx[1][u]], gu8[idx[2][u]]};
         } else {
-            for (int u = 0; u < GW; ++u) {
-                const float g = gain * vig[base + u];
-                const int ir = index(R[base + u] * g), ig = index(G[base + u] * g), ib = index(B[base + u] * g);
-                dn[0][u] = gdn[ir];
-                dn[1][u] = gdn[ig];
-                dn[2][u] = gdn[ib];
-                if (noise) {
+            if (noise) {
+                for (int u = 0; u < GW; ++u) {
                     st ^= st << 13;
                     st ^= st >> 7;
                     st ^= st << 17;
-                    dn[0][u] += sig[ir] * gss[(st >> 4) & 4095];
-                    dn[1][u] += sig[ig] * gss[(st >> 16) & 4095];
-                    dn[2][u] += sig[ib] * gss[(st >> 28) & 4095];
+                    const int ir = idx[0][u], ig = idx[1][u], ib = idx[2][u];
+                    dn[0][u] = gdn[ir] + sig[ir] * gss[(st >> 4) & 4095];
+                    dn[1][u] = gdn[ig] + sig[ig] * gss[(st >> 16) & 4095];
+                    dn[2][u] = gdn[ib] + sig[ib] * gss[(st >> 28) & 4095];
+                }
+            } else {
+                for (int u = 0; u < GW; ++u) {
+                    dn[0][u] = gdn[idx[0][u]];
+                    dn[1][u] = gdn[idx[1][u]];
+                    dn[2][u] = gdn[idx[2][u]];
                 }
             }
             if (!yuyv) {
-                for (int u = 0; u < GW; ++u) row[u] = vision::Rgb8{to_u8(dn[0][u]), to_u8(dn[1][u]), to_u8(dn[2][u])};
+                for (int u = 0; u < GW; u += 4)
+                    for (int c = 0; c < 3; ++c) store4(q[c] + u, to_u8x4(load4(dn[c] + u)));
             } else {
                 // YUYV 4:2:2: one Cb/Cr per pixel pair; the odd pixel interpolates toward the
                 // next pair, as a grabber's upsampling does.
-                float y[vision::kCaptureWidth], cb[vision::kCaptureWidth / 2], cr[vision::kCaptureWidth / 2];
-                for (int u = 0; u < GW; ++u) y[u] = 0.299f * dn[0][u] + 0.587f * dn[1][u] + 0.114f * dn[2][u];
-                for (int j = 0; j < GW / 2; ++j) {
-                    cb[j] = 0.282f * ((dn[2][2 * j] - y[2 * j]) + (dn[2][2 * j + 1] - y[2 * j + 1]));
-                    cr[j] = 0.3565f * ((dn[0][2 * j] - y[2 * j]) + (dn[0][2 * j + 1] - y[2 * j + 1]));
+                alignas(16) float y[vision::kCaptureWidth];
+                alignas(16) float cb[vision::kCaptureWidth / 2 + 4], cr[vision::kCaptureWidth / 2 + 4];
+                alignas(16) float bf[vision::kCaptureWidth], rf[vision::kCaptureWidth];
+                for (int u = 0; u < GW; u += 8) {
+                    const v4f r0 = load4(dn[0] + u), r1 = load4(dn[0] + u + 4);
+                    const v4f g0 = load4(dn[1] + u), g1 = load4(dn[1] + u + 4);
+                    const v4f b0 = load4(dn[2] + u), b1 = load4(dn[2] + u + 4);
+                    const v4f y0 = 0.299f * r0 + 0.587f * g0 + 0.114f * b0;
+                    const v4f y1 = 0.299f * r1 + 0.587f * g1 + 0.114f * b1;
+                    store4(y + u, y0);
+                    store4(y + u + 4, y1);
+                    const v4i ev = {0, 2, 4, 6}, od = {1, 3, 5, 7};
+                    const v4f db0 = b0 - y0, db1 = b1 - y1, dr0 = r0 - y0, dr1 = r1 - y1;
+                    store4(cb + u / 2, 0.282f * (__builtin_shuffle(db0, db1, ev) + __builtin_shuffle(db0, db1, od)));
+                    store4(cr + u / 2, 0.3565f * (__builtin_shuffle(dr0, dr1, ev) + __builtin_shuffle(dr0, dr1, od)));
                 }
-                for (int u = 0; u < GW; ++u) {
-                    const int j = u / 2;
-                    float b = cb[j], r = cr[j];
-                    if ((u & 1) && j + 1 < GW / 2) {
-                        b = 0.5f * (cb[j] + cb[j + 1]);
-                        r = 0.5f * (cr[j] + cr[j + 1]);
-                    }
-                    row[u] = vision::Rgb8{to_u8(y[u] + 1.403f * r), to_u8(y[u] - 0.344f * b - 0.714f * r),
-                                          to_u8(y[u] + 1.773f * b)};
+                const int J = GW / 2;
+                for (int j = 0; j < J; ++j) {
+                    bf[2 * j] = cb[j];
+                    rf[2 * j] = cr[j];
+                    // The last pair has no successor and keeps its own chroma.
+                    bf[2 * j + 1] = j + 1 < J ? 0.5f * (cb[j] + cb[j + 1]) : cb[j];
+                    rf[2 * j + 1] = j + 1 < J ? 0.5f * (cr[j] + cr[j + 1]) : cr[j];
+                }
+                for (int u = 0; u < GW; u += 4) {
+                    const v4f yy = load4(y + u), b = load4(bf + u), r = load4(rf + u);
+                    store4(q[0] + u, to_u8x4(yy + 1.403f * r));
+                    store4(q[1] + u, to_u8x4(yy - 0.344f * b - 0.714f * r));
+                    store4(q[2] + u, to_u8x4(yy + 1.773f * b));
                 }
             }
+            for (int u = 0; u < GW; ++u)
+                row[u] = vision::Rgb8{static_cast<std::uint8_t>(q[0][u]), static_cast<std::uint8_t>(q[1][u]),
+                                      static_cast<std::uint8_t>(q[2][u])};
         }
         if (S == 1) {
             std::memcpy(out.image.row(v), grid_row, sizeof(vision::Rgb8) * vision::kCaptureWidth);
