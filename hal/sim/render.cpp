@@ -18,7 +18,17 @@ constexpr float kMapCell = 2.0f;  // cm
 // GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM, plain code elsewhere.
 typedef float v4f __attribute__((vector_size(16)));
 typedef int v4i __attribute__((vector_size(16)));
+typedef std::uint8_t v4u8 __attribute__((vector_size(4)));
 static_assert(vision::kCaptureWidth % 8 == 0, "rows are processed 4 pixels at a time, at scale 1 and 2");
+
+v4f load4(const float* p) {
+    v4f x;
+    std::memcpy(&x, p, sizeof x);
+    return x;
+}
+void store4(float* p, v4f x) { std::memcpy(p, &x, sizeof x); }
+bool all_lanes(v4i m) { return (m[0] & m[1] & m[2] & m[3]) != 0; }
+bool no_lanes(v4i m) { return (m[0] | m[1] | m[2] | m[3]) == 0; }
 
 // Cheap repeatable hash texture in [-1, 1].
 float hash_noise(int x, int y) {
@@ -390,6 +400,7 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
             std::memcpy(&fyr, &ray_fy[base + u0], sizeof fyr);
             v4f fx = Lx + fxr * c - fyr * sn, fy = Ly + fxr * sn + fyr * c;
             const v4i inside = (fx <= X) & (fx >= -X) & (fy <= Y) & (fy >= -Y);
+            const v4f fx_raw = fx, fy_raw = fy;
             fx = fx < -X ? -X : fx > X ? X : fx;  // keep the index conversion in range
             fy = fy < -Y ? -Y : fy > Y ? Y : fy;
             const v4i ix = __builtin_convertvector((fx + X) * inv_cell, v4i);
@@ -397,18 +408,76 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
             const v4i idx = iy * mnx + ix;
             const v4f dx = fx - Cx, dy = fy - Cy, d2 = dx * dx + dy * dy;
             const v4f shade = d2 < shadow_r2 ? 1.0f - 0.55f * (1.0f - d2 * inv_shadow_r2) : 1.0f;
-            for (int j = 0; j < 4; ++j) {
-                const int u = u0 + j;
-                if (inside[j] && !(ball_row && u >= bu0 && u <= bu1)) {
-                    const float e = fl[idx[j]] * shade[j];
-                    R[base + u] = floor_alb[0] * e;
-                    Gc[base + u] = floor_alb[1] * e;
-                    B[base + u] = floor_alb[2] * e;
-                    put_label(u, 0);
-                } else {
-                    full(u);
+            const v4i lane = u0 + v4i{0, 1, 2, 3};
+            const v4i in_box = ball_row ? (lane >= bu0) & (lane <= bu1) : v4i{0, 0, 0, 0};
+            const v4f e_floor = v4f{fl[idx[0]], fl[idx[1]], fl[idx[2]], fl[idx[3]]} * shade;
+            v4f lr = floor_alb[0] * e_floor, lg = floor_alb[1] * e_floor, lb = floor_alb[2] * e_floor;
+            v4i lab = {0, 0, 0, 0};
+            v4i slow = in_box;  // lanes the ball may cover, or that see into the goal box
+            if (!all_lanes(inside)) {
+                // Walls, band and sky, as full() computes them, lane by lane in vector form;
+                // the goal box is rare and takes the full path.
+                const v4f a = load4(ray_a + base + u0), b = load4(ray_b + base + u0);
+                const v4f k = load4(ray_k + base + u0);
+                const v4f aw = a * c - b * sn, bw = a * sn + b * c;
+                const v4f tx = aw > 0 ? (X - Lx) / aw : aw < 0 ? (-X - Lx) / aw : kFar;
+                const v4f ty = bw > 0 ? (Y - Ly) / bw : bw < 0 ? (-Y - Ly) / bw : kFar;
+                const v4i x_first = tx < ty;
+                const v4f t = x_first ? tx : ty;
+                const v4f z = h + k * t;
+                const v4f hy = Ly + bw * t;
+                const v4i goal = x_first & (aw > 0) & (hy < G) & (hy > -G) & (z < gh);
+                const v4i sky = z > wh;
+                const v4i band = (z >= line_lo) & (z <= line_hi);
+                const v4f e = 0.56f + 0.14f * z / wh;
+                const float sr = sky_alb[0] * 0.8f, sg = sky_alb[1] * 0.8f, sb = sky_alb[2] * 0.8f;
+                const v4f wr = band ? line_alb[0] * e : wall_alb[0] * e;
+                const v4f wg = band ? line_alb[1] * e : wall_alb[1] * e;
+                const v4f wb = band ? line_alb[2] * e : wall_alb[2] * e;
+                lr = inside ? lr : sky ? sr : wr;
+                lg = inside ? lg : sky ? sg : wg;
+                lb = inside ? lb : sky ? sb : wb;
+                lab = (inside | sky | ~band) != 0 ? 0 : v4i{} + static_cast<int>(vision::kLine);
+                const v4i into_goal = ~inside & goal;
+                if (!no_lanes(into_goal)) {
+                    // Through the goal mouth: the box's floor, else its back or side wall.
+                    const v4f sf = load4(ray_sf + base + u0);
+                    const v4i gfloor = (sf < kFar) & (fx_raw <= X + D) & (fy_raw <= G) & (fy_raw >= -G);
+                    const v4f gx = gfloor ? fx_raw : 0.0f, gy = gfloor ? fy_raw : 0.0f;
+                    const v4i gix = __builtin_convertvector((gx + X) * inv_cell, v4i);
+                    const v4i giy = __builtin_convertvector((gy + Y) * inv_cell, v4i);
+                    const v4i gi = giy * mnx + gix;
+                    const v4f gdx = gx - Cx, gdy = gy - Cy, gd2 = gdx * gdx + gdy * gdy;
+                    const v4f gshade = gd2 < shadow_r2 ? 1.0f - 0.55f * (1.0f - gd2 / shadow_r2) : 1.0f;
+                    const v4f ef = v4f{fl[gi[0]], fl[gi[1]], fl[gi[2]], fl[gi[3]]} * gshade;
+                    const v4f tb = (X + D - Lx) / aw;
+                    const v4f yb = Ly + bw * tb;
+                    const v4i back = (yb <= G) & (yb >= -G);
+                    const v4f Gv = v4f{} + G, mGv = v4f{} - G;
+                    const v4f ts = ((bw > 0 ? Gv : mGv) - Ly) / bw;
+                    const v4f tg = back ? tb : ts;
+                    const v4f eg = (back ? v4f{} + 0.50f : v4f{} + 0.42f);
+                    const v4f zg = h + k * tg;
+                    const v4i gsky = zg > gh;
+                    const v4f eb = eg + 0.1f * zg / gh;
+                    const v4f gr = gfloor ? floor_alb[0] * ef : gsky ? sr : goal_alb[0] * eb;
+                    const v4f gg = gfloor ? floor_alb[1] * ef : gsky ? sg : goal_alb[1] * eb;
+                    const v4f gb = gfloor ? floor_alb[2] * ef : gsky ? sb : goal_alb[2] * eb;
+                    lr = into_goal ? gr : lr;
+                    lg = into_goal ? gg : lg;
+                    lb = into_goal ? gb : lb;
+                    const v4i glab = (gfloor | gsky) != 0 ? 0 : v4i{} + static_cast<int>(vision::kGoal);
+                    lab = into_goal ? glab : lab;
                 }
             }
+            store4(R + base + u0, lr);
+            store4(Gc + base + u0, lg);
+            store4(B + base + u0, lb);
+            const v4u8 lab8 = __builtin_convertvector(lab, v4u8);
+            std::memcpy(lab_buf + u0, &lab8, sizeof lab8);
+            if (!no_lanes(slow))
+                for (int j = 0; j < 4; ++j)
+                    if (slow[j]) full(u0 + j);
         }
         if (labels) {
             if (S == 1) {
