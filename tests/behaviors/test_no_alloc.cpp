@@ -1,27 +1,13 @@
-// The controller's cycle allocates nothing: global operator new is replaced by a counting one and
+// The controller's cycle allocates nothing: heap allocations are counted (tests/alloc) over
 // 20,000 cycles of varied percepts (every behaviour, the avoid tree) run after init.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <string>
 
 #include "behaviors/j48.hpp"
 #include "behaviors/line_schema.hpp"
 #include "behaviors/subsumption.hpp"
-
-namespace {
-std::atomic<unsigned long> g_news{0};
-}
-
-void* operator new(std::size_t n) {
-    ++g_news;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/alloc/alloc_counter.hpp"
 
 TEST(NoAlloc, ControllerStepAndTreeClassifyAllocateNothing) {
     static behaviors::J48Tree tree;
@@ -31,7 +17,7 @@ TEST(NoAlloc, ControllerStepAndTreeClassifyAllocateNothing) {
     ASSERT_TRUE(c.init(behaviors::BehaviorConfig{}, tree, err)) << err;
     vision::Percept p;
     std::int64_t now = 0;
-    const unsigned long before = g_news.load();
+    alloc_counter::Scope scope;
     for (int k = 0; k < 20000; ++k, now += 58824) {
         p = vision::Percept{};
         p.t_us = now;
@@ -46,7 +32,8 @@ TEST(NoAlloc, ControllerStepAndTreeClassifyAllocateNothing) {
         }
         c.step(p, now);
     }
-    EXPECT_EQ(g_news.load() - before, 0u);
+    const long allocations = scope.count();
+    EXPECT_EQ(allocations, 0);
     EXPECT_GT(c.stats().avoid_triggers, 0u);
     EXPECT_GT(c.stats().short_shots, 0u);
 }
