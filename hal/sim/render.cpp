@@ -484,7 +484,18 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
                 std::memcpy(labels->row(v), lab_buf, static_cast<std::size_t>(W));
             } else {
                 std::uint8_t* l0 = labels->row(2 * v);
-                for (int u = 0; u < W; ++u) l0[2 * u] = l0[2 * u + 1] = lab_buf[u];
+                // Each label twice: sixteen at a time with byte shuffles (one unpack on SSE2/NEON).
+                typedef std::uint8_t v16u8 __attribute__((vector_size(16)));
+                static_assert(vision::kCaptureWidth / 2 % 16 == 0, "half rows are whole 16-byte blocks");
+                const v16u8 lo = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7};
+                const v16u8 hi = lo + 8;
+                for (int u = 0; u < W; u += 16) {
+                    v16u8 x;
+                    std::memcpy(&x, lab_buf + u, sizeof x);
+                    const v16u8 a = __builtin_shuffle(x, lo), b = __builtin_shuffle(x, hi);
+                    std::memcpy(l0 + 2 * u, &a, sizeof a);
+                    std::memcpy(l0 + 2 * u + 16, &b, sizeof b);
+                }
                 std::memcpy(labels->row(2 * v + 1), l0, static_cast<std::size_t>(2 * W));
             }
         }
