@@ -226,13 +226,19 @@ void SimCamera::finish(const Radiance& rad, std::int64_t frame_index, Micros t_u
                     store4(cr + u / 2, 0.3565f * (__builtin_shuffle(dr0, dr1, ev) + __builtin_shuffle(dr0, dr1, od)));
                 }
                 const int J = GW / 2;
-                for (int j = 0; j < J; ++j) {
-                    bf[2 * j] = cb[j];
-                    rf[2 * j] = cr[j];
-                    // The last pair has no successor and keeps its own chroma.
-                    bf[2 * j + 1] = j + 1 < J ? 0.5f * (cb[j] + cb[j + 1]) : cb[j];
-                    rf[2 * j + 1] = j + 1 < J ? 0.5f * (cr[j] + cr[j + 1]) : cr[j];
+                for (int j = J; j < J + 4; ++j) cb[j] = cr[j] = 0.0f;  // read, never used
+                const v4i first = {0, 4, 1, 5}, second = {2, 6, 3, 7};
+                for (int j = 0; j < J; j += 4) {
+                    const v4f b = load4(cb + j), r = load4(cr + j);
+                    const v4f bo = 0.5f * (b + load4(cb + j + 1)), ro = 0.5f * (r + load4(cr + j + 1));
+                    store4(bf + 2 * j, __builtin_shuffle(b, bo, first));
+                    store4(bf + 2 * j + 4, __builtin_shuffle(b, bo, second));
+                    store4(rf + 2 * j, __builtin_shuffle(r, ro, first));
+                    store4(rf + 2 * j + 4, __builtin_shuffle(r, ro, second));
                 }
+                // The last pair has no successor and keeps its own chroma.
+                bf[GW - 1] = cb[J - 1];
+                rf[GW - 1] = cr[J - 1];
                 for (int u = 0; u < GW; u += 4) {
                     const v4f yy = load4(y + u), b = load4(bf + u), r = load4(rf + u);
                     store4(q[0] + u, to_u8x4(yy + 1.403f * r));
