@@ -2,10 +2,13 @@
 // configurations (default; `make run`) or N random ones, in parallel processes, with a Table
 // 4.3-style report, a trajectory PNG per trial, a summary PNG and one closing summary line.
 #include <getopt.h>
+#include <poll.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -283,7 +286,11 @@ int main(int argc, char** argv) {
     std::vector<fw::TrialResult> results(static_cast<std::size_t>(n));
     const auto t0 = std::chrono::steady_clock::now();
 
-    // Workers: worker w runs trials w, w + jobs, ...; each result goes back whole over a pipe.
+    // Workers take the next trial from a shared counter (so a long trial does not hold the others
+    // up); each result goes back whole over the worker's pipe.
+    int* next_trial = static_cast<int*>(mmap(nullptr, sizeof(int), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0));
+    if (next_trial == MAP_FAILED) { std::perror("experiments: mmap"); return 1; }
+    *next_trial = 0;
     std::vector<int> fds;
     std::vector<pid_t> pids;
     for (int w = 0; w < jobs; ++w) {
@@ -294,7 +301,8 @@ int main(int argc, char** argv) {
         if (pid == 0) {
             close(p[0]);
             auto r = std::make_unique<fw::TrialResult>();
-            for (int i = w; i < n; i += jobs) {
+            for (int i = __atomic_fetch_add(next_trial, 1, __ATOMIC_RELAXED); i < n;
+                 i = __atomic_fetch_add(next_trial, 1, __ATOMIC_RELAXED)) {
                 fw::run_trial(cfg, specs[static_cast<std::size_t>(i)], *r);
                 if (o.pictures && r->outcome != fw::Outcome::setup_error) {
                     char name[64];
@@ -317,21 +325,47 @@ int main(int argc, char** argv) {
         fds.push_back(p[0]);
         pids.push_back(pid);
     }
+    // Read whichever worker has output (poll), so a worker is never held up by a slower one.
+    struct Inbox {
+        std::unique_ptr<fw::TrialResult> r = std::make_unique<fw::TrialResult>();
+        std::size_t got = 0;  // bytes of the current result read so far
+        bool open = true;     // the worker has not closed its pipe yet
+    };
+    std::vector<Inbox> inbox(static_cast<std::size_t>(jobs));
     int done = 0;
-    auto tmp = std::make_unique<fw::TrialResult>();
-    for (int round = 0; done < n; ++round) {
-        for (int w = 0; w < jobs; ++w) {
-            const int i = w + round * jobs;
-            if (i >= n) continue;
-            char* b = reinterpret_cast<char*>(tmp.get());
-            std::size_t left = sizeof(fw::TrialResult);
-            while (left) {
-                const ssize_t k = read(fds[static_cast<std::size_t>(w)], b, left);
-                if (k <= 0) { std::fprintf(stderr, "experiments: worker %d died\n", w); return 1; }
-                b += k;
-                left -= static_cast<std::size_t>(k);
+    while (done < n) {
+        std::vector<pollfd> pfds;
+        bool any_open = false;
+        for (const Inbox& in : inbox) any_open = any_open || in.open;
+        if (!any_open) { std::fprintf(stderr, "experiments: workers ended with %d of %d trials\n", done, n); return 1; }
+        std::vector<int> who;
+        for (int w = 0; w < jobs; ++w)
+            if (inbox[static_cast<std::size_t>(w)].open) {
+                pfds.push_back(pollfd{fds[static_cast<std::size_t>(w)], POLLIN, 0});
+                who.push_back(w);
             }
-            results[static_cast<std::size_t>(i)] = *tmp;
+        if (poll(pfds.data(), pfds.size(), -1) < 0) {
+            if (errno == EINTR) continue;
+            std::perror("experiments: poll");
+            return 1;
+        }
+        for (std::size_t k = 0; k < pfds.size(); ++k) {
+            if (!(pfds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+            const int w = who[k];
+            Inbox& in = inbox[static_cast<std::size_t>(w)];
+            char* b = reinterpret_cast<char*>(in.r.get());
+            const ssize_t got = read(pfds[k].fd, b + in.got, sizeof(fw::TrialResult) - in.got);
+            if (got == 0 && in.got == 0) {  // finished: no more trials for it
+                in.open = false;
+                continue;
+            }
+            if (got <= 0) { std::fprintf(stderr, "experiments: worker %d died\n", w); return 1; }
+            in.got += static_cast<std::size_t>(got);
+            if (in.got < sizeof(fw::TrialResult)) continue;
+            const int slot = in.r->spec.index - 1;
+            if (slot < 0 || slot >= n) { std::fprintf(stderr, "experiments: worker %d sent trial %d\n", w, slot + 1); return 1; }
+            results[static_cast<std::size_t>(slot)] = *in.r;
+            in.got = 0;
             ++done;
             if (o.progress) {
                 const int width = 40, fill = done * width / n;
