@@ -1,5 +1,6 @@
 // Pioneer 2-DX robot-side emulator (see emulator.hpp and docs/p2os.md).
 #include "hal/p2os/emulator.hpp"
+#include "hal/p2os/serial_port.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -24,17 +25,6 @@ namespace {
 constexpr double kHalfTrackMm = 1.0 / 0.0056;  // effective track 357 mm (DiffConvFactor)
 
 void set_nonblock(int fd) { fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK); }
-
-speed_t speed_of(int baud) {
-    switch (baud) {
-        case 9600: return B9600;
-        case 19200: return B19200;
-        case 38400: return B38400;
-        case 57600: return B57600;
-        case 115200: return B115200;
-    }
-    return B0;
-}
 
 double approach(double v, double target, double up, double down, double dt) {
     // Speeding up (same sign, larger magnitude) uses accel, everything else decel.
@@ -129,7 +119,7 @@ bool PioneerEmulator::baud_mismatch() const {
     if (faults_.expect_baud == 0 || slave_ < 0) return false;
     termios tio{};
     if (tcgetattr(slave_, &tio) != 0) return false;  // host and emulator share the termios
-    return cfgetospeed(&tio) != speed_of(faults_.expect_baud);
+    return cfgetospeed(&tio) != termios_speed(faults_.expect_baud);
 }
 
 bool PioneerEmulator::write_out(const std::uint8_t* bytes, std::size_t n) {

@@ -21,8 +21,7 @@ const char* port_status_name(PortStatus s) {
     return "?";
 }
 
-namespace {
-speed_t speed_of(int baud) {
+speed_t termios_speed(int baud) {
     switch (baud) {
         case 9600: return B9600;
         case 19200: return B19200;
@@ -32,9 +31,8 @@ speed_t speed_of(int baud) {
     }
     return B0;
 }
-}  // namespace
 
-bool supported_baud(int baud) { return speed_of(baud) != B0; }
+bool supported_baud(int baud) { return termios_speed(baud) != B0; }
 
 SerialPort::~SerialPort() { close(); }
 
@@ -66,8 +64,8 @@ bool SerialPort::try_open(Micros now_us) {
     // VMIN 1 so that an empty non-blocking read is EAGAIN and a read of 0 means hangup.
     tio.c_cc[VMIN] = 1;
     tio.c_cc[VTIME] = 0;
-    cfsetispeed(&tio, speed_of(baud_));
-    cfsetospeed(&tio, speed_of(baud_));
+    cfsetispeed(&tio, termios_speed(baud_));
+    cfsetospeed(&tio, termios_speed(baud_));
     step = "tcsetattr";
     if (tcsetattr(fd, TCSANOW, &tio) != 0) goto fail;
     tcflush(fd, TCIOFLUSH);
@@ -93,8 +91,8 @@ bool SerialPort::set_baud(int baud) {
     if (fd_ < 0) return true;
     termios tio{};
     if (tcgetattr(fd_, &tio) != 0) return false;
-    cfsetispeed(&tio, speed_of(baud));
-    cfsetospeed(&tio, speed_of(baud));
+    cfsetispeed(&tio, termios_speed(baud));
+    cfsetospeed(&tio, termios_speed(baud));
     return tcsetattr(fd_, TCSANOW, &tio) == 0;
 }
 

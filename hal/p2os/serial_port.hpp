@@ -2,6 +2,7 @@
 // transmit queue whose partial writes resume where they stopped, and device-loss detection
 // (EIO / ENXIO / hangup / vanished path) with reopen under exponential backoff.
 #pragma once
+#include <termios.h>
 #include <cstddef>
 #include <cstdint>
 
@@ -27,6 +28,8 @@ struct PortCounters {
 
 // Returns true for the bauds the Pioneer firmware uses: 9600 19200 38400 57600 115200.
 bool supported_baud(int baud);
+// The termios speed constant for a supported baud rate, B0 for any other.
+speed_t termios_speed(int baud);
 
 class SerialPort {
 public:
