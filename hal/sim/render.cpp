@@ -150,18 +150,11 @@ void Renderer::to_camera(const SceneState& s, double x, double y, double z, doub
 
 bool Renderer::project(const SceneState& s, double x, double y, double z, double& u,
                        double& v) const {
-    const vision::CameraModel& m = cam_.model;
-    const double c = std::cos(s.robot.theta_rad), sn = std::sin(s.robot.theta_rad);
-    const double dx = x - s.robot.x_cm, dy = y - s.robot.y_cm;
-    const double rx = c * dx + sn * dy - m.mount_x_cm, ry = -sn * dx + c * dy - m.mount_y_cm;
-    const double rz = z - m.mount_height_cm;
-    const double cp = std::cos(m.pan_deg * kDeg), sp = std::sin(m.pan_deg * kDeg);
-    const double px = cp * rx + sp * ry, py = -sp * rx + cp * ry;
-    const double ct = std::cos(m.tilt_deg * kDeg), st = std::sin(m.tilt_deg * kDeg);
-    const double F = ct * px + st * rz, U = -st * px + ct * rz;
-    if (F <= 1e-6) return false;
-    u = cx_ - f_ * py / F;
-    v = cy_ - f_ * U / F;
+    double X, Y, Z;  // right, down, forward
+    to_camera(s, x, y, z, X, Y, Z);
+    if (Z <= 1e-6) return false;
+    u = cx_ + f_ * X / Z;
+    v = cy_ + f_ * Y / Z;
     return true;
 }
 
