@@ -29,7 +29,7 @@ void usage(std::FILE* out) {
     std::fprintf(out,
                  "usage: soccer [--config FILE] [--cycles N] [--realtime] [--stats] [--status] [--print-config]\n"
                  "  --config FILE   INI configuration (default: built-in defaults)\n"
-                 "  --cycles N      stop after N cycles (0 = until SIGINT/SIGTERM)\n"
+                 "  --cycles N      stop after N cycles (0 = until SIGINT/SIGTERM; simulated: one minute)\n"
                  "  --realtime      real monotonic clock instead of the simulated one\n"
                  "  --stats         print the cycle table before running\n"
                  "  --print-config  print every key with its value and range, then exit\n"
@@ -111,7 +111,8 @@ int main(int argc, char** argv) {
     }
     if (cycles >= 0) cfg.loop.cycles = cycles;
     if (realtime) cfg.loop.realtime = true;
-    if (!cfg.loop.realtime && cfg.loop.cycles == 0) cfg.loop.cycles = 17 * 60;  // a simulated minute
+    // A simulated run needs an end: one simulated minute unless told otherwise.
+    if (!cfg.loop.realtime && cfg.loop.cycles == 0) cfg.loop.cycles = (60000000 + cfg.loop.period_us / 2) / cfg.loop.period_us;
 
     hal::MonotonicClock real_clock;
     hal::SimClock sim_clock;

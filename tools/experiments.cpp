@@ -380,7 +380,7 @@ int main(int argc, char** argv) {
     // Table 4.3, redone.
     std::printf("%-5s %-11s %9s %9s %9s %9s %8s %8s %8s  %s\n", "trial", "config", "find_ball", "appr_ball", "find_goal",
                 "appr_goal", "shooting", "avoiding", "duration", "outcome");
-    double tot[kB] = {}, total_s = 0, goal_s = 0, sim_s = 0;
+    double tot[kB] = {}, total_s = 0, goal_s = 0;
     int goals = 0, situations = 0, avoided = 0, corners = 0, regains = 0, errors = 0;
     std::uint64_t tree_manoeuvres = 0, stall_manoeuvres = 0;
     int never_turned = 0;
@@ -403,7 +403,6 @@ int main(int argc, char** argv) {
             tot[b] += r.behaviour_s[b];
         }
         std::printf(" %8.1f  %s\n", r.duration_s, fw::outcome_name(r.outcome));
-        sim_s += r.duration_s;
         total_s += r.duration_s;
         if (r.outcome != fw::Outcome::goal && r.max_turn_deg < 10) ++never_turned;
         if (r.outcome == fw::Outcome::goal) {
@@ -443,8 +442,8 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(tree_manoeuvres), static_cast<unsigned long long>(stall_manoeuvres));
     if (o.pictures) std::printf("pictures: %s/trial_NNN.png, %s/summary.png\n", o.out_dir.c_str(), o.out_dir.c_str());
     if (o.pictures) summary_png(results, o.out_dir + "/summary.png");
-    std::printf("simulated %.1f s in %.2f s wall clock with %d processes\n", sim_s, wall_s, jobs);
-    std::printf("bench: run.realtime_factor %.1f x\n", wall_s > 0 ? sim_s / wall_s : 0.0);
+    std::printf("simulated %.1f s in %.2f s wall clock with %d processes\n", total_s, wall_s, jobs);
+    std::printf("bench: run.realtime_factor %.1f x\n", wall_s > 0 ? total_s / wall_s : 0.0);
     std::printf("run: %d trials, %d goals (%.0f%%), mean %.1f s per goal, avoid %d/%d, corner %d/%d\n", ran, goals, rate,
                 mean_goal, avoided, situations, regains, corners);
     return errors ? 1 : 0;
