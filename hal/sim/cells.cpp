@@ -30,6 +30,23 @@ struct Cand {
     double x, y, d;
 };
 
+// Every wall of the field is axis-aligned, so the robot keeps `clear_cm` from a wall exactly
+// when it still fits shifted by clear_cm toward it; the 16 directions and the half shift cover
+// the goal posts (point corners) to within 2% of clear_cm.
+bool fits_with_clearance(const WorldConfig& w, const Pose2& p, double clear_cm) {
+    if (!World::robot_fits(w, p)) return false;
+    if (clear_cm <= 0) return true;
+    constexpr int kDirs = 16;
+    for (double r : {clear_cm / 2, clear_cm})
+        for (int k = 0; k < kDirs; ++k) {
+            const double a = 2 * M_PI * k / kDirs;
+            if (!World::robot_fits(w, Pose2{p.x_cm + r * std::cos(a), p.y_cm + r * std::sin(a),
+                                            p.theta_rad}))
+                return false;
+        }
+    return true;
+}
+
 }  // namespace
 
 bool ball_cell_rect(const FieldConfig& f, int cell, CellRect& out) { return grid_cell(f, cell, 6, 4, out); }
@@ -43,6 +60,10 @@ bool orientation_heading(int o, double& theta) {
         case 4: theta = M_PI / 2; return true;
     }
     return false;
+}
+
+bool robot_wall_clearance_ok(const WorldConfig& w, const Pose2& p, double clear_cm) {
+    return fits_with_clearance(w, p, clear_cm);
 }
 
 bool initial_poses(const Triplet& t, const WorldConfig& w, InitialPoses& out, char* err,
@@ -90,6 +111,8 @@ bool initial_poses(const Triplet& t, const WorldConfig& w, InitialPoses& out, ch
     for (const std::vector<Cand>* pool : {&in_cell, &balls}) {
     for (const Cand& r : robots) {
         if (r.d >= best) break;
+        // Checked here, not when listing: only the few nearest candidates get this far.
+        if (!fits_with_clearance(w, Pose2{r.x, r.y, th}, kPlacementWallClearanceCm)) continue;
         for (const Cand& b : *pool) {
             if (r.d + b.d >= best) break;
             if (World::ball_clearance(w, Pose2{r.x, r.y, th}, b.x, b.y) >= kClear) {

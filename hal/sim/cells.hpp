@@ -38,10 +38,21 @@ struct InitialPoses {
     double ball_shift_cm = 0;
 };
 
+// A person places the robot in its cell by hand, not touching a wall: body and fork keep at
+// least this much from every wall (side walls, end walls, goal posts) at the start.
+constexpr double kPlacementWallClearanceCm = 5.0;
+
+// True when the robot at p fits and keeps clear_cm from every wall: it still fits shifted by
+// clear_cm (and by half of it) in 16 directions. Exact for the axis-aligned walls; the goal
+// posts are points, kept at >= 0.98 clear_cm.
+bool robot_wall_clearance_ok(const WorldConfig& w, const Pose2& p, double clear_cm);
+
 // Robot at its cell centre with the orientation's heading and the ball at its cell centre;
-// where that does not fit (robot through a wall, ball in the fork or under the robot) both are
-// moved, on a 1 cm grid, the least total distance that makes the robot fit, the ball fit and the
-// ball clear the robot by >= 5 cm, keeping the ball inside its cell when any layout allows. false (with a message) for cell numbers out of range.
+// where that does not fit (robot through a wall or closer than kPlacementWallClearanceCm to one,
+// ball in the fork or under the robot) both are moved, on a 1 cm grid, the least total distance
+// that makes the robot fit with that clearance, the ball fit and the ball clear the robot by
+// >= 5 cm, keeping the ball inside its cell when any layout allows. false (with a message) for
+// cell numbers out of range.
 bool initial_poses(const Triplet& t, const WorldConfig& w, InitialPoses& out, char* err,
                    std::size_t n);
 
