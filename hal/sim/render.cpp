@@ -1,4 +1,5 @@
-// Ray casting of floor, walls with the purple band, the goal box and the shaded ball.
+// Ray casting of floor, walls with the purple band, the goal box and the shaded ball, four
+// rays at a time with selects instead of branches.
 #include "hal/sim/render.hpp"
 
 #include <algorithm>
@@ -11,24 +12,13 @@
 namespace hal::sim {
 namespace {
 
+using vec::f4;
+using vec::i4;
+
 constexpr float kFar = 1e9f;
 constexpr double kDeg = M_PI / 180.0;
 constexpr float kMapCell = 2.0f;  // cm
-
-// GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM, plain code elsewhere.
-typedef float v4f __attribute__((vector_size(16)));
-typedef int v4i __attribute__((vector_size(16)));
-typedef std::uint8_t v4u8 __attribute__((vector_size(4)));
 static_assert(vision::kCaptureWidth % 8 == 0, "rows are processed 4 pixels at a time, at scale 1 and 2");
-
-v4f load4(const float* p) {
-    v4f x;
-    std::memcpy(&x, p, sizeof x);
-    return x;
-}
-void store4(float* p, v4f x) { std::memcpy(p, &x, sizeof x); }
-bool all_lanes(v4i m) { return (m[0] & m[1] & m[2] & m[3]) != 0; }
-bool no_lanes(v4i m) { return (m[0] | m[1] | m[2] | m[3]) == 0; }
 
 // Cheap repeatable hash texture in [-1, 1].
 float hash_noise(int x, int y) {
@@ -37,6 +27,17 @@ float hash_noise(int x, int y) {
     h ^= h >> 16;
     return static_cast<float>(h & 0xFFFF) / 32767.5f - 1.0f;
 }
+
+f4 splat(float x) { return f4{} + x; }
+using vec::sel;
+
+// A label bit placed in byte k of lane k (little-endian), so four lanes OR into four bytes.
+i4 at_lanes(unsigned bit) {
+    const int b = static_cast<int>(bit);
+    return i4{b, b << 8, b << 16, b << 24};
+}
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "labels are packed by byte order");
+static_assert(vision::kBall < 128 && vision::kGoal < 128 && vision::kLine < 128, "bytes stay positive");
 
 }  // namespace
 
@@ -53,34 +54,25 @@ Renderer::Renderer(const WorldConfig& world, const CameraSimConfig& cam) : w_(wo
     f_ = (W / 2.0) / std::tan(m.hfov_deg * kDeg / 2);
     cx_ = W / 2.0;
     cy_ = H / 2.0;
-    a_.resize(kCapturePixels);
-    b_.resize(kCapturePixels);
-    k_.resize(kCapturePixels);
-    s_floor_.resize(kCapturePixels);
-    floor_x_.resize(kCapturePixels);
-    inv_a_.resize(kCapturePixels);
-    floor_y_.resize(kCapturePixels);
     const double ct = std::cos(m.tilt_deg * kDeg), st = std::sin(m.tilt_deg * kDeg);
     const double cp = std::cos(m.pan_deg * kDeg), sp = std::sin(m.pan_deg * kDeg);
     scale_ = cam.render_scale;
     const double half = scale_ / 2.0;  // ray through the centre of each grid cell
-    for (int v = 0; v < H / scale_; ++v) {
-        for (int u = 0; u < W / scale_; ++u) {
-            const double F = 1.0, L = -(u * scale_ + half - cx_) / f_, U = -(v * scale_ + half - cy_) / f_;
-            const double x = ct * F - st * U, z = st * F + ct * U;
-            const double xr = cp * x - sp * L, yr = sp * x + cp * L;
-            double hl = std::sqrt(xr * xr + yr * yr);
-            if (hl < 1e-9) hl = 1e-9;
-            const int i = v * (W / scale_) + u;
-            a_[i] = static_cast<float>(xr / hl);
-            b_[i] = static_cast<float>(yr / hl);
-            k_[i] = static_cast<float>(z / hl);
-            s_floor_[i] = z < 0 ? static_cast<float>(-m.mount_height_cm / (z / hl)) : kFar;
-            inv_a_[i] = static_cast<float>(1.0 / (1.0 + (z / hl) * (z / hl)));
-            floor_x_[i] = a_[i] * s_floor_[i];
-            floor_y_[i] = b_[i] * s_floor_[i];
-        }
+    // Camera ray (forward 1, left L, up U) -> robot frame; L falls by scale / f per column.
+    const int GH = H / scale_;
+    row_x_.resize(GH);
+    row_y_.resize(GH);
+    row_z_.resize(GH);
+    const double L0 = -(half - cx_) / f_, dL = -scale_ / f_;
+    for (int v = 0; v < GH; ++v) {
+        const double U = -(v * scale_ + half - cy_) / f_;
+        const double x = ct - st * U, z = st + ct * U;
+        row_x_[v] = static_cast<float>(cp * x - sp * L0);
+        row_y_[v] = static_cast<float>(sp * x + cp * L0);
+        row_z_[v] = static_cast<float>(z);
     }
+    step_x_ = static_cast<float>(-sp * dL);
+    step_y_ = static_cast<float>(cp * dL);
 
     const SceneLook& look = cam.look;
     for (int c = 0; c < 3; ++c) {
@@ -98,7 +90,7 @@ Renderer::Renderer(const WorldConfig& world, const CameraSimConfig& cam) : w_(wo
     const double X = fc.length_cm / 2, Y = fc.width_cm / 2;
     map_nx_ = static_cast<int>(std::ceil((fc.length_cm + fc.goal_depth_cm) / kMapCell)) + 1;
     map_ny_ = static_cast<int>(std::ceil(fc.width_cm / kMapCell)) + 1;
-    floor_light_.resize(static_cast<std::size_t>(map_nx_) * map_ny_);
+    floor_light_.assign(static_cast<std::size_t>(map_nx_) * map_ny_ + 8, 1.0f);
     const double Hl = look.light_height_cm;
     auto direct = [&](double x, double y) {
         double e = 0;
@@ -158,40 +150,37 @@ bool Renderer::project(const SceneState& s, double x, double y, double z, double
     return true;
 }
 
-void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) const {
-    const FieldConfig& fc = w_.field;
+Renderer::Plan Renderer::plan(const SceneState& s) const {
     const SceneLook& look = cam_.look;
     const int W = grid_width(), H = grid_height(), S = scale_;
-    if (labels) labels->set_size(vision::kCaptureWidth, vision::kCaptureHeight);
-    const float X = static_cast<float>(fc.length_cm / 2), Y = static_cast<float>(fc.width_cm / 2);
-    const float G = static_cast<float>(fc.goal_width_cm / 2);
-    const float D = static_cast<float>(fc.goal_depth_cm);
-    const float gh = static_cast<float>(fc.goal_height_cm), wh = static_cast<float>(fc.wall_height_cm);
-    const float line_lo = static_cast<float>(fc.line_center_cm - fc.line_width_cm / 2);
-    const float line_hi = static_cast<float>(fc.line_center_cm + fc.line_width_cm / 2);
-    const float h = cam_.model.mount_height_cm;
-    const float c = static_cast<float>(std::cos(s.robot.theta_rad));
-    const float sn = static_cast<float>(std::sin(s.robot.theta_rad));
-    float Lx, Ly;
-    lens_world(s, Lx, Ly);
+    const double X = w_.field.length_cm / 2, Y = w_.field.width_cm / 2;
+    Plan p;
+    p.c = static_cast<float>(std::cos(s.robot.theta_rad));
+    p.sn = static_cast<float>(std::sin(s.robot.theta_rad));
+    lens_world(s, p.Lx, p.Ly);
+    p.ddx = p.c * step_x_ - p.sn * step_y_;
+    p.ddy = p.sn * step_x_ + p.c * step_y_;
 
     // Ball: centre, light direction toward the lamps, and the pixels it can cover.
-    const float r = static_cast<float>(w_.ball.radius_cm);
-    const float Cx = static_cast<float>(s.ball_x_cm), Cy = static_cast<float>(s.ball_y_cm);
-    const float ocx = Cx - Lx, ocy = Cy - Ly, ocz = r - h;
-    const float cq = ocx * ocx + ocy * ocy + ocz * ocz - r * r;
-    int bu0 = 0, bu1 = -1, bv0 = 0, bv1 = -1;
-    if (cq <= 0) {
-        bu0 = bv0 = 0;
-        bu1 = W - 1;
-        bv1 = H - 1;
+    const float r = static_cast<float>(w_.ball.radius_cm), h = cam_.model.mount_height_cm;
+    p.Cx = static_cast<float>(s.ball_x_cm);
+    p.Cy = static_cast<float>(s.ball_y_cm);
+    p.ocx = p.Cx - p.Lx;
+    p.ocy = p.Cy - p.Ly;
+    p.ocz = r - h;
+    p.cq = p.ocx * p.ocx + p.ocy * p.ocy + p.ocz * p.ocz - r * r;
+    p.bu0 = p.bv0 = 0;
+    p.bu1 = p.bv1 = -1;
+    if (p.cq <= 0) {
+        p.bu1 = W - 1;
+        p.bv1 = H - 1;
     } else {
         // Exact extent of the sphere's outline: the image lines u = const whose planes through
         // the lens touch the sphere solve (Z^2 - r^2) w^2 - 2 f X Z w + f^2 (X^2 - r^2) = 0,
         // w = u - cx (camera X right, Y down, Z forward); likewise for v with Y.
         double umin = 0, umax = 0, vmin = 0, vmax = 0;
         double cxc, cyc, czc;
-        to_camera(s, Cx, Cy, r, cxc, cyc, czc);
+        to_camera(s, p.Cx, p.Cy, r, cxc, cyc, czc);
         const double rr = static_cast<double>(r) * r;
         const double A = czc * czc - rr;
         bool all = A > 1e-6 && czc > 0;
@@ -207,290 +196,278 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
         if (all) all = extent(cxc, cx_, umin, umax) && extent(cyc, cy_, vmin, vmax);
         if (!all) {
             // The sphere reaches behind the lens plane: test the whole frame.
-            bu1 = W - 1;
-            bv1 = H - 1;
+            p.bu1 = W - 1;
+            p.bv1 = H - 1;
         } else if (umax >= 0 && umin < W * S && vmax >= 0 && vmin < H * S) {
-            bu0 = std::max(0, static_cast<int>(std::floor(umin / S)) - 1);
-            bu1 = std::min(W - 1, static_cast<int>(std::floor(umax / S)) + 1);
-            bv0 = std::max(0, static_cast<int>(std::floor(vmin / S)) - 1);
-            bv1 = std::min(H - 1, static_cast<int>(std::floor(vmax / S)) + 1);
+            p.bu0 = std::max(0, static_cast<int>(std::floor(umin / S)) - 1);
+            p.bu1 = std::min(W - 1, static_cast<int>(std::floor(umax / S)) + 1);
+            p.bv0 = std::max(0, static_cast<int>(std::floor(vmin / S)) - 1);
+            p.bv1 = std::min(H - 1, static_cast<int>(std::floor(vmax / S)) + 1);
         }
     }
-    float ldx = 0, ldy = 0, ldz = 0;
-    {
-        const double Hl = look.light_height_cm;
-        for (double lx : {-X / 2.0, X / 2.0})
-            for (double ly : {-Y / 2.0, Y / 2.0}) {
-                const double dx = lx - Cx, dy = ly - Cy, dz = Hl - r;
-                const double d2 = dx * dx + dy * dy + dz * dz;
-                const double wgt = 1.0 / (d2 * std::sqrt(d2));
-                ldx += static_cast<float>(dx * wgt);
-                ldy += static_cast<float>(dy * wgt);
-                ldz += static_cast<float>(dz * wgt);
-            }
-        const float n = std::sqrt(ldx * ldx + ldy * ldy + ldz * ldz);
-        ldx /= n;
-        ldy /= n;
-        ldz /= n;
-    }
-    const float amb = static_cast<float>(look.ambient);
-    const float shadow_r2 = (1.15f * r) * (1.15f * r), inv_shadow_r2 = 1.0f / shadow_r2;
-    const float inv_cell = 1.0f / kMapCell;
-    const float* fl = floor_light_.data();
-    const int mnx = map_nx_;
-    float* R = out.r.data();
-    float* Gc = out.g.data();
-    float* B = out.b.data();
-    // Local copies: stores through R/Gc/B could otherwise alias the member arrays and force
-    // reloads on every pixel.
-    const float floor_alb[3] = {floor_alb_[0], floor_alb_[1], floor_alb_[2]};
-    const float wall_alb[3] = {wall_alb_[0], wall_alb_[1], wall_alb_[2]};
-    const float line_alb[3] = {line_alb_[0], line_alb_[1], line_alb_[2]};
-    const float goal_alb[3] = {goal_alb_[0], goal_alb_[1], goal_alb_[2]};
-    const float ball_alb[3] = {ball_alb_[0], ball_alb_[1], ball_alb_[2]};
-    const float sky_alb[3] = {sky_alb_[0], sky_alb_[1], sky_alb_[2]};
-    const float* const ray_a = a_.data();
-    const float* const ray_b = b_.data();
-    const float* const ray_k = k_.data();
-    const float* const ray_sf = s_floor_.data();
-    const float* const ray_fx = floor_x_.data();
-    const float* const ray_fy = floor_y_.data();
-    const bool highlight = look.ball_highlight;
-    const float* const ray_inv_a = inv_a_.data();
-    const float inv_r = 1.0f / r;
+    double ldx = 0, ldy = 0, ldz = 0;
+    const double Hl = look.light_height_cm;
+    for (double lx : {-X / 2.0, X / 2.0})
+        for (double ly : {-Y / 2.0, Y / 2.0}) {
+            const double dx = lx - p.Cx, dy = ly - p.Cy, dz = Hl - r;
+            const double d2 = dx * dx + dy * dy + dz * dz;
+            const double wgt = 1.0 / (d2 * std::sqrt(d2));
+            ldx += dx * wgt;
+            ldy += dy * wgt;
+            ldz += dz * wgt;
+        }
+    const double n = std::sqrt(ldx * ldx + ldy * ldy + ldz * ldz);
+    p.ldx = static_cast<float>(ldx / n);
+    p.ldy = static_cast<float>(ldy / n);
+    p.ldz = static_cast<float>(ldz / n);
+    return p;
+}
 
-    for (int v = 0; v < H; ++v) {
-        const bool ball_row = v >= bv0 && v <= bv1;
-        // Labels go to a local row first: byte stores through an outside pointer may alias
-        // anything and would force the compiler to reload every value on every pixel.
-        std::uint8_t lab_buf[vision::kCaptureWidth];
-        auto put_label = [&](int u, std::uint8_t lab) { lab_buf[u] = lab; };
-        // Any pixel: floor, walls, goal box, ball.
-        auto full = [&](int u) __attribute__((always_inline)) {
-            const int i = v * W + u;
-            const float sf = ray_sf[i];
-            const float fxr = ray_fx[i], fyr = ray_fy[i];
-            const float fx = Lx + fxr * c - fyr * sn, fy = Ly + fxr * sn + fyr * c;
-            float t, lr, lg, lb, aw = 0, bw = 0;
-            const float k = ray_k[i];
-            std::uint8_t lab = 0;
-            // x, y are inside the field or the goal box, so the map indices are in range.
-            auto floor_at = [&](float x, float y) {
-                const int ix = static_cast<int>((x + X) * inv_cell), iy = static_cast<int>((y + Y) * inv_cell);
-                float e = fl[iy * mnx + ix];
-                const float dx = x - Cx, dy = y - Cy, d2 = dx * dx + dy * dy;
-                if (d2 < shadow_r2) e *= 1.0f - 0.55f * (1.0f - d2 / shadow_r2);
-                lr = floor_alb[0] * e;
-                lg = floor_alb[1] * e;
-                lb = floor_alb[2] * e;
-            };
-            auto paint = [&](const float* alb, float e) {
-                lr = alb[0] * e;
-                lg = alb[1] * e;
-                lb = alb[2] * e;
-            };
-            if (std::fabs(fx) <= X && std::fabs(fy) <= Y) {
-                t = sf;
-                floor_at(fx, fy);
-            } else {
-                const float a = ray_a[i], b = ray_b[i];
-                aw = a * c - b * sn;
-                bw = a * sn + b * c;
-                const float tx = aw > 0 ? (X - Lx) / aw : aw < 0 ? (-X - Lx) / aw : kFar;
-                const float ty = bw > 0 ? (Y - Ly) / bw : bw < 0 ? (-Y - Ly) / bw : kFar;
-                float z;
-                bool goal = false;
-                if (tx < ty) {
-                    t = tx;
-                    const float hy = Ly + bw * t;
-                    z = h + k * t;
-                    goal = aw > 0 && std::fabs(hy) < G && z < gh;
-                } else {
-                    t = ty;
-                    z = h + k * t;
-                }
-                if (goal) {
-                    if (sf < kFar && fx <= X + D && std::fabs(fy) <= G) {
-                        t = sf;
-                        floor_at(fx, fy);
-                    } else {
-                        const float tb = (X + D - Lx) / aw;
-                        const float yb = Ly + bw * tb;
-                        float e;
-                        if (std::fabs(yb) <= G) {
-                            t = tb;
-                            e = 0.50f;
-                        } else {
-                            t = ((bw > 0 ? G : -G) - Ly) / bw;
-                            e = 0.42f;
-                        }
-                        z = h + k * t;
-                        if (z > gh) {
-                            paint(sky_alb, 0.8f);
-                        } else {
-                            paint(goal_alb, e + 0.1f * z / gh);
-                            lab = vision::kGoal;
-                        }
-                    }
-                } else if (z > wh) {
-                    paint(sky_alb, 0.8f);
-                } else {
-                    const float e = 0.56f + 0.14f * z / wh;
-                    if (z >= line_lo && z <= line_hi) {
-                        paint(line_alb, e);
-                        lab = vision::kLine;
-                    } else {
-                        paint(wall_alb, e);
-                    }
-                }
-            }
-            if (ball_row && u >= bu0 && u <= bu1) {
-                if (t == sf) {  // floor hit: the world direction was not needed until now
-                    aw = ray_a[i] * c - ray_b[i] * sn;
-                    bw = ray_a[i] * sn + ray_b[i] * c;
-                }
-                const float A = 1.0f + k * k;
-                const float Bq = aw * ocx + bw * ocy + k * ocz;
-                const float disc = Bq * Bq - A * cq;
-                if (disc >= 0) {
-                    const float inv_a = ray_inv_a[i];
-                    const float sb = (Bq - std::sqrt(disc)) * inv_a;
-                    if (sb > 0 && sb < t) {
-                        const float nx = (aw * sb - ocx) * inv_r, ny = (bw * sb - ocy) * inv_r,
-                                    nz = (k * sb - ocz) * inv_r;
-                        const float ndl = std::max(0.0f, nx * ldx + ny * ldy + nz * ldz);
-                        // Floor bounce and occlusion make the underside dimmer than ambient.
-                        const float occ = 0.55f + 0.45f * (0.5f + 0.5f * nz);
-                        float e = (amb * occ + (1.0f - amb) * 1.1f * ndl);
-                        paint(ball_alb, e);
-                        if (highlight) {
-                            // Blinn highlight: view vector is minus the ray.
-                            const float il = std::sqrt(inv_a);
-                            float hx = ldx - aw * il, hy = ldy - bw * il, hz = ldz - k * il;
-                            const float hn = 1.0f / std::sqrt(hx * hx + hy * hy + hz * hz);
-                            const float ndh = std::max(0.0f, (nx * hx + ny * hy + nz * hz) * hn);
-                            const float p2 = ndh * ndh, p4 = p2 * p2, p8 = p4 * p4, p16 = p8 * p8;
-                            const float spec = 0.35f * p16 * p16;
-                            lr += spec;
-                            lg += spec;
-                            lb += spec;
-                        }
-                        lab = vision::kBall;
-                    }
-                }
-            }
-            R[i] = lr;
-            Gc[i] = lg;
-            B[i] = lb;
-            put_label(u, lab);
-        };
-        // Four pixels at a time find the plain floor hits (most of the image) with vector
-        // arithmetic; the rest, and anything the ball may cover, take the full path.
-        const int base = v * W;
-        for (int u0 = 0; u0 < W; u0 += 4) {
-            v4f fxr, fyr;
-            std::memcpy(&fxr, &ray_fx[base + u0], sizeof fxr);
-            std::memcpy(&fyr, &ray_fy[base + u0], sizeof fyr);
-            v4f fx = Lx + fxr * c - fyr * sn, fy = Ly + fxr * sn + fyr * c;
-            const v4i inside = (fx <= X) & (fx >= -X) & (fy <= Y) & (fy >= -Y);
-            const v4f fx_raw = fx, fy_raw = fy;
-            fx = fx < -X ? -X : fx > X ? X : fx;  // keep the index conversion in range
-            fy = fy < -Y ? -Y : fy > Y ? Y : fy;
-            const v4i ix = __builtin_convertvector((fx + X) * inv_cell, v4i);
-            const v4i iy = __builtin_convertvector((fy + Y) * inv_cell, v4i);
-            const v4i idx = iy * mnx + ix;
-            const v4f dx = fx - Cx, dy = fy - Cy, d2 = dx * dx + dy * dy;
-            const v4f shade = d2 < shadow_r2 ? 1.0f - 0.55f * (1.0f - d2 * inv_shadow_r2) : 1.0f;
-            const v4i lane = u0 + v4i{0, 1, 2, 3};
-            const v4i in_box = ball_row ? (lane >= bu0) & (lane <= bu1) : v4i{0, 0, 0, 0};
-            const v4f e_floor = v4f{fl[idx[0]], fl[idx[1]], fl[idx[2]], fl[idx[3]]} * shade;
-            v4f lr = floor_alb[0] * e_floor, lg = floor_alb[1] * e_floor, lb = floor_alb[2] * e_floor;
-            v4i lab = {0, 0, 0, 0};
-            v4i slow = in_box;  // lanes the ball may cover, or that see into the goal box
-            if (!all_lanes(inside)) {
-                // Walls, band and sky, as full() computes them, lane by lane in vector form;
-                // the goal box is rare and takes the full path.
-                const v4f a = load4(ray_a + base + u0), b = load4(ray_b + base + u0);
-                const v4f k = load4(ray_k + base + u0);
-                const v4f aw = a * c - b * sn, bw = a * sn + b * c;
-                const v4f tx = aw > 0 ? (X - Lx) / aw : aw < 0 ? (-X - Lx) / aw : kFar;
-                const v4f ty = bw > 0 ? (Y - Ly) / bw : bw < 0 ? (-Y - Ly) / bw : kFar;
-                const v4i x_first = tx < ty;
-                const v4f t = x_first ? tx : ty;
-                const v4f z = h + k * t;
-                const v4f hy = Ly + bw * t;
-                const v4i goal = x_first & (aw > 0) & (hy < G) & (hy > -G) & (z < gh);
-                const v4i sky = z > wh;
-                const v4i band = (z >= line_lo) & (z <= line_hi);
-                const v4f e = 0.56f + 0.14f * z / wh;
-                const float sr = sky_alb[0] * 0.8f, sg = sky_alb[1] * 0.8f, sb = sky_alb[2] * 0.8f;
-                const v4f wr = band ? line_alb[0] * e : wall_alb[0] * e;
-                const v4f wg = band ? line_alb[1] * e : wall_alb[1] * e;
-                const v4f wb = band ? line_alb[2] * e : wall_alb[2] * e;
-                lr = inside ? lr : sky ? sr : wr;
-                lg = inside ? lg : sky ? sg : wg;
-                lb = inside ? lb : sky ? sb : wb;
-                lab = (inside | sky | ~band) != 0 ? 0 : v4i{} + static_cast<int>(vision::kLine);
-                const v4i into_goal = ~inside & goal;
-                if (!no_lanes(into_goal)) {
-                    // Through the goal mouth: the box's floor, else its back or side wall.
-                    const v4f sf = load4(ray_sf + base + u0);
-                    const v4i gfloor = (sf < kFar) & (fx_raw <= X + D) & (fy_raw <= G) & (fy_raw >= -G);
-                    const v4f gx = gfloor ? fx_raw : 0.0f, gy = gfloor ? fy_raw : 0.0f;
-                    const v4i gix = __builtin_convertvector((gx + X) * inv_cell, v4i);
-                    const v4i giy = __builtin_convertvector((gy + Y) * inv_cell, v4i);
-                    const v4i gi = giy * mnx + gix;
-                    const v4f gdx = gx - Cx, gdy = gy - Cy, gd2 = gdx * gdx + gdy * gdy;
-                    const v4f gshade = gd2 < shadow_r2 ? 1.0f - 0.55f * (1.0f - gd2 / shadow_r2) : 1.0f;
-                    const v4f ef = v4f{fl[gi[0]], fl[gi[1]], fl[gi[2]], fl[gi[3]]} * gshade;
-                    const v4f tb = (X + D - Lx) / aw;
-                    const v4f yb = Ly + bw * tb;
-                    const v4i back = (yb <= G) & (yb >= -G);
-                    const v4f Gv = v4f{} + G, mGv = v4f{} - G;
-                    const v4f ts = ((bw > 0 ? Gv : mGv) - Ly) / bw;
-                    const v4f tg = back ? tb : ts;
-                    const v4f eg = (back ? v4f{} + 0.50f : v4f{} + 0.42f);
-                    const v4f zg = h + k * tg;
-                    const v4i gsky = zg > gh;
-                    const v4f eb = eg + 0.1f * zg / gh;
-                    const v4f gr = gfloor ? floor_alb[0] * ef : gsky ? sr : goal_alb[0] * eb;
-                    const v4f gg = gfloor ? floor_alb[1] * ef : gsky ? sg : goal_alb[1] * eb;
-                    const v4f gb = gfloor ? floor_alb[2] * ef : gsky ? sb : goal_alb[2] * eb;
-                    lr = into_goal ? gr : lr;
-                    lg = into_goal ? gg : lg;
-                    lb = into_goal ? gb : lb;
-                    const v4i glab = (gfloor | gsky) != 0 ? 0 : v4i{} + static_cast<int>(vision::kGoal);
-                    lab = into_goal ? glab : lab;
-                }
-            }
-            store4(R + base + u0, lr);
-            store4(Gc + base + u0, lg);
-            store4(B + base + u0, lb);
-            const v4u8 lab8 = __builtin_convertvector(lab, v4u8);
-            std::memcpy(lab_buf + u0, &lab8, sizeof lab8);
-            if (!no_lanes(slow))
-                for (int j = 0; j < 4; ++j)
-                    if (slow[j]) full(u0 + j);
+void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, std::uint8_t* lab_out) const {
+    const FieldConfig& fc = w_.field;
+    const int W = grid_width();
+    const float X = static_cast<float>(fc.length_cm / 2), Y = static_cast<float>(fc.width_cm / 2);
+    const float G = static_cast<float>(fc.goal_width_cm / 2);
+    const float D = static_cast<float>(fc.goal_depth_cm);
+    const float gh = static_cast<float>(fc.goal_height_cm), wh = static_cast<float>(fc.wall_height_cm);
+    const float line_lo = static_cast<float>(fc.line_center_cm - fc.line_width_cm / 2);
+    const float line_hi = static_cast<float>(fc.line_center_cm + fc.line_width_cm / 2);
+    const float h = cam_.model.mount_height_cm;
+    const float r = static_cast<float>(w_.ball.radius_cm);
+    const float inv_cell = 1.0f / kMapCell;
+    const float mnx = static_cast<float>(map_nx_);
+    const float* const fl = floor_light_.data();
+    const float shadow_r2 = (1.15f * r) * (1.15f * r), inv_shadow_r2 = 1.0f / shadow_r2;
+
+    // This row's rays in the field frame: direction (dx0 + u ddx, dy0 + u ddy, dz).
+    const float rx = row_x_[v], ry = row_y_[v], dz = row_z_[v];
+    const float dx0 = p.c * rx - p.sn * ry, dy0 = p.sn * rx + p.c * ry;
+    // The floor points of a row lie on a line: P(u) = P0 + u dP (t = -h / dz on every ray).
+    const bool has_floor = dz < 0;
+    const float tf = has_floor ? -h / dz : kFar;
+    const float fx0 = has_floor ? p.Lx + tf * dx0 : 0.0f, fy0 = has_floor ? p.Ly + tf * dy0 : 0.0f;
+    const float fdx = has_floor ? tf * p.ddx : 0.0f, fdy = has_floor ? tf * p.ddy : 0.0f;
+    const float fxe = fx0 + (W - 1) * fdx, fye = fy0 + (W - 1) * fdy;
+    // The field is convex: both ends inside -> the whole row sees the field floor (or the ball).
+    const bool row_inside = has_floor && std::fabs(fx0) <= X && std::fabs(fy0) <= Y &&
+                            std::fabs(fxe) <= X && std::fabs(fye) <= Y;
+    bool shadow_row = false;
+    if (has_floor) {
+        // Nearest point of the row's floor segment to the ball: is any of it in the shadow?
+        const float qx = p.Cx - fx0, qy = p.Cy - fy0, dd = fdx * fdx + fdy * fdy;
+        float us = dd > 0 ? (qx * fdx + qy * fdy) / dd : 0.0f;
+        us = std::min(std::max(us, 0.0f), static_cast<float>(W - 1));
+        const float ex = fx0 + us * fdx - p.Cx, ey = fy0 + us * fdy - p.Cy;
+        shadow_row = ex * ex + ey * ey < shadow_r2 * 1.01f + 0.01f;
+    }
+    const bool ball_row = v >= p.bv0 && v <= p.bv1 && p.bu1 >= p.bu0;
+
+    // Local copies: stores through R/Gc/B could otherwise alias the members.
+    const float fa[3] = {floor_alb_[0], floor_alb_[1], floor_alb_[2]};
+    const float wa[3] = {wall_alb_[0], wall_alb_[1], wall_alb_[2]};
+    const float la[3] = {line_alb_[0], line_alb_[1], line_alb_[2]};
+    const float ga[3] = {goal_alb_[0], goal_alb_[1], goal_alb_[2]};
+    const float ba[3] = {ball_alb_[0], ball_alb_[1], ball_alb_[2]};
+    const float sr = sky_alb_[0] * 0.8f, sg = sky_alb_[1] * 0.8f, sb = sky_alb_[2] * 0.8f;
+    const float amb = static_cast<float>(cam_.look.ambient);
+    const bool highlight = cam_.look.ball_highlight;
+    const float inv_r = 1.0f / r;
+    // Map coordinates (cells) of the row's floor points are linear in u too.
+    const float mx0 = (fx0 + X) * inv_cell, mdx = fdx * inv_cell;
+    const float my0 = (fy0 + Y) * inv_cell, mdy = fdy * inv_cell;
+
+    // Floor light at map coordinates (mx, my) >= 0, times the ball's soft shadow at (fx, fy).
+    auto floor_e = [&](f4 mx, f4 my, f4 fx, f4 fy, bool shadow) __attribute__((always_inline)) {
+        const f4 myi = __builtin_convertvector(__builtin_convertvector(my, i4), f4);
+        const i4 idx = __builtin_convertvector(myi * mnx + mx, i4);
+        f4 e = vec::gather(fl, idx);
+        if (shadow) {
+            const f4 dx = fx - p.Cx, dy = fy - p.Cy;
+            e *= vec::vmin(splat(1.0f), 0.45f + (0.55f * inv_shadow_r2) * (dx * dx + dy * dy));
         }
-        if (labels) {
-            if (S == 1) {
-                std::memcpy(labels->row(v), lab_buf, static_cast<std::size_t>(W));
-            } else {
-                std::uint8_t* l0 = labels->row(2 * v);
-                // Each label twice: sixteen at a time with byte shuffles (one unpack on SSE2/NEON).
-                typedef std::uint8_t v16u8 __attribute__((vector_size(16)));
-                static_assert(vision::kCaptureWidth / 2 % 16 == 0, "half rows are whole 16-byte blocks");
-                const v16u8 lo = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7};
-                const v16u8 hi = lo + 8;
-                for (int u = 0; u < W; u += 16) {
-                    v16u8 x;
-                    std::memcpy(&x, lab_buf + u, sizeof x);
-                    const v16u8 a = __builtin_shuffle(x, lo), b = __builtin_shuffle(x, hi);
-                    std::memcpy(l0 + 2 * u, &a, sizeof a);
-                    std::memcpy(l0 + 2 * u + 16, &b, sizeof b);
-                }
-                std::memcpy(labels->row(2 * v + 1), l0, static_cast<std::size_t>(2 * W));
+        return e;
+    };
+
+    const f4 lane = {0.0f, 1.0f, 2.0f, 3.0f};
+    // Per lane: the distance parameter of the surface hit, for the ball's depth test.
+    alignas(16) float t_row[vision::kCaptureWidth];
+    if (row_inside) {
+        // Most rows: field floor only, no labels.
+        std::memset(lab_out, 0, static_cast<std::size_t>(W));
+        if (!shadow_row) {
+            f4 mx = mx0 + lane * mdx, my = my0 + lane * mdy;
+            const f4 step_m = splat(4 * mdx), step_n = splat(4 * mdy);
+            for (int u0 = 0; u0 < W; u0 += 4, mx += step_m, my += step_n) {
+                const f4 e = floor_e(mx, my, mx, my, false);
+                vec::store(R + u0, fa[0] * e);
+                vec::store(Gc + u0, fa[1] * e);
+                vec::store(B + u0, fa[2] * e);
             }
+        } else {
+            for (int u0 = 0; u0 < W; u0 += 4) {
+                const f4 uf = static_cast<float>(u0) + lane;
+                const f4 e = floor_e(mx0 + uf * mdx, my0 + uf * mdy, fx0 + uf * fdx, fy0 + uf * fdy, true);
+                vec::store(R + u0, fa[0] * e);
+                vec::store(Gc + u0, fa[1] * e);
+                vec::store(B + u0, fa[2] * e);
+            }
+        }
+    } else {
+        for (int u0 = 0; u0 < W; u0 += 4) {
+            const f4 uf = static_cast<float>(u0) + lane;
+            const f4 fx = fx0 + uf * fdx, fy = fy0 + uf * fdy;
+            f4 lr, lg, lb, t = splat(tf);
+            i4 lab = {0, 0, 0, 0};
+            {
+                const i4 inside = has_floor ? (vec::vabs(fx) <= X) & (vec::vabs(fy) <= Y) : i4{0, 0, 0, 0};
+                {
+                    // Clamped so that the index stays in the map; lanes outside are replaced below.
+                    const f4 fxc = vec::vmin(vec::vmax(fx, splat(-X)), splat(X));
+                    const f4 fyc = vec::vmin(vec::vmax(fy, splat(-Y)), splat(Y));
+                    const f4 e = floor_e((fxc + X) * inv_cell, (fyc + Y) * inv_cell, fxc, fyc, shadow_row);
+                    lr = fa[0] * e;
+                    lg = fa[1] * e;
+                    lb = fa[2] * e;
+                }
+                if (!vec::all(inside)) {
+                    // Walls, band and sky; through the goal mouth the box's floor, back or sides.
+                    const f4 dxw = dx0 + uf * p.ddx, dyw = dy0 + uf * p.ddy;
+                    const i4 xpos = dxw > 0.0f, ypos = dyw > 0.0f;
+                    f4 tx = sel(xpos, splat(X - p.Lx), splat(-X - p.Lx)) / dxw;
+                    f4 ty = sel(ypos, splat(Y - p.Ly), splat(-Y - p.Ly)) / dyw;
+                    tx = sel(tx > 0.0f, tx, splat(kFar));  // parallel rays (+-0 direction) never hit
+                    ty = sel(ty > 0.0f, ty, splat(kFar));
+                    const i4 x_first = tx < ty;
+                    const f4 tw = sel(x_first, tx, ty);
+                    const f4 z = h + dz * tw;
+                    const f4 hy = p.Ly + dyw * tw;
+                    const i4 goal = x_first & xpos & (vec::vabs(hy) < G) & (z < gh);
+                    const i4 sky = z > wh;
+                    const i4 band = (z >= line_lo) & (z <= line_hi);
+                    const f4 e = 0.56f + (0.14f / wh) * z;
+                    const i4 out = ~inside;
+                    lr = sel(out, sel(sky, splat(sr), sel(band, la[0] * e, wa[0] * e)), lr);
+                    lg = sel(out, sel(sky, splat(sg), sel(band, la[1] * e, wa[1] * e)), lg);
+                    lb = sel(out, sel(sky, splat(sb), sel(band, la[2] * e, wa[2] * e)), lb);
+                    t = sel(out, tw, t);
+                    lab = out & ~sky & band & at_lanes(vision::kLine);
+                    const i4 into_goal = out & goal;
+                    if (vec::any(into_goal)) {
+                        const i4 gfloor = has_floor ? (fx <= X + D) & (vec::vabs(fy) <= G) : i4{0, 0, 0, 0};
+                        const f4 gx = sel(gfloor, fx, splat(0.0f)), gy = sel(gfloor, fy, splat(0.0f));
+                        const f4 ef = floor_e((gx + X) * inv_cell, (gy + Y) * inv_cell, gx, gy, true);
+                        const f4 tb = (X + D - p.Lx) / dxw;
+                        const f4 yb = p.Ly + dyw * tb;
+                        const i4 back = vec::vabs(yb) <= G;
+                        const f4 ts = (sel(ypos, splat(G), splat(-G)) - p.Ly) / dyw;
+                        const f4 tg = sel(back, tb, ts);
+                        const f4 eg = sel(back, splat(0.50f), splat(0.42f));
+                        const f4 zg = h + dz * tg;
+                        const i4 gsky = zg > gh;
+                        const f4 eb = eg + (0.1f / gh) * zg;
+                        const f4 gr = sel(gfloor, fa[0] * ef, sel(gsky, splat(sr), ga[0] * eb));
+                        const f4 gg = sel(gfloor, fa[1] * ef, sel(gsky, splat(sg), ga[1] * eb));
+                        const f4 gb = sel(gfloor, fa[2] * ef, sel(gsky, splat(sb), ga[2] * eb));
+                        lr = sel(into_goal, gr, lr);
+                        lg = sel(into_goal, gg, lg);
+                        lb = sel(into_goal, gb, lb);
+                        t = sel(into_goal, sel(gfloor, splat(tf), tg), t);
+                        const i4 glab = ~(gfloor | gsky) & at_lanes(vision::kGoal);
+                        lab = sel(into_goal, glab, lab);
+                    }
+                }
+            }
+            vec::store(R + u0, lr);
+            vec::store(Gc + u0, lg);
+            vec::store(B + u0, lb);
+            vec::store(t_row + u0, t);
+            // Lane k's label sits in byte k: OR the lanes together for the four label bytes.
+            std::uint32_t lab4 = 0;
+            if (vec::any(lab != 0)) {
+                const i4 l2 = lab | __builtin_shuffle(lab, i4{2, 3, 0, 1});
+                lab4 = static_cast<std::uint32_t>((l2 | __builtin_shuffle(l2, i4{1, 0, 3, 2}))[0]);
+            }
+            std::memcpy(lab_out + u0, &lab4, sizeof lab4);
+        }
+    }
+    if (!ball_row) return;
+    // The ball, over what the row shows, only in its pixel box.
+    for (int u0 = p.bu0 & ~3; u0 <= p.bu1; u0 += 4) {
+        const f4 uf = static_cast<float>(u0) + lane;
+        const f4 t = row_inside ? splat(tf) : vec::load(t_row + u0);
+        {
+            // Ray-sphere on the unnormalised ray d: |d|^2 s^2 - 2 (d.oc) s + cq = 0, near root.
+            const f4 dxw = dx0 + uf * p.ddx, dyw = dy0 + uf * p.ddy;
+            const f4 A = dxw * dxw + dyw * dyw + dz * dz;
+            const f4 Bq = dxw * p.ocx + dyw * p.ocy + dz * p.ocz;
+            const f4 disc = Bq * Bq - A * p.cq;
+            const f4 sbv = (Bq - vec::vsqrt(vec::vmax(disc, splat(0.0f)))) / A;
+            const i4 hit = (disc >= 0.0f) & (sbv > 0.0f) & (sbv < t);
+            if (vec::any(hit)) {
+                const f4 nx = (dxw * sbv - p.ocx) * inv_r, ny = (dyw * sbv - p.ocy) * inv_r;
+                const f4 nz = (dz * sbv - p.ocz) * inv_r;
+                const f4 ndl = vec::vmax(splat(0.0f), nx * p.ldx + ny * p.ldy + nz * p.ldz);
+                // Floor bounce and occlusion make the underside dimmer than ambient.
+                const f4 occ = 0.55f + 0.45f * (0.5f + 0.5f * nz);
+                const f4 e = amb * occ + ((1.0f - amb) * 1.1f) * ndl;
+                f4 br = ba[0] * e, bg = ba[1] * e, bb = ba[2] * e;
+                if (highlight) {
+                    // Blinn highlight: the view vector is minus the ray.
+                    const f4 il = 1.0f / vec::vsqrt(A);
+                    const f4 hx = p.ldx - dxw * il, hy = p.ldy - dyw * il, hz = p.ldz - dz * il;
+                    const f4 hn = 1.0f / vec::vsqrt(hx * hx + hy * hy + hz * hz);
+                    const f4 ndh = vec::vmax(splat(0.0f), (nx * hx + ny * hy + nz * hz) * hn);
+                    const f4 p2 = ndh * ndh, p4 = p2 * p2, p8 = p4 * p4, p16 = p8 * p8;
+                    const f4 spec = 0.35f * p16 * p16;
+                    br += spec;
+                    bg += spec;
+                    bb += spec;
+                }
+                vec::store(R + u0, sel(hit, br, vec::load(R + u0)));
+                vec::store(Gc + u0, sel(hit, bg, vec::load(Gc + u0)));
+                vec::store(B + u0, sel(hit, bb, vec::load(B + u0)));
+                // The hit lanes' label bytes become kBall.
+                const i4 hb = hit & at_lanes(0xFF);
+                const i4 h2 = hb | __builtin_shuffle(hb, i4{2, 3, 0, 1});
+                const std::uint32_t hmask = static_cast<std::uint32_t>((h2 | __builtin_shuffle(h2, i4{1, 0, 3, 2}))[0]);
+                std::uint32_t lab4;
+                std::memcpy(&lab4, lab_out + u0, sizeof lab4);
+                lab4 = (lab4 & ~hmask) | (hmask & (0x01010101u * vision::kBall));
+                std::memcpy(lab_out + u0, &lab4, sizeof lab4);
+            }
+        }
+    }
+}
+
+void double_labels(const std::uint8_t* half, int half_width, std::uint8_t* full) {
+    // Sixteen at a time with byte shuffles (one unpack on SSE2/NEON).
+    typedef std::uint8_t v16u8 __attribute__((vector_size(16)));
+    static_assert(vision::kCaptureWidth / 2 % 16 == 0, "half rows are whole 16-byte blocks");
+    const v16u8 lo = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7};
+    const v16u8 hi = lo + 8;
+    for (int u = 0; u < half_width; u += 16) {
+        v16u8 x;
+        std::memcpy(&x, half + u, sizeof x);
+        const v16u8 a = __builtin_shuffle(x, lo), b = __builtin_shuffle(x, hi);
+        std::memcpy(full + 2 * u, &a, sizeof a);
+        std::memcpy(full + 2 * u + 16, &b, sizeof b);
+    }
+}
+
+void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) const {
+    const int W = grid_width(), H = grid_height();
+    if (labels) labels->set_size(vision::kCaptureWidth, vision::kCaptureHeight);
+    const Plan p = plan(s);
+    std::uint8_t lab[vision::kCaptureWidth];
+    for (int v = 0; v < H; ++v) {
+        const int base = v * W;
+        render_row(p, v, out.r.data() + base, out.g.data() + base, out.b.data() + base, lab);
+        if (!labels) continue;
+        if (scale_ == 1) {
+            std::memcpy(labels->row(v), lab, static_cast<std::size_t>(W));
+        } else {
+            double_labels(lab, W, labels->row(2 * v));
+            std::memcpy(labels->row(2 * v + 1), labels->row(2 * v), static_cast<std::size_t>(2 * W));
         }
     }
 }

@@ -1,12 +1,19 @@
-// Ray-cast renderer of the simulated field for one camera model: per-pixel rays are precomputed
-// at start-up, so a frame costs a handful of multiply-adds per pixel and no allocation.
+// Ray-cast renderer of the simulated field for one camera model. Along an image row the rays'
+// directions are linear in the column (a pinhole row is a plane through the lens), so a row
+// costs a few per-row constants and then four rays at a time in vector registers; nothing
+// is allocated per frame.
 #pragma once
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "hal/sim/config.hpp"
 #include "hal/sim/world.hpp"
 #include "vision/image.hpp"
+
+#if defined(__aarch64__)
+#include <arm_neon.h>
+#endif
 
 namespace hal::sim {
 
@@ -20,9 +27,71 @@ struct Radiance {
     Radiance() : r(kCapturePixels), g(kCapturePixels), b(kCapturePixels) {}
 };
 
+// Four-lane vectors (GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM, plain code
+// elsewhere), shared by the renderer and the camera's sensor chain.
+namespace vec {
+typedef float f4 __attribute__((vector_size(16)));
+typedef int i4 __attribute__((vector_size(16)));
+inline f4 load(const float* p) {
+    f4 x;
+    std::memcpy(&x, p, sizeof x);
+    return x;
+}
+template <class V, class T> inline void store(T* p, V x) { std::memcpy(p, &x, sizeof x); }
+// Masks are lanes of all ones (true) or zeros, as vector comparisons give.
+inline f4 sel(i4 m, f4 a, f4 b) {
+    return reinterpret_cast<f4>((m & reinterpret_cast<i4>(a)) | (~m & reinterpret_cast<i4>(b)));
+}
+inline i4 sel(i4 m, i4 a, i4 b) { return (m & a) | (~m & b); }
+#if defined(__SSE2__)
+inline bool any(i4 m) { return __builtin_ia32_movmskps(reinterpret_cast<f4>(m)) != 0; }
+inline bool all(i4 m) { return __builtin_ia32_movmskps(reinterpret_cast<f4>(m)) == 15; }
+inline f4 vmin(f4 a, f4 b) { return __builtin_ia32_minps(a, b); }
+inline f4 vmax(f4 a, f4 b) { return __builtin_ia32_maxps(a, b); }
+#else
+inline bool any(i4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+inline bool all(i4 m) { return (m[0] & m[1] & m[2] & m[3]) != 0; }
+inline f4 vmin(f4 a, f4 b) { return a < b ? a : b; }
+inline f4 vmax(f4 a, f4 b) { return a > b ? a : b; }
+#endif
+inline f4 vabs(f4 a) { return reinterpret_cast<f4>(reinterpret_cast<i4>(a) & 0x7fffffff); }
+// Table look-up per lane; the indices go through memory, which is cheaper than extracting
+// lanes from a register on SSE2.
+inline f4 gather(const float* t, i4 i) {
+    alignas(16) int ix[4];
+    std::memcpy(ix, &i, sizeof ix);
+    asm("" : "+m"(ix));  // keep the round trip: GCC would otherwise extract lanes again
+    return f4{t[ix[0]], t[ix[1]], t[ix[2]], t[ix[3]]};
+}
+// Correctly rounded square root (IEEE), so every target gives the same bits.
+inline f4 vsqrt(f4 x) {
+#if defined(__SSE2__)
+    return __builtin_ia32_sqrtps(x);
+#elif defined(__aarch64__)
+    return (f4)vsqrtq_f32((float32x4_t)x);
+#else
+    return f4{__builtin_sqrtf(x[0]), __builtin_sqrtf(x[1]), __builtin_sqrtf(x[2]), __builtin_sqrtf(x[3])};
+#endif
+}
+}  // namespace vec
+
 class Renderer {
 public:
     Renderer(const WorldConfig& world, const CameraSimConfig& cam);
+
+    // What one instant costs to set up once: lens, heading, the ball's pixel box and light.
+    struct Plan {
+        float Lx, Ly, c, sn;        // lens on the field; heading cos / sin
+        float ddx, ddy;             // world ray direction step per grid column
+        int bu0, bu1, bv0, bv1;     // grid pixels the ball can cover (empty when bu1 < bu0)
+        float Cx, Cy;               // ball centre on the floor plane
+        float ocx, ocy, ocz, cq;    // lens -> ball centre; |oc|^2 - r^2
+        float ldx, ldy, ldz;        // unit direction toward the lamps, seen from the ball
+    };
+    Plan plan(const SceneState& s) const;
+    // Linear radiance of grid row v (grid_width() values per channel) and its labels
+    // (grid_width() bytes).
+    void render_row(const Plan& p, int v, float* r, float* g, float* b, std::uint8_t* lab) const;
 
     // Renders the instant s into grid_width() x grid_height() radiance values (the capture size,
     // or half of it with render_scale 2); labels (full capture size) may be null.
@@ -46,16 +115,19 @@ private:
     CameraSimConfig cam_;
     double f_ = 0, cx_ = 0, cy_ = 0;
     int scale_ = 1;
-    // Per pixel, robot frame: horizontal unit direction (a, b), rise per horizontal cm k, and the
-    // horizontal distance at which the ray meets the floor (huge when it never does).
-    std::vector<float> a_, b_, k_, s_floor_;
-    std::vector<float> floor_x_, floor_y_;  // floor point relative to the lens, robot frame
-    std::vector<float> inv_a_;              // 1 / (1 + k^2): the ray's squared length inverted
-    // Floor light times carpet texture on a 2 cm grid (field plus goal box).
+    // Per grid row, robot frame: the (unnormalised) ray direction of column 0, (x, y, z) with
+    // a forward component of 1 in the camera; columns add (step_x_, step_y_, 0) each.
+    std::vector<float> row_x_, row_y_, row_z_;
+    float step_x_ = 0, step_y_ = 0;
+    // Floor light times carpet texture on a 2 cm grid (field plus goal box), padded at the end
+    // so an index rounded up at the last cell stays inside.
     std::vector<float> floor_light_;
     int map_nx_ = 0, map_ny_ = 0;
     float floor_alb_[3], wall_alb_[3], line_alb_[3], goal_alb_[3], ball_alb_[3], sky_alb_[3];
 };
+
+// Each label of a half-size row twice, into a full-size row (render_scale 2).
+void double_labels(const std::uint8_t* half, int half_width, std::uint8_t* full);
 
 // sRGB 0-255 <-> linear 0-1.
 float srgb_to_linear(std::uint8_t v);

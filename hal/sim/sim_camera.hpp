@@ -34,6 +34,19 @@ public:
 
 private:
     static const CameraSimConfig& checked(const World& world, const CameraSimConfig& cfg);
+    // Per-frame constants of the sensor chain.
+    struct Exposure {
+        float gain;                // gain x drift x 4095 (linear level -> table index)
+        std::uint32_t noise_at[2]; // where this frame's window starts in each noise table
+    };
+    Exposure exposure(std::int64_t frame_index, Micros t_us);
+    // Sensor chain of grid row v (grid_width() values per channel) into the frame.
+    void sensor_row(const float* r, const float* g, const float* b, int v, const Exposure& x,
+                    CameraFrame& out) const;
+    void stamp(std::int64_t frame_index, Micros t_us, CameraFrame& out);
+    // Renders the instant s and runs the sensor chain row by row (the row stays in cache).
+    void render_fused(const SceneState& s, std::int64_t frame_index, Micros t_us, CameraFrame& out,
+                      LabelImage* labels);
     void finish(const Radiance& rad, std::int64_t frame_index, Micros t_us, CameraFrame& out);
 
     World& world_;
@@ -42,9 +55,8 @@ private:
     Radiance rad_, acc_;
     std::vector<float> vignette_;
     float gamma_dn_[4096];     // linear 0..1 (x 4095) -> sRGB DN
-    std::uint8_t gamma_u8_[4096];
-    float sigma_dn_[4096];     // noise std at the DN of that linear level
-    float gauss_[4096];        // standard normal table
+    // Noise std^2 = a + b DN, in units of the noise tables' sum (see sim_camera.cpp).
+    float noise_var_a_ = 0, noise_var_b_ = 0;
     double drift_period_s_[3], drift_phase_[3];
     CameraFrame cached_;
     LabelImage labels_;
