@@ -1,5 +1,6 @@
 // Cost of the simulated field: render and sensor chain per frame, physics per step and per
-// 17 Hz cycle, and how much faster than real time the world + camera + base run.
+// 17 Hz cycle, and how much faster than real time the world + camera + base run
+// (sim.realtime_factor: default camera effects, full 160 x 120 rays; issue #4's goal is 1000 x).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
@@ -216,9 +217,10 @@ int main(int argc, char** argv) {
     std::printf("bench: sim.frame_default_us %.1f us\n", def);
     std::printf("bench: sim.physics_step_us %.3f us\n", step);
     std::printf("bench: sim.physics_per_frame_us %.1f us\n", step * steps_per_frame);
+    std::printf("bench: sim.realtime_factor_world_only %.0f x\n", 1e6 / world_sec);
     std::printf("bench: sim.realtime_factor_with_camera_clean %.0f x\n", 1e6 / sec_clean);
-    std::printf("bench: sim.realtime_factor_with_camera %.0f x\n", 1e6 / sec_def);
     std::printf("bench: sim.realtime_factor_with_camera_half_rays %.0f x\n", 1e6 / get(rep, "BM_SimSecondHalfRays"));
-    std::printf("bench: sim.realtime_factor %.0f x\n", 1e6 / world_sec);
+    // The figure the goal is about: world + default camera at 17 Hz + base, full resolution.
+    std::printf("bench: sim.realtime_factor %.0f x\n", 1e6 / sec_def);
     return 0;
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "hal/sim/rng.hpp"
 #include "hal/sim/sim_camera.hpp"
@@ -259,6 +260,59 @@ TEST(SimCamera, NoiseHasTheConfiguredSpread) {
     const double sd = std::sqrt(sum2 / n);
     EXPECT_GT(sd, cn.read_noise_dn * 0.9);
     EXPECT_LT(sd, std::sqrt(cn.read_noise_dn * cn.read_noise_dn + cn.shot_noise_dn * 255) * 1.1);
+}
+
+// The noise is counter-based (fixed sample tables, per-frame windows): it must still be
+// independent between frames at a pixel, between neighbouring pixels and between channels,
+// with zero mean, and at render_scale 2 as well.
+TEST(SimCamera, NoiseIsIndependentAcrossFramesPixelsAndChannels) {
+    for (int scale : {1, 2}) {
+        World w(WorldConfig{});
+        CameraSimConfig cn = clean();
+        cn.render_scale = scale;
+        CameraSimConfig cc = cn;
+        cn.noise = true;
+        SimCamera a(w, cc), b(w, cn);
+        SceneState s;
+        s.robot = Pose2{-40, 0, 0};
+        s.ball_x_cm = 30;
+        CameraFrame ref, f;
+        a.render_scene(s, 0, 0, ref, nullptr);
+        constexpr int kFrames = 40, kPx = 160 * 120;
+        const int step = scale;  // one sample per grid pixel (doubled pixels repeat the noise)
+        std::vector<float> prev(kPx * 3, 0.0f);
+        double sum = 0, sum2 = 0, lag_frame = 0, lag_px = 0, lag_ch = 0;
+        long n = 0;
+        for (int k = 0; k < kFrames; ++k) {
+            b.render_scene(s, k, 0, f, nullptr);
+            for (int v = 0; v < 120; v += step)
+                for (int u = 0; u + step < 160; u += step) {
+                    const int i = v * 160 + u;
+                    auto d = [&](int j, int c) {
+                        const vision::Rgb8& p = f.image.px[j];
+                        const vision::Rgb8& q = ref.image.px[j];
+                        return c == 0 ? double(p.r) - q.r : c == 1 ? double(p.g) - q.g : double(p.b) - q.b;
+                    };
+                    for (int c = 0; c < 3; ++c) {
+                        const double x = d(i, c);
+                        sum += x;
+                        sum2 += x * x;
+                        if (k > 0) lag_frame += x * prev[3 * i + c];
+                        lag_px += x * d(i + step, c);
+                        prev[3 * i + c] = static_cast<float>(x);
+                    }
+                    lag_ch += d(i, 0) * d(i, 1);
+                    ++n;
+                }
+        }
+        const double var = sum2 / (3.0 * n);
+        EXPECT_LT(std::fabs(sum / (3.0 * n)), 0.05) << "scale " << scale;
+        EXPECT_GT(var, cn.read_noise_dn * cn.read_noise_dn * 0.8) << "scale " << scale;
+        // Correlation coefficients; 0.03 is ~10 standard errors at these sample sizes.
+        EXPECT_LT(std::fabs(lag_frame / (3.0 * n * (kFrames - 1) / kFrames) / var), 0.03) << "scale " << scale;
+        EXPECT_LT(std::fabs(lag_px / (3.0 * n) / var), 0.03) << "scale " << scale;
+        EXPECT_LT(std::fabs(lag_ch / n / var), 0.03) << "scale " << scale;
+    }
 }
 
 TEST(SimCamera, ChromaSubsamplingKeepsLumaAndFlatAreas) {
