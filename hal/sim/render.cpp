@@ -316,11 +316,11 @@ void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
         for (int u0 = 0; u0 < W; u0 += 4) {
             const f4 uf = static_cast<float>(u0) + lane;
             const f4 fx = fx0 + uf * fdx, fy = fy0 + uf * fdy;
-            f4 lr, lg, lb, t = splat(tf);
+            f4 lr = {}, lg = {}, lb = {}, t = splat(tf);
             i4 lab = {0, 0, 0, 0};
             {
                 const i4 inside = has_floor ? (vec::vabs(fx) <= X) & (vec::vabs(fy) <= Y) : i4{0, 0, 0, 0};
-                {
+                if (vec::any(inside)) {
                     // Clamped so that the index stays in the map; lanes outside are replaced below.
                     const f4 fxc = vec::vmin(vec::vmax(fx, splat(-X)), splat(X));
                     const f4 fyc = vec::vmin(vec::vmax(fy, splat(-Y)), splat(Y));
