@@ -194,7 +194,9 @@ Renderer::Plan Renderer::plan(const SceneState& s) const {
             return true;
         };
         if (all) all = extent(cxc, cx_, umin, umax) && extent(cyc, cy_, vmin, vmax);
-        if (!all) {
+        if (czc <= -static_cast<double>(r)) {
+            // Wholly behind the lens plane: not in view (the box stays empty).
+        } else if (!all) {
             // The sphere reaches behind the lens plane: test the whole frame.
             p.bu1 = W - 1;
             p.bv1 = H - 1;
