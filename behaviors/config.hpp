@@ -90,6 +90,15 @@ struct BehaviorConfig {
     // with 8, --random 300 --seed 7 avoided 440/557 wall situations (264/382 without) but scored
     // 250 goals (268 without); docs/experiments.md.
     float avoid_near_side_px = 0.0f;
+    // The tree's label means "driving straight on meets a wall within ~22 cm". With this > 0 a
+    // collision answer only starts the manoeuvre when the level below commands at least this
+    // forward speed (or a shot is due): turning on the spot is left to the stall rules. 0 = the
+    // thesis: a collision answer always overrides.
+    float avoid_min_forward_mm_s = 100.0f;
+    // ...and when the level below turns (slower than that) a collision answer only backs off for
+    // this long, still turning the way it was (measured: better than backing straight), and the
+    // level below carries on; 0 = it does nothing (the stall rules remain).
+    std::int64_t avoid_turning_back_us = 600000;
     // Ball first: approaching a ball seen within avoid_ball_ahead_deg of straight ahead and
     // closer than avoid_ball_ahead_cm, the tree is not asked. The ball is between the fork and
     // whatever wall is behind it, so the fork meets the ball first; a ball against a wall would

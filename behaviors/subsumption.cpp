@@ -71,6 +71,7 @@ void Controller::reset() {
     avoid_rot_deg_s_ = 0;
     avoid_trans_sign_ = -1;
     avoid_flips_ = 0;
+    avoid_keep_rot_ = false;
 }
 
 // Search module: turn on the spot toward its input side. A centred last sighting means "it was
@@ -172,6 +173,7 @@ void Controller::start_manoeuvre(std::int64_t now_us, Side turn_to, bool escape)
     // Back off, unless this is an escape from being blocked while reversing: then go forward.
     avoid_trans_sign_ = escape && last_trans_mm_s_ < 0 ? 1 : -1;
     avoid_flips_ = 0;
+    avoid_keep_rot_ = false;
     escape_ = escape;
     ++(escape ? stats_.stall_escapes : stats_.avoid_triggers);
     // A shot that the manoeuvre interrupts is over: resuming it 1.6 s later, from wherever the
@@ -245,6 +247,9 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
     const bool ball_first = cfg_.avoid_ball_ahead_cm > 0 && !memory_.ball_held && p.ball.seen &&
                             p.ball.distance_cm <= cfg_.avoid_ball_ahead_cm &&
                             std::fabs(p.ball.bearing_deg) <= cfg_.avoid_ball_ahead_deg;
+    // The turn the manoeuvre takes after a collision answer: away from the wall.
+    Side collision_away = Side::unknown;
+    bool collision = false;
     if (p.line_seen && tree_ && !avoid_running(now_us) && !ball_first) {
         double x[kLineAttributeCount];
         line_feature_values(p.line_features, x);
@@ -253,6 +258,7 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
         if (c < 0) ++stats_.tree_missing;
         r.tree_class = static_cast<std::int8_t>(c);
         if (c == collision_class_) {
+            collision = true;
             Side away = Side::unknown;
             // The band is thickest where the wall is nearest: its inner circle's column says
             // which side that is; turn away from it.
@@ -266,15 +272,25 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
                 away = target.lateral;
             }
             if (away == Side::unknown) away = rng_.next_side();
-            start_manoeuvre(now_us, away, false);
+            collision_away = away;
         }
+    }
+    // The tree's label means "driving straight on meets a wall": with avoid_min_forward_mm_s > 0
+    // it only takes over when the level below drives forward at least that fast (decided once
+    // that level's command is known, below); a shot about to start always drives forward.
+    const bool forward_gate = cfg_.avoid_min_forward_mm_s > 0;
+    const bool shot_due = !shot_running(now_us) && memory_.ball_held && memory_.goal.seen_now &&
+                          std::fabs(memory_.goal.bearing_deg) <= cfg_.goal_centred_deg;
+    if (collision && (!forward_gate || shot_due)) {
+        start_manoeuvre(now_us, collision_away, false);
+        collision = false;
     }
 
     // ---- perceptual conditions of each level ----
     const bool held = memory_.ball_held;
     const bool goal_seen = memory_.goal.seen_now;
     const bool goal_centred = goal_seen && std::fabs(memory_.goal.bearing_deg) <= cfg_.goal_centred_deg;
-    const bool avoiding = avoid_running(now_us);
+    bool avoiding = avoid_running(now_us);
     if (!avoiding && !shot_running(now_us) && held && goal_centred) {
         // Start a shot: its length and speed from the goal distance, fixed for the whole shot.
         const bool long_shot = memory_.goal.distance_cm > cfg_.short_shot_max_goal_cm;
@@ -300,14 +316,20 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
     if (shot_running(now_us)) active |= bit(Behaviour::shooting);
     if (avoiding) active |= bit(Behaviour::avoiding);
 
-    // ---- the wiring: suppressions (inputs) and inhibitions (outputs) of active levels ----
     std::uint8_t suppressed = 0, inhibited = 0;
+    Behaviour winner = Behaviour::none;
+    MotionCommand out;
+    out.t_us = p.t_us;
+    // Twice at most: the second time when the forward gate lets a collision answer take over.
+    for (int pass = 0; pass < 2; ++pass) {
+    // ---- the wiring: suppressions (inputs) and inhibitions (outputs) of active levels ----
+    suppressed = inhibited = 0;
     for (const Wire& w : kWiring) {
         if (!(active & bit(w.from))) continue;
         (w.link == Link::suppress ? suppressed : inhibited) |= bit(w.to);
     }
     // The winner: the highest active level whose output is neither blocked nor taken over.
-    Behaviour winner = Behaviour::none;
+    winner = Behaviour::none;
     for (int b = kBehaviourCount - 1; b > 0; --b) {
         const Behaviour beh = static_cast<Behaviour>(b);
         if ((active & bit(beh)) && !(inhibited & bit(beh)) && !(suppressed & bit(beh))) {
@@ -316,8 +338,6 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
         }
     }
 
-    MotionCommand out;
-    out.t_us = p.t_us;
     switch (winner) {
         case Behaviour::finding_ball:
             command_search(memory_.ball.side, memory_.ball.lateral, cfg_.ball_search_rot_deg_s, false, now_us, out);
@@ -337,7 +357,8 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
                 out.trans_mm_s = static_cast<std::int32_t>(std::lround(avoid_trans_sign_ * cfg_.avoid_back_mm_s));
                 // Driving forward out of a jam, curve gently toward the turn side: alongside a
                 // wall neither turn on the spot fits, a wide arc away from it does.
-                out.rot_deg_s = avoid_trans_sign_ > 0 && avoid_rot_deg_s_ != 0
+                out.rot_deg_s = avoid_keep_rot_ ? static_cast<std::int32_t>(std::lround(avoid_rot_deg_s_))
+                                : avoid_trans_sign_ > 0 && avoid_rot_deg_s_ != 0
                                     ? static_cast<std::int32_t>(std::lround(avoid_rot_deg_s_ > 0 ? cfg_.avoid_arc_deg_s
                                                                                                  : -cfg_.avoid_arc_deg_s))
                                     : 0;
@@ -348,6 +369,22 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
             break;
         case Behaviour::none:
         case Behaviour::count: break;
+    }
+    if (!collision || winner == Behaviour::avoiding) break;
+    const bool forward = static_cast<float>(out.trans_mm_s) >= cfg_.avoid_min_forward_mm_s;
+    if (!forward && cfg_.avoid_turning_back_us <= 0) break;
+    // The level below drives forward into what the tree calls a collision: avoid takes over.
+    start_manoeuvre(now_us, collision_away, false);
+    if (!forward) {
+        // Turning (on the spot) toward a wall: only a short back-off that keeps the turn going,
+        // so the fork's sweep clears the wall; the level below then carries on.
+        avoid_turn_at_us_ = avoid_end_us_ = now_us + cfg_.avoid_turning_back_us;
+        avoid_rot_deg_s_ = static_cast<float>(out.rot_deg_s);
+        avoid_keep_rot_ = true;
+    }
+    collision = false;
+    avoiding = true;
+    active |= bit(Behaviour::avoiding);
     }
     // A search interrupted by the avoid layer keeps its source and, where it had to draw a
     // random side, continues on the side the manoeuvre turned to (away from the wall).

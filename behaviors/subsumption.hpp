@@ -144,6 +144,7 @@ private:
     float avoid_rot_deg_s_ = 0;
     float avoid_trans_sign_ = -1;  // straight phase: -1 back off, +1 forward (escape from reversing)
     int avoid_flips_ = 0;          // bit 0: straight phase reversed, bit 1: turn reversed
+    bool avoid_keep_rot_ = false;  // straight phase keeps avoid_rot_deg_s_ (a back-off while turning)
 };
 
 }  // namespace behaviors

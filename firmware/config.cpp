@@ -158,6 +158,10 @@ const Key kKeys[] = {
         "ball first: how straight ahead"),
     F32("behaviors", "avoid_arc_deg_s", behaviors.params.avoid_arc_deg_s, -500, 500,
         "avoiding: turn rate of an escape that drives forward"),
+    F32("behaviors", "avoid_min_forward_mm_s", behaviors.params.avoid_min_forward_mm_s, 0, 2200,
+        "avoiding: the tree takes over only when the level below drives forward this fast; 0 = always"),
+    I64("behaviors", "avoid_turning_back_us", behaviors.params.avoid_turning_back_us, 0, 10000000,
+        "avoiding: collision while turning: back off this long, still turning; 0 = nothing"),
     // [sim] the simulated field (camera effects, robot and world)
     U64("sim", "seed", sim.world.seed, 0, 1e18, "world seed (slip, odometry noise)"),
     U64("sim", "camera_seed", sim.camera.seed, 0, 1e18, "camera noise seed"),

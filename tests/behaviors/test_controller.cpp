@@ -80,9 +80,12 @@ vision::LineFeatures clear_line() {
 
 // Scripted percepts repeat exactly, which is what a stalled robot sees; the tests of the other
 // behaviours switch the camera-only stall rule off (StallEscape tests it).
+// They also take the thesis's avoid rule (a collision answer always overrides); the forward
+// gate has its own tests (AvoidGate).
 BehaviorConfig scripted() {
     BehaviorConfig cfg;
     cfg.visual_stall_us = 0;
+    cfg.avoid_min_forward_mm_s = 0;
     return cfg;
 }
 
@@ -688,4 +691,69 @@ TEST(StallEscape, SlowDriftIsNoVisualStall) {
     Rig still(cfg);
     for (int i = 0; i < 40; ++i) still.step(with_line(nothing(), clear_line()));
     EXPECT_GE(still.c.stats().visual_stalls, 1u);
+}
+
+TEST(AvoidGate, ACollisionTakesOverWhenTheLevelBelowDrivesForward) {
+    BehaviorConfig cfg = scripted();
+    cfg.avoid_min_forward_mm_s = 100;
+    Rig r(cfg);
+    // A ball far off to the side (no ball-first rule) that the approach drives toward.
+    const MotionCommand m = r.step(with_line(ball_at(12, 200), collision_line()));
+    ASSERT_EQ(m.active, Behaviour::avoiding);
+    EXPECT_EQ(m.trans_mm_s, -static_cast<int>(cfg.avoid_back_mm_s));
+    EXPECT_EQ(m.rot_deg_s, 0);
+    EXPECT_EQ(r.c.report().inhibited & bit(Behaviour::approaching_ball), bit(Behaviour::approaching_ball));
+    EXPECT_EQ(r.c.stats().avoid_triggers, 1u);
+    // The whole manoeuvre: back-off then turn, as without the gate.
+    int n = 1;
+    while (r.step(ball_at(12, 200)).active == Behaviour::avoiding) ++n;
+    EXPECT_EQ(n, static_cast<int>((cfg.avoid_back_us + cfg.avoid_turn_us + kPeriodUs - 1) / kPeriodUs));
+}
+
+TEST(AvoidGate, TurningTowardAWallOnlyBacksOffBrieflyStillTurning) {
+    BehaviorConfig cfg = scripted();
+    cfg.avoid_min_forward_mm_s = 100;
+    cfg.avoid_turning_back_us = 600000;
+    Rig r(cfg);
+    // Nothing seen: finding ball turns on the spot; the first cycle picks its side.
+    const MotionCommand search = r.step(nothing());
+    ASSERT_EQ(search.active, Behaviour::finding_ball);
+    ASSERT_EQ(search.trans_mm_s, 0);
+    ASSERT_NE(search.rot_deg_s, 0);
+    MotionCommand m = r.step(with_line(nothing(), collision_line()));
+    ASSERT_EQ(m.active, Behaviour::avoiding);
+    EXPECT_EQ(m.trans_mm_s, -static_cast<int>(cfg.avoid_back_mm_s));
+    EXPECT_EQ(m.rot_deg_s, search.rot_deg_s);
+    int n = 1;
+    while ((m = r.step(nothing())).active == Behaviour::avoiding) {
+        EXPECT_EQ(m.trans_mm_s, -static_cast<int>(cfg.avoid_back_mm_s));
+        EXPECT_EQ(m.rot_deg_s, search.rot_deg_s);
+        ++n;
+    }
+    EXPECT_EQ(n, static_cast<int>((cfg.avoid_turning_back_us + kPeriodUs - 1) / kPeriodUs));
+    // Then the search carries on the same way, and no turn phase came in between.
+    EXPECT_EQ(m.active, Behaviour::finding_ball);
+    EXPECT_EQ(m.rot_deg_s, search.rot_deg_s);
+    // With avoid_turning_back_us = 0 a collision answer while turning changes nothing.
+    cfg.avoid_turning_back_us = 0;
+    Rig q(cfg);
+    const MotionCommand s0 = q.step(nothing());
+    for (int i = 0; i < 10; ++i) {
+        const MotionCommand k = q.step(with_line(nothing(), collision_line()));
+        EXPECT_EQ(k.active, Behaviour::finding_ball) << i;
+        EXPECT_EQ(k.rot_deg_s, s0.rot_deg_s) << i;
+    }
+    EXPECT_EQ(q.c.stats().avoid_triggers, 0u);
+    EXPECT_GT(q.c.stats().tree_queries, 0u);
+}
+
+TEST(AvoidGate, AShotAboutToStartIsForwardDriving) {
+    BehaviorConfig cfg = scripted();
+    cfg.avoid_min_forward_mm_s = 100;
+    Rig r(cfg);
+    ASSERT_EQ(r.step(holding(false)).active, Behaviour::finding_goal);
+    // Goal centred: a shot would start now, but the tree says collision.
+    const MotionCommand m = r.step(with_line(holding(true, 0, 60), collision_line()));
+    EXPECT_EQ(m.active, Behaviour::avoiding);
+    EXPECT_EQ(r.c.stats().short_shots + r.c.stats().long_shots, 0u);
 }
