@@ -48,6 +48,25 @@ struct BehaviorConfig {
     float approach_max_rot_deg_s = 60.0f;
     float approach_turn_only_deg = 20.0f;  // |bearing| beyond this: turn on the spot first
 
+    // A ball at a wall can only be caught with the robot nearly square to that wall: the fork's
+    // flared tips reach 4.5 cm beyond the ball's centre and 16.5 cm to the side, so coming in
+    // more than ~18 deg off the wall's normal a tip meets the wall first. When the wall line's
+    // lowest row is within wall_ball_rows of the ball's top row (the ball is at that wall) and the
+    // ball is wall_square_min_cm..wall_square_max_cm away, the approach aims off the ball toward
+    // the wall's normal through it (a pursuit of a point in front of the ball): the robot's angle
+    // to the normal is read from the line's tilt, about tilt * (distance + 10 cm) / 11 cm for the
+    // default camera (a band 10 cm below the lens; measured in the simulator), and the aim is
+    // wall_square_gain times that, at most wall_square_max_deg (the ball stays in view;
+    // larger aims lost more balls than they caught).
+    // 0 = aim at the ball (the thesis).
+    // Measured (--random 300, seeds 7 / 11 / 3, thesis): gain 1, at most 12 deg, from 45 cm out.
+    float wall_square_gain = 1.0f;
+    float wall_square_max_deg = 12.0f;
+    float wall_square_min_cm = 45.0f;
+    float wall_square_max_cm = 100.0f;
+    float wall_ball_rows = 4.0f;
+    float wall_tilt_scale_cm = 11.0f;
+
     // ---- approaching goal: turn with the ball until the goal is centred ----
     float goal_centred_deg = 4.0f;         // |goal bearing| <= this: centred, shoot
     float goal_gain_deg_s_per_deg = 1.5f;

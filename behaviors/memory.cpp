@@ -51,6 +51,17 @@ void observe(Sighting& s, const vision::ObjectObservation& o, std::int64_t now_u
 void Memory::update(const vision::Percept& p, std::int64_t now_us, const BehaviorConfig& cfg) {
     observe(ball, p.ball, now_us, cfg);
     observe(goal, p.goal, now_us, cfg);
+    wall.seen_now = p.line_seen;
+    if (p.line_seen) {
+        // The vision layer's orientation is HALCON's, in [-pi, pi) (a level band reads -pi or 0):
+        // a line has no direction, so fold it to [-90, 90).
+        float phi_deg = p.line_features.phi * 57.29578f;
+        while (phi_deg >= 90.0f) phi_deg -= 180.0f;
+        while (phi_deg < -90.0f) phi_deg += 180.0f;
+        wall.tilt_deg = phi_deg;
+        wall.bottom_row = p.line_features.sr_row2;
+        wall.last_seen_us = now_us;
+    }
     if (ball_in_gripper(p.ball, cfg)) {
         if (!ball_held) held_since_us = now_us;
         ball_held = true;

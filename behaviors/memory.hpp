@@ -31,9 +31,21 @@ struct Sighting {
 // reaching the bottom rows and horizontally centred (thresholds in BehaviorConfig::grip_*).
 bool ball_in_gripper(const vision::ObjectObservation& ball, const BehaviorConfig& cfg);
 
+// The last wall line seen: its tilt in the image and how low it reaches. The line is the band
+// along the bottom of the walls; facing a wall square it is level, and its tilt grows with the
+// angle between the robot's heading and the wall's normal (sign: + = the wall's left end is
+// nearer, i.e. the robot must turn left to face it square).
+struct WallSighting {
+    bool seen_now = false;
+    std::int64_t last_seen_us = -1;
+    float tilt_deg = 0;      // line orientation folded into [-90, 90) deg (+ = counter-clockwise)
+    float bottom_row = 0;    // lowest image row of the line region
+};
+
 struct Memory {
     Sighting ball;
     Sighting goal;
+    WallSighting wall;
     bool ball_held = false;
     std::int64_t held_since_us = -1;
     std::int64_t held_last_us = -1;  // last cycle ball_in_gripper() was true

@@ -63,6 +63,7 @@ void Controller::reset() {
     last_trans_mm_s_ = 0;
     last_rot_deg_s_ = 0;
     stalled_since_us_ = -1;
+    ball_aim_off_deg_ = 0;
     escape_ = false;
     prev_ball_ = prev_goal_ = prev_line_ = vision::ObjectObservation{};
     prev_valid_ = false;
@@ -134,16 +135,29 @@ void Controller::command_servo(bool goal_input, MotionCommand& out) {
         slow_cm = cfg_.approach_slow_cm;
         turn_only = cfg_.approach_turn_only_deg;
     }
-    float rot = clampf(gain * t.bearing_deg, max_rot);
-    if (std::fabs(t.bearing_deg) > deadband && std::fabs(rot) < min_rot) rot = t.bearing_deg > 0 ? min_rot : -min_rot;
+    // The bearing to steer to: the target's, or for a ball at a wall a point off it (see config).
+    const float aim = goal_input ? t.bearing_deg : t.bearing_deg + ball_aim_off_deg_;
+    float rot = clampf(gain * aim, max_rot);
+    if (std::fabs(aim) > deadband && std::fabs(rot) < min_rot) rot = aim > 0 ? min_rot : -min_rot;
     float speed = max_mm_s;
     if (slow_cm > 0 && t.distance_cm < slow_cm) {
         const float d = t.distance_cm > 0 ? t.distance_cm : 0.0f;
         speed = min_mm_s + (max_mm_s - min_mm_s) * d / slow_cm;
     }
-    if (std::fabs(t.bearing_deg) > turn_only) speed = 0;
+    if (std::fabs(aim) > turn_only) speed = 0;
     out.trans_mm_s = static_cast<std::int32_t>(std::lround(speed));
     out.rot_deg_s = static_cast<std::int32_t>(std::lround(rot));
+}
+
+float Controller::wall_square_aim_deg(const vision::Percept& p) const {
+    if (cfg_.wall_square_gain <= 0 || !p.ball.seen || memory_.ball_held || !memory_.wall.seen_now) return 0;
+    const float d = p.ball.distance_cm;
+    if (d < cfg_.wall_square_min_cm || d > cfg_.wall_square_max_cm) return 0;
+    if (memory_.wall.bottom_row < static_cast<float>(p.ball.y0) - cfg_.wall_ball_rows) return 0;  // wall behind, not at it
+    // Angle to the wall's normal (+ = the robot must turn left to face the wall square, so the
+    // point in front of the ball lies to the right): a pursuit aims toward that point.
+    const float angle_deg = memory_.wall.tilt_deg * (d + 10.0f) / cfg_.wall_tilt_scale_cm;
+    return clampf(-cfg_.wall_square_gain * angle_deg, cfg_.wall_square_max_deg);
 }
 
 // True when this frame shows the same objects as the last one, none of them moved, and at
@@ -244,9 +258,11 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
     }
 
     // ---- avoiding (horizontal layer): the tree on the line region, then a timed manoeuvre ----
+    ball_aim_off_deg_ = wall_square_aim_deg(p);
+    // Ball first: the approach's aim (the ball, or a point beside a ball at a wall) is ahead.
     const bool ball_first = cfg_.avoid_ball_ahead_cm > 0 && !memory_.ball_held && p.ball.seen &&
                             p.ball.distance_cm <= cfg_.avoid_ball_ahead_cm &&
-                            std::fabs(p.ball.bearing_deg) <= cfg_.avoid_ball_ahead_deg;
+                            std::fabs(p.ball.bearing_deg + ball_aim_off_deg_) <= cfg_.avoid_ball_ahead_deg;
     // The turn the manoeuvre takes after a collision answer: away from the wall.
     Side collision_away = Side::unknown;
     bool collision = false;

@@ -107,6 +107,9 @@ private:
     void command_search(Side side, Side lateral, float rot_deg_s, bool goal_input, std::int64_t now_us,
                         MotionCommand& out);
     void command_servo(bool goal_input, MotionCommand& out);
+    // The approach's aim off the ball (deg, + = left of it) for a ball at a wall; 0 otherwise.
+    float wall_square_aim_deg(const vision::Percept& p) const;
+    float ball_aim_off_deg_ = 0;  // this cycle's wall_square_aim_deg
     bool avoid_running(std::int64_t now_us) const { return avoid_start_us_ >= 0 && now_us < avoid_end_us_; }
     bool shot_running(std::int64_t now_us) const { return shot_start_us_ >= 0 && now_us < shot_end_us_; }
 

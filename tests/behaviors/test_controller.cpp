@@ -757,3 +757,66 @@ TEST(AvoidGate, AShotAboutToStartIsForwardDriving) {
     EXPECT_EQ(m.active, Behaviour::avoiding);
     EXPECT_EQ(r.c.stats().short_shots + r.c.stats().long_shots, 0u);
 }
+
+namespace {
+// A ball 60 cm ahead sitting at a wall: the wall line's lowest row is at the ball's top row.
+vision::Percept ball_at_wall(float tilt_rad, float line_bottom_row) {
+    vision::Percept p = ball_at(0, 60);
+    p.ball.y0 = 8;
+    p.line_seen = true;
+    p.line = object(0, 80);
+    p.line_features = clear_line();
+    p.line_features.phi = tilt_rad;
+    p.line_features.sr_row2 = line_bottom_row;
+    return p;
+}
+}  // namespace
+
+TEST(WallSquare, ABallAtATiltedWallIsApproachedOffItTowardTheWallsNormal) {
+    BehaviorConfig cfg = scripted();
+    // Tilt + : the robot must turn left to face the wall square, so the point in front of the
+    // ball is to its right: aim right of the ball (negative turn), by at most wall_square_max_deg.
+    Rig a(cfg);
+    MotionCommand m = a.step(ball_at_wall(0.1f, 8));
+    ASSERT_EQ(m.active, Behaviour::approaching_ball);
+    EXPECT_EQ(m.rot_deg_s, static_cast<int>(std::lround(-cfg.approach_gain_deg_s_per_deg * cfg.wall_square_max_deg)));
+    Rig b(cfg);
+    m = b.step(ball_at_wall(-0.01f, 8));  // -0.57 deg: about 4 deg off the normal at 60 cm
+    ASSERT_EQ(m.active, Behaviour::approaching_ball);
+    const float angle = 0.01f * 57.29578f * (60 + 10) / cfg.wall_tilt_scale_cm;
+    EXPECT_EQ(m.rot_deg_s, static_cast<int>(std::lround(cfg.approach_gain_deg_s_per_deg * cfg.wall_square_gain * angle)));
+    EXPECT_GT(m.rot_deg_s, 0);
+    // HALCON's -pi for a level band is level (folded), not a tilt.
+    Rig c(cfg);
+    EXPECT_EQ(c.step(ball_at_wall(static_cast<float>(-M_PI), 8)).rot_deg_s, 0);
+}
+
+TEST(WallSquare, NotForABallInFrontOfAFarWallNorWhenOff) {
+    BehaviorConfig cfg = scripted();
+    Rig far(cfg);  // the line ends 10 rows above the ball's top: the wall is well behind it
+    EXPECT_EQ(far.step(ball_at_wall(0.1f, 8 - cfg.wall_ball_rows - 1)).rot_deg_s, 0);
+    Rig close(cfg);  // closer than wall_square_min_cm: aim at the ball to catch it
+    vision::Percept p = ball_at_wall(0.1f, 8);
+    p.ball.distance_cm = cfg.wall_square_min_cm - 1;
+    EXPECT_EQ(close.step(p).rot_deg_s, 0);
+    cfg.wall_square_gain = 0;
+    Rig off(cfg);
+    EXPECT_EQ(off.step(ball_at_wall(0.1f, 8)).rot_deg_s, 0);
+}
+
+TEST(Memory, RemembersTheLastWallLineFolded) {
+    BehaviorConfig cfg = scripted();
+    Memory m;
+    vision::Percept p;
+    p.line_seen = true;
+    p.line_features.phi = static_cast<float>(-M_PI) + 0.1f;  // a band tilted by 0.1 rad, HALCON's way
+    p.line_features.sr_row2 = 17;
+    m.update(p, 1000, cfg);
+    EXPECT_TRUE(m.wall.seen_now);
+    EXPECT_NEAR(m.wall.tilt_deg, 0.1f * 57.29578f, 1e-3);
+    EXPECT_EQ(m.wall.bottom_row, 17);
+    m.update(vision::Percept{}, 2000, cfg);
+    EXPECT_FALSE(m.wall.seen_now);
+    EXPECT_EQ(m.wall.last_seen_us, 1000);
+    EXPECT_NEAR(m.wall.tilt_deg, 0.1f * 57.29578f, 1e-3);
+}
