@@ -232,7 +232,9 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
     if (stall_due) {
         stalled_since_us_ = -1;
         static_since_us_ = -1;
-        if (!avoid_running(now_us)) {
+        // A short back-off that keeps turning (avoid_turning_back_us) and is blocked is no
+        // manoeuvre to flip: the robot is jammed, so a full escape starts as from any behaviour.
+        if (!avoid_running(now_us) || avoid_keep_rot_) {
             // Blocked while turning: turn the other way; else toward the current target's side.
             Side turn_to = Side::unknown;
             if (last_rot_deg_s_ != 0) turn_to = last_rot_deg_s_ > 0 ? Side::right : Side::left;

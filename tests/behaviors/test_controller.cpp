@@ -820,3 +820,30 @@ TEST(Memory, RemembersTheLastWallLineFolded) {
     EXPECT_EQ(m.wall.last_seen_us, 1000);
     EXPECT_NEAR(m.wall.tilt_deg, 0.1f * 57.29578f, 1e-3);
 }
+
+TEST(AvoidGate, ABlockedShortBackOffBecomesAFullEscape) {
+    BehaviorConfig cfg = scripted();
+    cfg.avoid_min_forward_mm_s = 100;
+    cfg.avoid_turning_back_us = 5 * cfg.stall_escape_after_us;  // outlasts the stall delay
+    Rig r(cfg);
+    const MotionCommand search = r.step(nothing());
+    ASSERT_EQ(r.step(with_line(nothing(), collision_line())).trans_mm_s, -static_cast<int>(cfg.avoid_back_mm_s));
+    // The wheels stall while it backs off turning: after stall_escape_after_us an escape starts,
+    // driving forward (it was reversing) and turning against the blocked turn.
+    MotionCommand m;
+    for (int i = 0; i < 20 && !r.c.report().stall_escape; ++i) {
+        vision::Percept p = nothing();
+        p.t_us = r.now_us;
+        m = r.c.step(p, r.now_us, true);
+        r.now_us += kPeriodUs;
+    }
+    ASSERT_TRUE(r.c.report().stall_escape);
+    EXPECT_EQ(r.c.stats().stall_escapes, 1u);
+    EXPECT_EQ(m.active, Behaviour::avoiding);
+    EXPECT_EQ(m.trans_mm_s, static_cast<int>(cfg.avoid_back_mm_s));
+    // The escape's turn phase goes against the turn that was blocked.
+    do m = r.step(nothing());
+    while (m.active == Behaviour::avoiding && m.trans_mm_s != 0);
+    ASSERT_EQ(m.active, Behaviour::avoiding);
+    EXPECT_LT(static_cast<long>(m.rot_deg_s) * search.rot_deg_s, 0);
+}
