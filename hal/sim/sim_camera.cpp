@@ -24,7 +24,6 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) {
 
 using vec::f4;
 using vec::i4;
-typedef std::int16_t s8 __attribute__((vector_size(16)));
 static_assert(vision::kCaptureWidth % 16 == 0, "rows run 8 pixels at a time, at scale 1 and 2");
 
 // Sensor noise is counter-based: pixel i of channel c in frame k reads entry o_j(k) + c P + i of
@@ -53,20 +52,29 @@ struct NoiseTables {
         }
     }
 };
+// The sensor chain in integers. A level table entry holds DN x 2^7 and the noise std; one
+// 16-bit multiply-add per pixel (SSE2 pmaddwd) gives DN x 2^20 + std x noise sample. The chain
+// then runs in int16 lanes at DN x 2^6 (kQ), clamped to -128..384 DN so that luma, chroma and
+// the chroma sums of the 4:2:2 stage never overflow 16 bits.
+constexpr int kLutDnBits = 7, kMaddBits = 20, kQ = 6;
+constexpr int kQLo = -(128 << kQ), kQHi = (384 << kQ) - 1;
+constexpr int kYBias = 128 << kQ;  // makes the channels unsigned for the luma multiplies
+// BT.601 weights and inverse, as 16-bit fractions (luma weights sum to 65536).
+constexpr int kYr = 19595, kYg = 38470, kYb = 7471;
+constexpr int kCb = 9241, kCr = 11682;          // 0.282, 0.3565 x 2^15 (per pixel of a pair)
+constexpr int kRcr = 26411;                      // 1.403 = 1 + 26411 / 2^16
+constexpr int kGcb = 22544, kGcr = 18743;        // 0.344; 0.714 = 1 - 18743 / 2^16
+constexpr int kBcb = 14877;                      // 1.773 = 2 - 14877 / 2^16
+static_assert(kYr + kYg + kYb == 65536, "luma weights sum to one");
+
 const NoiseTables& noise_tables() {
     static const NoiseTables tables;  // built once (~0.5 MB, ~5 ms), shared by every camera
     return tables;
 }
 
-// Clamp to 0..255 in float, then round half up (as an int 0..255).
-i4 to_u8x4(f4 x) {
-    x = vec::vmin(vec::vmax(x, f4{} + 0.0f), f4{} + 255.0f);
-    return __builtin_convertvector(x + 0.5f, i4);
-}
-
+#if defined(__SSE2__)
 // Pixels 0x00BBGGRR (n a multiple of 4) -> n packed 3-byte pixels at dst.
 void write_rgb(const std::uint32_t* px, int n, std::uint8_t* dst) {
-#if defined(__SSE2__)
     // Four pixels -> 12 bytes in one register: pairs into 6-byte halves of 64-bit lanes, then
     // the upper half moved down 2 bytes. A 16-byte store writes 4 bytes the next one
     // overwrites; the row's last four go out as 8 + 4 bytes so nothing past the row is touched.
@@ -85,14 +93,8 @@ void write_rgb(const std::uint32_t* px, int n, std::uint8_t* dst) {
             std::memcpy(d + 8, &tail, 4);
         }
     }
-#else
-    for (int u = 0; u < n; ++u) {
-        dst[3 * u] = static_cast<std::uint8_t>(px[u]);
-        dst[3 * u + 1] = static_cast<std::uint8_t>(px[u] >> 8);
-        dst[3 * u + 2] = static_cast<std::uint8_t>(px[u] >> 16);
-    }
-#endif
 }
+#endif
 
 }  // namespace
 
@@ -117,14 +119,17 @@ SimCamera::SimCamera(World& world, const CameraSimConfig& cfg)
                 ? static_cast<float>(1.0 - cfg.vignetting_strength * (dx * dx + dy * dy) / rc2)
                 : 1.0f;
         }
+    // The noise std follows the DN the table gives (read noise plus shot noise of the signal).
+    const double sigma_sum = std::sqrt(noise_tables().var_sum);
     for (int i = 0; i < 4096; ++i) {
         const double c = i / 4095.0;
         const double srgb = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
-        gamma_dn_[i] = static_cast<float>(255.0 * srgb);
+        const double dn = 255.0 * srgb;
+        const double sd = std::sqrt(cfg.read_noise_dn * cfg.read_noise_dn + cfg.shot_noise_dn * dn);
+        const long dnq = std::lround(dn * (1 << kLutDnBits));
+        const long sdq = cfg.noise ? std::min(32767L, std::lround(sd * (1 << kMaddBits) / sigma_sum)) : 0;
+        level_lut_[i] = static_cast<std::int32_t>(static_cast<std::uint32_t>(dnq) | (static_cast<std::uint32_t>(sdq) << 16));
     }
-    const double var_sum = noise_tables().var_sum;
-    noise_var_a_ = static_cast<float>(cfg.read_noise_dn * cfg.read_noise_dn / var_sum);
-    noise_var_b_ = static_cast<float>(cfg.shot_noise_dn / var_sum);
     Rng g(mix_seed(cfg.seed, 0xC0FFEE));
     // The drift draws follow 4096 normals, as when this generator also filled a noise table:
     // a seed keeps the lighting drift it had.
@@ -247,86 +252,154 @@ void SimCamera::finish(const Radiance& rad, std::int64_t frame_index, Micros t_u
         sensor_row(rad.r.data() + v * GW, rad.g.data() + v * GW, rad.b.data() + v * GW, v, x, out);
 }
 
+namespace {
+
+// Scalar models of the 16-bit lane operations, for the portable path.
+inline int sat16(int x) { return x < -32768 ? -32768 : x > 32767 ? 32767 : x; }
+inline int mulhs(int a, int k) { return (a * k) >> 16; }  // pmulhw (arithmetic shift = floor)
+inline int mulhu(int a, int k) {                           // pmulhuw
+    return static_cast<int>((static_cast<std::uint32_t>(a & 0xFFFF) * static_cast<std::uint32_t>(k)) >> 16);
+}
+inline int avg_up(int a, int b) { return (a + b + 1) >> 1; }  // pavgw on offset-binary lanes
+inline std::uint8_t to_dn8(int q) {  // packus((q + 2^(kQ-1)) >> kQ)
+    const int x = sat16(q + (1 << (kQ - 1))) >> kQ;
+    return static_cast<std::uint8_t>(x < 0 ? 0 : x > 255 ? 255 : x);
+}
+
+// Linear levels of four grid pixels -> table indices (clamped both ways: a lens posed outside
+// the field sees nonsense, never out of the table).
+inline i4 level_index(const float* rad, f4 gv) {
+    const f4 lin = vec::vmin(vec::vmax(vec::load(rad) * gv, f4{} + 0.0f), f4{} + 4095.0f);
+    return __builtin_convertvector(lin + 0.5f, i4);
+}
+
+}  // namespace
+
+// Gain x vignetting, the level table (gamma and the noise std), noise, 4:2:2 chroma, packing;
+// in int16 lanes from the table on (see kQ).
 void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v, const Exposure& x,
                            CameraFrame& out) const {
+#if !defined(__SSE2__)
+    sensor_row_portable(R, G, B, v, x, out);
+#else
+    if (portable_) {
+        sensor_row_portable(R, G, B, v, x, out);
+        return;
+    }
     const int GW = renderer_.grid_width(), S = renderer_.scale();
     const int base = v * GW, P = GW * renderer_.grid_height();
     const bool noise = cfg_.noise, yuyv = cfg_.yuyv_chroma;
-    const float* const vig = vignette_.data();
-    const float* const gdn = gamma_dn_;
-    const float va = noise_var_a_, vb = noise_var_b_;
-    // DN per channel: gain x vignetting, the gamma table, then noise of the DN's std.
-    alignas(16) float dn[3][vision::kCaptureWidth];
+    const float* const vig = vignette_.data() + base;
+    const std::int32_t* const lut = level_lut_;
     const NoiseTables& nt = noise_tables();
     const std::int16_t* const n1 = nt.t[0] + x.noise_at[0] + base;
     const std::int16_t* const n2 = nt.t[1] + x.noise_at[1] + base;
-    auto level = [&](const float* rad, int u, f4 gv) __attribute__((always_inline)) {
-        // Clamped both ways: a lens posed outside the field sees nonsense, never out of the table.
-        const f4 lin = vec::vmin(vec::vmax(vec::load(rad + u) * gv, f4{} + 0.0f), f4{} + 4095.0f);
-        return vec::gather(gdn, __builtin_convertvector(lin + 0.5f, i4));
+    const float* const rad[3] = {R, G, B};
+    alignas(16) std::int16_t q[3][vision::kCaptureWidth];
+    const __m128i A = _mm_set1_epi16(1 << (kMaddBits - kLutDnBits));
+    const __m128i rnd = _mm_set1_epi32(1 << (kMaddBits - kQ - 1));
+    const __m128i lo = _mm_set1_epi16(kQLo), hi = _mm_set1_epi16(kQHi);
+    auto gather = [&](i4 idx) __attribute__((always_inline)) {
+        alignas(16) int ix[4];
+        std::memcpy(ix, &idx, sizeof ix);
+        asm("" : "+m"(ix));  // indices through memory: cheaper than lane extraction on SSE2
+        return _mm_set_epi32(lut[ix[3]], lut[ix[2]], lut[ix[1]], lut[ix[0]]);
     };
-    auto add_noise = [&](float* d, int at, int u) __attribute__((always_inline)) {
-        s8 a, b;
-        std::memcpy(&a, n1 + at + u, sizeof a);
-        std::memcpy(&b, n2 + at + u, sizeof b);
-        // Eight 16-bit sums; the even ones go to pixels u..u+3, the odd ones to u+4..u+7.
-        const i4 w = reinterpret_cast<i4>(a + b);
-        const f4 d0 = vec::load(d + u), d1 = vec::load(d + u + 4);
-        vec::store(d + u, d0 + vec::vsqrt(va + vb * d0) * __builtin_convertvector((w << 16) >> 16, f4));
-        vec::store(d + u + 4, d1 + vec::vsqrt(va + vb * d1) * __builtin_convertvector(w >> 16, f4));
-    };
-    for (int u = 0; u < GW; u += 4) {
-        const f4 gv = x.gain * vec::load(vig + base + u);
-        vec::store(dn[0] + u, level(R, u, gv));
-        vec::store(dn[1] + u, level(G, u, gv));
-        vec::store(dn[2] + u, level(B, u, gv));
-    }
-    if (noise) {
-        for (int u = 0; u < GW; u += 8) {
-            add_noise(dn[0], 0, u);
-            add_noise(dn[1], P, u);
-            add_noise(dn[2], 2 * P, u);
+    for (int u = 0; u < GW; u += 8) {
+        const f4 gv0 = x.gain * vec::load(vig + u), gv1 = x.gain * vec::load(vig + u + 4);
+        for (int c = 0; c < 3; ++c) {
+            const __m128i t0 = gather(level_index(rad[c] + u, gv0));
+            const __m128i t1 = gather(level_index(rad[c] + u + 4, gv1));
+            __m128i w = _mm_setzero_si128();
+            if (noise)
+                w = _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(n1 + c * P + u)),
+                                  _mm_loadu_si128(reinterpret_cast<const __m128i*>(n2 + c * P + u)));
+            // DN x 2^20 + std x noise, then to DN x 2^kQ (rounded), clamped.
+            __m128i d0 = _mm_madd_epi16(t0, _mm_unpacklo_epi16(A, w));
+            __m128i d1 = _mm_madd_epi16(t1, _mm_unpackhi_epi16(A, w));
+            d0 = _mm_srai_epi32(_mm_add_epi32(d0, rnd), kMaddBits - kQ);
+            d1 = _mm_srai_epi32(_mm_add_epi32(d1, rnd), kMaddBits - kQ);
+            const __m128i d = _mm_min_epi16(_mm_max_epi16(_mm_packs_epi32(d0, d1), lo), hi);
+            _mm_store_si128(reinterpret_cast<__m128i*>(q[c] + u), d);
         }
     }
+    const __m128i half = _mm_set1_epi16(1 << (kQ - 1));
+    auto dn8 = [&](__m128i a, __m128i b) __attribute__((always_inline)) {
+        return _mm_packus_epi16(_mm_srai_epi16(_mm_adds_epi16(a, half), kQ),
+                                _mm_srai_epi16(_mm_adds_epi16(b, half), kQ));
+    };
+    auto ld = [](const std::int16_t* p) { return _mm_load_si128(reinterpret_cast<const __m128i*>(p)); };
     alignas(16) std::uint32_t rgb[vision::kCaptureWidth];
-    auto pack = [&](int u, f4 r, f4 g, f4 b) {
-        vec::store(rgb + u, to_u8x4(r) | (to_u8x4(g) << 8) | (to_u8x4(b) << 16));
+    // 16 pixels' bytes per channel -> 0x00BBGGRR words.
+    auto put16 = [&](int u, __m128i r8, __m128i g8, __m128i b8) __attribute__((always_inline)) {
+        const __m128i z = _mm_setzero_si128();
+        const __m128i rg0 = _mm_unpacklo_epi8(r8, g8), rg1 = _mm_unpackhi_epi8(r8, g8);
+        const __m128i b0 = _mm_unpacklo_epi8(b8, z), b1 = _mm_unpackhi_epi8(b8, z);
+        __m128i* d = reinterpret_cast<__m128i*>(rgb + u);
+        _mm_store_si128(d, _mm_unpacklo_epi16(rg0, b0));
+        _mm_store_si128(d + 1, _mm_unpackhi_epi16(rg0, b0));
+        _mm_store_si128(d + 2, _mm_unpacklo_epi16(rg1, b1));
+        _mm_store_si128(d + 3, _mm_unpackhi_epi16(rg1, b1));
     };
     if (!yuyv) {
-        for (int u = 0; u < GW; u += 4) pack(u, vec::load(dn[0] + u), vec::load(dn[1] + u), vec::load(dn[2] + u));
+        for (int u = 0; u < GW; u += 16)
+            put16(u, dn8(ld(q[0] + u), ld(q[0] + u + 8)), dn8(ld(q[1] + u), ld(q[1] + u + 8)),
+                  dn8(ld(q[2] + u), ld(q[2] + u + 8)));
     } else {
         // YUYV 4:2:2: one Cb/Cr per pixel pair; the odd pixel interpolates toward the next
         // pair, as a grabber's upsampling does.
-        alignas(16) float y[vision::kCaptureWidth];
-        alignas(16) float cb[vision::kCaptureWidth / 2 + 4], cr[vision::kCaptureWidth / 2 + 4];
-        for (int u = 0; u < GW; u += 8) {
-            const f4 r0 = vec::load(dn[0] + u), r1 = vec::load(dn[0] + u + 4);
-            const f4 g0 = vec::load(dn[1] + u), g1 = vec::load(dn[1] + u + 4);
-            const f4 b0 = vec::load(dn[2] + u), b1 = vec::load(dn[2] + u + 4);
-            const f4 y0 = 0.299f * r0 + 0.587f * g0 + 0.114f * b0;
-            const f4 y1 = 0.299f * r1 + 0.587f * g1 + 0.114f * b1;
-            vec::store(y + u, y0);
-            vec::store(y + u + 4, y1);
-            const i4 ev = {0, 2, 4, 6}, od = {1, 3, 5, 7};
-            const f4 db0 = b0 - y0, db1 = b1 - y1, dr0 = r0 - y0, dr1 = r1 - y1;
-            vec::store(cb + u / 2, 0.282f * (__builtin_shuffle(db0, db1, ev) + __builtin_shuffle(db0, db1, od)));
-            vec::store(cr + u / 2, 0.3565f * (__builtin_shuffle(dr0, dr1, ev) + __builtin_shuffle(dr0, dr1, od)));
+        alignas(16) std::int16_t y[vision::kCaptureWidth];
+        alignas(16) std::int16_t cb[vision::kCaptureWidth / 2 + 8], cr[vision::kCaptureWidth / 2 + 8];
+        const __m128i bias = _mm_set1_epi16(kYBias), one = _mm_set1_epi16(1);
+        const __m128i kyr = _mm_set1_epi16(static_cast<short>(kYr)), kyg = _mm_set1_epi16(static_cast<short>(kYg));
+        const __m128i kyb = _mm_set1_epi16(static_cast<short>(kYb));
+        const __m128i kcb = _mm_set1_epi16(kCb), kcr = _mm_set1_epi16(kCr);
+        const __m128i crnd = _mm_set1_epi32(1 << 14);
+        auto luma = [&](__m128i r, __m128i g, __m128i b) __attribute__((always_inline)) {
+            const __m128i s = _mm_add_epi16(_mm_add_epi16(_mm_mulhi_epu16(_mm_add_epi16(r, bias), kyr),
+                                                          _mm_mulhi_epu16(_mm_add_epi16(g, bias), kyg)),
+                                            _mm_mulhi_epu16(_mm_add_epi16(b, bias), kyb));
+            return _mm_add_epi16(_mm_sub_epi16(s, bias), one);  // + 1: the three floors
+        };
+        auto pairs = [&](__m128i d, __m128i k) __attribute__((always_inline)) {
+            return _mm_srai_epi32(_mm_add_epi32(_mm_madd_epi16(d, k), crnd), 15);
+        };
+        for (int u = 0; u < GW; u += 16) {
+            const __m128i r0 = ld(q[0] + u), r1 = ld(q[0] + u + 8);
+            const __m128i b0 = ld(q[2] + u), b1 = ld(q[2] + u + 8);
+            const __m128i y0 = luma(r0, ld(q[1] + u), b0), y1 = luma(r1, ld(q[1] + u + 8), b1);
+            _mm_store_si128(reinterpret_cast<__m128i*>(y + u), y0);
+            _mm_store_si128(reinterpret_cast<__m128i*>(y + u + 8), y1);
+            _mm_store_si128(reinterpret_cast<__m128i*>(cb + u / 2),
+                            _mm_packs_epi32(pairs(_mm_sub_epi16(b0, y0), kcb), pairs(_mm_sub_epi16(b1, y1), kcb)));
+            _mm_store_si128(reinterpret_cast<__m128i*>(cr + u / 2),
+                            _mm_packs_epi32(pairs(_mm_sub_epi16(r0, y0), kcr), pairs(_mm_sub_epi16(r1, y1), kcr)));
         }
         const int J = GW / 2;
         // The last pair has no successor and keeps its own chroma.
         cb[J] = cb[J - 1];
         cr[J] = cr[J - 1];
-        for (int j = J + 1; j < J + 4; ++j) cb[j] = cr[j] = 0.0f;  // read, never used
-        const i4 first = {0, 4, 1, 5}, second = {2, 6, 3, 7};
-        for (int j = 0; j < J; j += 4) {
-            const f4 b = vec::load(cb + j), r = vec::load(cr + j);
-            const f4 bo = 0.5f * (b + vec::load(cb + j + 1)), ro = 0.5f * (r + vec::load(cr + j + 1));
-            auto out4 = [&](int u, f4 bb, f4 rr) {
-                const f4 yy = vec::load(y + u);
-                pack(u, yy + 1.403f * rr, yy - 0.344f * bb - 0.714f * rr, yy + 1.773f * bb);
-            };
-            out4(2 * j, __builtin_shuffle(b, bo, first), __builtin_shuffle(r, ro, first));
-            out4(2 * j + 4, __builtin_shuffle(b, bo, second), __builtin_shuffle(r, ro, second));
+        for (int j = J + 1; j < J + 8; ++j) cb[j] = cr[j] = 0;  // read, never used
+        const __m128i sign = _mm_set1_epi16(static_cast<short>(0x8000));
+        auto avg = [&](__m128i a, __m128i b) __attribute__((always_inline)) {
+            return _mm_xor_si128(_mm_avg_epu16(_mm_xor_si128(a, sign), _mm_xor_si128(b, sign)), sign);
+        };
+        const __m128i krcr = _mm_set1_epi16(kRcr), kgcb = _mm_set1_epi16(kGcb), kgcr = _mm_set1_epi16(kGcr);
+        const __m128i kbcb = _mm_set1_epi16(kBcb);
+        auto rgb8 = [&](__m128i yy, __m128i b, __m128i r, __m128i& ro, __m128i& go, __m128i& bo) __attribute__((always_inline)) {
+            ro = _mm_adds_epi16(yy, _mm_adds_epi16(r, _mm_mulhi_epi16(r, krcr)));
+            go = _mm_subs_epi16(_mm_subs_epi16(yy, _mm_mulhi_epi16(b, kgcb)), _mm_sub_epi16(r, _mm_mulhi_epi16(r, kgcr)));
+            bo = _mm_adds_epi16(yy, _mm_subs_epi16(_mm_adds_epi16(b, b), _mm_mulhi_epi16(b, kbcb)));
+        };
+        for (int j = 0; j < J; j += 8) {
+            const __m128i b = ld(cb + j), r = ld(cr + j);
+            const __m128i bn = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cb + j + 1));
+            const __m128i rn = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cr + j + 1));
+            const __m128i bo = avg(b, bn), ro = avg(r, rn);
+            __m128i r0, g0, b0, r1, g1, b1;
+            rgb8(ld(y + 2 * j), _mm_unpacklo_epi16(b, bo), _mm_unpacklo_epi16(r, ro), r0, g0, b0);
+            rgb8(ld(y + 2 * j + 8), _mm_unpackhi_epi16(b, bo), _mm_unpackhi_epi16(r, ro), r1, g1, b1);
+            put16(2 * j, dn8(r0, r1), dn8(g0, g1), dn8(b0, b1));
         }
     }
     auto* dst = reinterpret_cast<std::uint8_t*>(out.image.row(S * v));
@@ -337,12 +410,76 @@ void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v
         // Each grid pixel twice, in both rows of its block.
         alignas(16) std::uint32_t twice[vision::kCaptureWidth];
         for (int u = 0; u < GW; u += 4) {
-            const i4 q = reinterpret_cast<const i4&>(rgb[u]);
-            vec::store(twice + 2 * u, __builtin_shuffle(q, i4{0, 0, 1, 1}));
-            vec::store(twice + 2 * u + 4, __builtin_shuffle(q, i4{2, 2, 3, 3}));
+            const i4 qq = reinterpret_cast<const i4&>(rgb[u]);
+            vec::store(twice + 2 * u, __builtin_shuffle(qq, i4{0, 0, 1, 1}));
+            vec::store(twice + 2 * u + 4, __builtin_shuffle(qq, i4{2, 2, 3, 3}));
         }
         write_rgb(twice, 2 * GW, dst);
         std::memcpy(out.image.row(2 * v + 1), dst, sizeof(vision::Rgb8) * vision::kCaptureWidth);
+    }
+#endif
+}
+
+// The same integers as sensor_row(), one lane at a time (targets without SSE2, and the test
+// that the two agree).
+void SimCamera::sensor_row_portable(const float* R, const float* G, const float* B, int v,
+                                    const Exposure& x, CameraFrame& out) const {
+    const int GW = renderer_.grid_width(), S = renderer_.scale();
+    const int base = v * GW, P = GW * renderer_.grid_height();
+    const float* const vig = vignette_.data() + base;
+    const NoiseTables& nt = noise_tables();
+    const std::int16_t* const n1 = nt.t[0] + x.noise_at[0] + base;
+    const std::int16_t* const n2 = nt.t[1] + x.noise_at[1] + base;
+    const float* const rad[3] = {R, G, B};
+    alignas(16) std::int16_t q[3][vision::kCaptureWidth];
+    for (int u = 0; u < GW; u += 4) {
+        const f4 gv = x.gain * vec::load(vig + u);
+        for (int c = 0; c < 3; ++c) {
+            const i4 idx = level_index(rad[c] + u, gv);
+            for (int k = 0; k < 4; ++k) {
+                const std::int32_t t = level_lut_[idx[k]];
+                const int w = cfg_.noise ? static_cast<std::int16_t>(n1[c * P + u + k] + n2[c * P + u + k]) : 0;
+                const int d = (t & 0xFFFF) * (1 << (kMaddBits - kLutDnBits)) + (t >> 16) * w;
+                const int qq = sat16((d + (1 << (kMaddBits - kQ - 1))) >> (kMaddBits - kQ));
+                q[c][u + k] = static_cast<std::int16_t>(std::min(std::max(qq, kQLo), kQHi));
+            }
+        }
+    }
+    std::uint8_t px[3][vision::kCaptureWidth];
+    if (!cfg_.yuyv_chroma) {
+        for (int c = 0; c < 3; ++c)
+            for (int u = 0; u < GW; ++u) px[c][u] = to_dn8(q[c][u]);
+    } else {
+        std::int16_t y[vision::kCaptureWidth], cb[vision::kCaptureWidth / 2 + 1], cr[vision::kCaptureWidth / 2 + 1];
+        for (int u = 0; u < GW; ++u) {
+            const int s = static_cast<std::int16_t>(mulhu(q[0][u] + kYBias, kYr) + mulhu(q[1][u] + kYBias, kYg) +
+                                                    mulhu(q[2][u] + kYBias, kYb));
+            y[u] = static_cast<std::int16_t>(s - kYBias + 1);
+        }
+        const int J = GW / 2;
+        for (int j = 0; j < J; ++j) {
+            const int u = 2 * j;
+            const int sb = (q[2][u] - y[u]) * kCb + (q[2][u + 1] - y[u + 1]) * kCb;
+            const int sr = (q[0][u] - y[u]) * kCr + (q[0][u + 1] - y[u + 1]) * kCr;
+            cb[j] = static_cast<std::int16_t>(sat16((sb + (1 << 14)) >> 15));
+            cr[j] = static_cast<std::int16_t>(sat16((sr + (1 << 14)) >> 15));
+        }
+        cb[J] = cb[J - 1];
+        cr[J] = cr[J - 1];
+        for (int u = 0; u < GW; ++u) {
+            const int j = u / 2;
+            const int b = u % 2 == 0 ? cb[j] : avg_up(cb[j], cb[j + 1]);
+            const int r = u % 2 == 0 ? cr[j] : avg_up(cr[j], cr[j + 1]);
+            const int yy = y[u];
+            px[0][u] = to_dn8(sat16(yy + sat16(r + mulhs(r, kRcr))));
+            px[1][u] = to_dn8(sat16(sat16(yy - mulhs(b, kGcb)) - static_cast<std::int16_t>(r - mulhs(r, kGcr))));
+            px[2][u] = to_dn8(sat16(yy + sat16(sat16(b + b) - mulhs(b, kBcb))));
+        }
+    }
+    for (int vv = S * v; vv < S * (v + 1); ++vv) {
+        vision::Rgb8* row = out.image.row(vv);
+        for (int u = 0; u < GW; ++u)
+            for (int k = 0; k < S; ++k) row[S * u + k] = vision::Rgb8{px[0][u], px[1][u], px[2][u]};
     }
 }
 

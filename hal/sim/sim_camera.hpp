@@ -31,6 +31,9 @@ public:
     // Lighting gain in effect at t_us (gain times drift).
     double gain_at(Micros t_us) const;
     const Renderer& renderer() const { return renderer_; }
+    // Tests: run the portable (plain C++) sensor chain instead of the SSE2 one; both compute
+    // the same integers, so the frames must be identical.
+    void use_portable_sensor_chain(bool on) { portable_ = on; }
 
 private:
     static const CameraSimConfig& checked(const World& world, const CameraSimConfig& cfg);
@@ -43,6 +46,8 @@ private:
     // Sensor chain of grid row v (grid_width() values per channel) into the frame.
     void sensor_row(const float* r, const float* g, const float* b, int v, const Exposure& x,
                     CameraFrame& out) const;
+    void sensor_row_portable(const float* r, const float* g, const float* b, int v,
+                             const Exposure& x, CameraFrame& out) const;
     void stamp(std::int64_t frame_index, Micros t_us, CameraFrame& out);
     // Renders the instant s and runs the sensor chain row by row (the row stays in cache).
     void render_fused(const SceneState& s, std::int64_t frame_index, Micros t_us, CameraFrame& out,
@@ -54,9 +59,10 @@ private:
     Renderer renderer_;
     Radiance rad_, acc_;
     std::vector<float> vignette_;
-    float gamma_dn_[4096];     // linear 0..1 (x 4095) -> sRGB DN
-    // Noise std^2 = a + b DN, in units of the noise tables' sum (see sim_camera.cpp).
-    float noise_var_a_ = 0, noise_var_b_ = 0;
+    // Linear level 0..4095 -> sRGB DN x 128 (low 16 bits) and the noise std at that DN
+    // (high 16 bits, in units that make std x noise-table sum come out in DN x 2^20).
+    std::int32_t level_lut_[4096];
+    bool portable_ = false;
     double drift_period_s_[3], drift_phase_[3];
     CameraFrame cached_;
     LabelImage labels_;

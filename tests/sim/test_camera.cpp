@@ -451,3 +451,35 @@ TEST(SimCamera, HalfRayRenderMatchesTheFullOneAtTheWorkSize) {
     const Blob ga = blob(la, vision::kGoal), gb = blob(lb, vision::kGoal);
     EXPECT_NEAR(ga.area, gb.area, 0.05 * ga.area + 8);
 }
+
+// The sensor chain runs in 16-bit integer lanes (SSE2 on x86-64); the plain C++ path that other
+// targets use computes the same integers, so both must give the same bytes, for every effect
+// combination, at render_scale 1 and 2, on a bright (high gain) and a dark (low gain) scene.
+TEST(SimCamera, PortableSensorChainGivesTheSameBytesAsTheVectorOne) {
+    World w(WorldConfig{});
+    for (int variant = 0; variant < 6; ++variant) {
+        CameraSimConfig c;
+        c.seed = 5 + variant;
+        if (variant == 1) c = clean();
+        if (variant == 2) c.render_scale = 2;
+        if (variant == 3) c.yuyv_chroma = false;
+        if (variant == 4) c.gain = 3.0;  // saturates: the clamps and packing limits
+        if (variant == 5) {
+            c.gain = 0.05;  // near black: the noise drives values below zero
+            c.read_noise_dn = 6.0;
+        }
+        SimCamera vec(w, c), plain(w, c);
+        plain.use_portable_sensor_chain(true);
+        CameraFrame fv, fp;
+        for (int k = 0; k < 4; ++k) {
+            SceneState s;
+            s.robot = Pose2{-40.0 + 20 * k, 10.0 - 5 * k, 0.3 * k - 0.2};
+            s.ball_x_cm = 30 - 10 * k;
+            s.ball_y_cm = -5 + 8 * k;
+            vec.render_scene(s, k, k * 58'824, fv, nullptr);
+            plain.render_scene(s, k, k * 58'824, fp, nullptr);
+            ASSERT_EQ(std::memcmp(fv.image.px, fp.image.px, sizeof fv.image.px), 0)
+                << "variant " << variant << " scene " << k;
+        }
+    }
+}

@@ -1,6 +1,7 @@
 // Pins the simulated camera's output bit for bit: hashes of frames and labels, so a change that
-// alters one pixel fails here. Re-recorded when the output changed on purpose (last: row-linear
-// rays and counter-based noise; the statistics checks are in test_camera.cpp).
+// alters one pixel fails here. Re-recorded when the output changed on purpose (last: the sensor
+// chain in 16-bit integers, whose rounding differs from the float chain's by a DN here and
+// there; the statistics checks are in test_camera.cpp).
 // The hashes are of the x86-64 build (-O2, no FMA contraction); other targets may round
 // differently and are not checked against them.
 #include <gtest/gtest.h>
@@ -103,10 +104,10 @@ std::uint64_t run_hash(bool blur, int scale) {
 
 TEST(SimGolden, PosedFramesMatchTheRecordedHashes) {
     static const std::uint64_t kExpected[7][2] = {
-        {0xcdc74fe34ce14395ull, 0x27373f89d5adf07dull}, {0x14f61e3bc9d30eeaull, 0x14f61e3bc9d30eeaull},
-        {0x6a740faad4088a1bull, 0x12b4155615ee4c07ull}, {0x93e9da943ed3bf2bull, 0x91619e8d9efdd8afull},
-        {0x882343d238df546full, 0xe906807b63a92208ull}, {0xcffce51584c41ff9ull, 0x12120e3b3f3ba4c3ull},
-        {0x4e7802da8838a62full, 0x865169dcdda51690ull},
+        {0xfea011b520fce3d1ull, 0xc7faa29ce1302ea7ull}, {0x0f39057c363a8425ull, 0x0f39057c363a8425ull},
+        {0xdedb2d0f825a0f9bull, 0xb520c92f5b1f41bfull}, {0x1f201a1e0467bcbcull, 0xbb18a97715f5d5adull},
+        {0x6ba7c5ee6f225ec2ull, 0x61200c560f569196ull}, {0xd1d9c6bf422336f8ull, 0x771b43b268ce32e7ull},
+        {0x40e081f3b9927da5ull, 0x34e0eb81a48f275dull},
     };
     for (int which = 0; which < 7; ++which)
         for (int si = 0; si < 2; ++si) {
@@ -116,7 +117,7 @@ TEST(SimGolden, PosedFramesMatchTheRecordedHashes) {
 }
 
 TEST(SimGolden, CapturedRunsMatchTheRecordedHashes) {
-    static const std::uint64_t kExpected[3] = {0xaba08351a6ffc02full, 0x1cacdb05922d9651ull, 0x3714dc6f95196317ull};
+    static const std::uint64_t kExpected[3] = {0x0e38ba2200d3e3f6ull, 0x25b18eb451b23e3aull, 0x30137f1c8f2972abull};
     const std::uint64_t got[3] = {run_hash(false, 1), run_hash(true, 1), run_hash(true, 2)};
     for (int i = 0; i < 3; ++i) {
         EXPECT_EQ(got[i], kExpected[i]) << "run " << i;
