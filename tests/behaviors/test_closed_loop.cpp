@@ -30,9 +30,11 @@ struct Outcome {
     double t_s = 0;
     behaviors::ControllerStats stats;
     bool ever_stuck = false;
+    double first_held_s = -1;  // when the ball first sat in the fork (the World's truth)
 };
 
-Outcome play(const hal::sim::Pose2& robot, double ball_x_cm, double ball_y_cm, double limit_s) {
+Outcome play(const hal::sim::Pose2& robot, double ball_x_cm, double ball_y_cm, double limit_s,
+             const behaviors::BehaviorConfig& bcfg = behaviors::BehaviorConfig{}, bool stop_when_held = false) {
     Outcome out;
     hal::sim::SimConfig sc;
     // The field and the camera are big (frame, label image, tables): on the heap, not the stack.
@@ -51,7 +53,7 @@ Outcome play(const hal::sim::Pose2& robot, double ball_x_cm, double ball_y_cm, d
     std::string err;
     EXPECT_TRUE(tree.parse(kNeverCollide, "never.j48", behaviors::line_feature_schema(), err)) << err;
     behaviors::Controller c;
-    EXPECT_TRUE(c.init(behaviors::BehaviorConfig{}, tree, err)) << err;
+    EXPECT_TRUE(c.init(bcfg, tree, err)) << err;
     static hal::CameraFrame frame;
     vision::Percept p;
     hal::BaseState bs;
@@ -65,6 +67,10 @@ Outcome play(const hal::sim::Pose2& robot, double ball_x_cm, double ball_y_cm, d
         base.command(cmd, t);
         base.poll(bs, t);
         if (world.truth().stuck) out.ever_stuck = true;
+        if (world.truth().ball_held && out.first_held_s < 0) {
+            out.first_held_s = static_cast<double>(t) * 1e-6;
+            if (stop_when_held) break;
+        }
         if (world.truth().goals > 0) {
             out.goal = true;
             out.t_s = static_cast<double>(t) * 1e-6;
@@ -91,4 +97,24 @@ TEST(ClosedLoop, JammedFirstTurnIsEscapedAndTheBallScored) {
     const Outcome o = play({-60, 0, M_PI / 2}, 45, -15, 90);
     EXPECT_TRUE(o.goal) << "no goal in 90 s";
     EXPECT_GT(o.stats.stall_escapes, 0u);
+}
+
+// A ball flush against a side wall, the robot 80 cm from it and 30 deg off the wall's normal,
+// either side: aiming off the ball toward the normal (wall_square_gain, from the wall line's
+// tilt) it comes in square enough for the fork and catches the ball; aiming at the ball a prong
+// tip meets the wall first and it does not within the same time.
+TEST(ClosedLoop, ABallAtASideWallIsCaughtComingInSquare) {
+    for (double a_deg : {30.0, -30.0}) {
+        const double bx = 0, by = 50.5, a = a_deg * M_PI / 180, r = 80;
+        const double rx = bx + r * std::sin(a), ry = by - r * std::cos(a);
+        const hal::sim::Pose2 start{rx, ry, std::atan2(by - ry, bx - rx)};
+        behaviors::BehaviorConfig on;
+        ASSERT_GT(on.wall_square_gain, 0);
+        const Outcome with = play(start, bx, by, 12, on, true);
+        EXPECT_GE(with.first_held_s, 0) << a_deg << " deg: not caught in 12 s";
+        behaviors::BehaviorConfig off = on;
+        off.wall_square_gain = 0;
+        const Outcome without = play(start, bx, by, 12, off, true);
+        EXPECT_LT(without.first_held_s, 0) << a_deg << " deg: caught without aiming off, at " << without.first_held_s;
+    }
 }

@@ -78,8 +78,9 @@ TEST(E2E, APinnedRobotIsStuckAfterTenSeconds) {
     EXPECT_LT(r->duration_s, 10.5);
 }
 
-// Thesis trial 5 (18,7,3) starts 1 cm from a side wall: the robot slides along it while it backs
-// off, which the World reports as blocked (its own 3 s "stuck"). The harness must not stop there.
+// Thesis trial 5 (18,7,3) starts next to a side wall (5 cm now, the placement clearance; it was
+// 1 cm): a robot that backs off along the wall may be reported blocked by the World (its own 3 s
+// "stuck"). The harness must not stop a robot that moves on.
 TEST(E2E, ARobotThatFreesItselfIsNotStuck) {
     const fw::Config cfg = soccer_config();
     auto r = play(cfg, 18, 7, 3, 1000003ull * 1 + 5, 12000000);
