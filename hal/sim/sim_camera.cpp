@@ -288,13 +288,12 @@ void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v
     }
     const int GW = renderer_.grid_width(), S = renderer_.scale();
     const int base = v * GW, P = GW * renderer_.grid_height();
-    const bool noise = cfg_.noise, yuyv = cfg_.yuyv_chroma;
+    const bool yuyv = cfg_.yuyv_chroma;
     const float* const vig = vignette_.data() + base;
     const std::int32_t* const lut = level_lut_;
     const NoiseTables& nt = noise_tables();
     const std::int16_t* const n1 = nt.t[0] + x.noise_at[0] + base;
     const std::int16_t* const n2 = nt.t[1] + x.noise_at[1] + base;
-    const float* const rad[3] = {R, G, B};
     alignas(16) std::int16_t q[3][vision::kCaptureWidth];
     const __m128i A = _mm_set1_epi16(1 << (kMaddBits - kLutDnBits));
     const __m128i rnd = _mm_set1_epi32(1 << (kMaddBits - kQ - 1));
@@ -303,25 +302,29 @@ void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v
         alignas(16) int ix[4];
         std::memcpy(ix, &idx, sizeof ix);
         asm("" : "+m"(ix));  // indices through memory: cheaper than lane extraction on SSE2
-        return _mm_set_epi32(lut[ix[3]], lut[ix[2]], lut[ix[1]], lut[ix[0]]);
+        const __m128i a = _mm_unpacklo_epi32(_mm_cvtsi32_si128(lut[ix[0]]), _mm_cvtsi32_si128(lut[ix[1]]));
+        const __m128i b = _mm_unpacklo_epi32(_mm_cvtsi32_si128(lut[ix[2]]), _mm_cvtsi32_si128(lut[ix[3]]));
+        return _mm_unpacklo_epi64(a, b);
+    };
+    // With noise off the table's std is 0, so the samples read add nothing (no branch here).
+    auto channel = [&](const float* rad, int c, int u, f4 gv0, f4 gv1) __attribute__((always_inline)) {
+        const __m128i t0 = gather(level_index(rad + u, gv0));
+        const __m128i t1 = gather(level_index(rad + u + 4, gv1));
+        const __m128i w = _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(n1 + c * P + u)),
+                                        _mm_loadu_si128(reinterpret_cast<const __m128i*>(n2 + c * P + u)));
+        // DN x 2^20 + std x noise, then to DN x 2^kQ (rounded), clamped.
+        __m128i d0 = _mm_madd_epi16(t0, _mm_unpacklo_epi16(A, w));
+        __m128i d1 = _mm_madd_epi16(t1, _mm_unpackhi_epi16(A, w));
+        d0 = _mm_srai_epi32(_mm_add_epi32(d0, rnd), kMaddBits - kQ);
+        d1 = _mm_srai_epi32(_mm_add_epi32(d1, rnd), kMaddBits - kQ);
+        const __m128i d = _mm_min_epi16(_mm_max_epi16(_mm_packs_epi32(d0, d1), lo), hi);
+        _mm_store_si128(reinterpret_cast<__m128i*>(q[c] + u), d);
     };
     for (int u = 0; u < GW; u += 8) {
         const f4 gv0 = x.gain * vec::load(vig + u), gv1 = x.gain * vec::load(vig + u + 4);
-        for (int c = 0; c < 3; ++c) {
-            const __m128i t0 = gather(level_index(rad[c] + u, gv0));
-            const __m128i t1 = gather(level_index(rad[c] + u + 4, gv1));
-            __m128i w = _mm_setzero_si128();
-            if (noise)
-                w = _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(n1 + c * P + u)),
-                                  _mm_loadu_si128(reinterpret_cast<const __m128i*>(n2 + c * P + u)));
-            // DN x 2^20 + std x noise, then to DN x 2^kQ (rounded), clamped.
-            __m128i d0 = _mm_madd_epi16(t0, _mm_unpacklo_epi16(A, w));
-            __m128i d1 = _mm_madd_epi16(t1, _mm_unpackhi_epi16(A, w));
-            d0 = _mm_srai_epi32(_mm_add_epi32(d0, rnd), kMaddBits - kQ);
-            d1 = _mm_srai_epi32(_mm_add_epi32(d1, rnd), kMaddBits - kQ);
-            const __m128i d = _mm_min_epi16(_mm_max_epi16(_mm_packs_epi32(d0, d1), lo), hi);
-            _mm_store_si128(reinterpret_cast<__m128i*>(q[c] + u), d);
-        }
+        channel(R, 0, u, gv0, gv1);
+        channel(G, 1, u, gv0, gv1);
+        channel(B, 2, u, gv0, gv1);
     }
     const __m128i half = _mm_set1_epi16(1 << (kQ - 1));
     auto dn8 = [&](__m128i a, __m128i b) __attribute__((always_inline)) {
@@ -438,7 +441,7 @@ void SimCamera::sensor_row_portable(const float* R, const float* G, const float*
             const i4 idx = level_index(rad[c] + u, gv);
             for (int k = 0; k < 4; ++k) {
                 const std::int32_t t = level_lut_[idx[k]];
-                const int w = cfg_.noise ? static_cast<std::int16_t>(n1[c * P + u + k] + n2[c * P + u + k]) : 0;
+                const int w = static_cast<std::int16_t>(n1[c * P + u + k] + n2[c * P + u + k]);
                 const int d = (t & 0xFFFF) * (1 << (kMaddBits - kLutDnBits)) + (t >> 16) * w;
                 const int qq = sat16((d + (1 << (kMaddBits - kQ - 1))) >> (kMaddBits - kQ));
                 q[c][u + k] = static_cast<std::int16_t>(std::min(std::max(qq, kQLo), kQHi));
