@@ -265,12 +265,14 @@ void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
     const bool ball_row = v >= p.bv0 && v <= p.bv1 && p.bu1 >= p.bu0;
 
     // Local copies: stores through R/Gc/B could otherwise alias the members.
-    const float fa[3] = {floor_alb_[0], floor_alb_[1], floor_alb_[2]};
-    const float wa[3] = {wall_alb_[0], wall_alb_[1], wall_alb_[2]};
-    const float la[3] = {line_alb_[0], line_alb_[1], line_alb_[2]};
-    const float ga[3] = {goal_alb_[0], goal_alb_[1], goal_alb_[2]};
-    const float ba[3] = {ball_alb_[0], ball_alb_[1], ball_alb_[2]};
-    const float sr = sky_alb_[0] * 0.8f, sg = sky_alb_[1] * 0.8f, sb = sky_alb_[2] * 0.8f;
+    // Broadcast once: with every register taken, GCC then reads a vector operand from the
+    // stack instead of broadcasting a spilled scalar again in each iteration.
+    const f4 fa[3] = {splat(floor_alb_[0]), splat(floor_alb_[1]), splat(floor_alb_[2])};
+    const f4 wa[3] = {splat(wall_alb_[0]), splat(wall_alb_[1]), splat(wall_alb_[2])};
+    const f4 la[3] = {splat(line_alb_[0]), splat(line_alb_[1]), splat(line_alb_[2])};
+    const f4 ga[3] = {splat(goal_alb_[0]), splat(goal_alb_[1]), splat(goal_alb_[2])};
+    const f4 ba[3] = {splat(ball_alb_[0]), splat(ball_alb_[1]), splat(ball_alb_[2])};
+    const f4 sr = splat(sky_alb_[0] * 0.8f), sg = splat(sky_alb_[1] * 0.8f), sb = splat(sky_alb_[2] * 0.8f);
     const float amb = static_cast<float>(cam_.look.ambient);
     const bool highlight = cam_.look.ball_highlight;
     const float inv_r = 1.0f / r;
@@ -278,14 +280,15 @@ void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
     const float mx0 = (fx0 + X) * inv_cell, mdx = fdx * inv_cell;
     const float my0 = (fy0 + Y) * inv_cell, mdy = fdy * inv_cell;
 
+    const f4 vmnx = splat(mnx), vCx = splat(p.Cx), vCy = splat(p.Cy), vks = splat(0.55f * inv_shadow_r2);
     // Floor light at map coordinates (mx, my) >= 0, times the ball's soft shadow at (fx, fy).
     auto floor_e = [&](f4 mx, f4 my, f4 fx, f4 fy, bool shadow) __attribute__((always_inline)) {
         const f4 myi = __builtin_convertvector(__builtin_convertvector(my, i4), f4);
-        const i4 idx = __builtin_convertvector(myi * mnx + mx, i4);
+        const i4 idx = __builtin_convertvector(myi * vmnx + mx, i4);
         f4 e = vec::gather(fl, idx);
         if (shadow) {
-            const f4 dx = fx - p.Cx, dy = fy - p.Cy;
-            e *= vec::vmin(splat(1.0f), 0.45f + (0.55f * inv_shadow_r2) * (dx * dx + dy * dy));
+            const f4 dx = fx - vCx, dy = fy - vCy;
+            e *= vec::vmin(splat(1.0f), 0.45f + vks * (dx * dx + dy * dy));
         }
         return e;
     };
@@ -315,42 +318,49 @@ void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
             }
         }
     } else {
+        const f4 wx_pos = splat(X - p.Lx), wx_neg = splat(-X - p.Lx);
+        const f4 vX = splat(X), vY = splat(Y), vnX = splat(-X), vnY = splat(-Y), vcell = splat(inv_cell);
+        const f4 vfx0 = splat(fx0), vfdx = splat(fdx), vfy0 = splat(fy0), vfdy = splat(fdy);
+        const f4 vdx0 = splat(dx0), vddx = splat(p.ddx), vdy0 = splat(dy0), vddy = splat(p.ddy);
+        const f4 vh = splat(h), vdz = splat(dz), vLy = splat(p.Ly), vG = splat(G), vgh = splat(gh), vwh = splat(wh);
+        const f4 vlo = splat(line_lo), vhi = splat(line_hi), vkz = splat(0.14f / wh), vtf = splat(tf);
+        const f4 wy_pos = splat(Y - p.Ly), wy_neg = splat(-Y - p.Ly), far = splat(kFar);
         for (int u0 = 0; u0 < W; u0 += 4) {
             const f4 uf = static_cast<float>(u0) + lane;
-            const f4 fx = fx0 + uf * fdx, fy = fy0 + uf * fdy;
-            f4 lr = {}, lg = {}, lb = {}, t = splat(tf);
+            const f4 fx = vfx0 + uf * vfdx, fy = vfy0 + uf * vfdy;
+            f4 lr = {}, lg = {}, lb = {}, t = vtf;
             i4 lab = {0, 0, 0, 0};
             {
-                const i4 inside = has_floor ? (vec::vabs(fx) <= X) & (vec::vabs(fy) <= Y) : i4{0, 0, 0, 0};
+                const i4 inside = has_floor ? (vec::vabs(fx) <= vX) & (vec::vabs(fy) <= vY) : i4{0, 0, 0, 0};
                 if (vec::any(inside)) {
                     // Clamped so that the index stays in the map; lanes outside are replaced below.
-                    const f4 fxc = vec::vmin(vec::vmax(fx, splat(-X)), splat(X));
-                    const f4 fyc = vec::vmin(vec::vmax(fy, splat(-Y)), splat(Y));
-                    const f4 e = floor_e((fxc + X) * inv_cell, (fyc + Y) * inv_cell, fxc, fyc, shadow_row);
+                    const f4 fxc = vec::vmin(vec::vmax(fx, vnX), vX);
+                    const f4 fyc = vec::vmin(vec::vmax(fy, vnY), vY);
+                    const f4 e = floor_e((fxc + vX) * vcell, (fyc + vY) * vcell, fxc, fyc, shadow_row);
                     lr = fa[0] * e;
                     lg = fa[1] * e;
                     lb = fa[2] * e;
                 }
                 if (!vec::all(inside)) {
                     // Walls, band and sky; through the goal mouth the box's floor, back or sides.
-                    const f4 dxw = dx0 + uf * p.ddx, dyw = dy0 + uf * p.ddy;
+                    const f4 dxw = vdx0 + uf * vddx, dyw = vdy0 + uf * vddy;
                     const i4 xpos = dxw > 0.0f, ypos = dyw > 0.0f;
-                    f4 tx = sel(xpos, splat(X - p.Lx), splat(-X - p.Lx)) / dxw;
-                    f4 ty = sel(ypos, splat(Y - p.Ly), splat(-Y - p.Ly)) / dyw;
-                    tx = sel(tx > 0.0f, tx, splat(kFar));  // parallel rays (+-0 direction) never hit
-                    ty = sel(ty > 0.0f, ty, splat(kFar));
+                    f4 tx = sel(xpos, wx_pos, wx_neg) / dxw;
+                    f4 ty = sel(ypos, wy_pos, wy_neg) / dyw;
+                    tx = sel(tx > 0.0f, tx, far);  // parallel rays (+-0 direction) never hit
+                    ty = sel(ty > 0.0f, ty, far);
                     const i4 x_first = tx < ty;
                     const f4 tw = sel(x_first, tx, ty);
-                    const f4 z = h + dz * tw;
-                    const f4 hy = p.Ly + dyw * tw;
-                    const i4 goal = x_first & xpos & (vec::vabs(hy) < G) & (z < gh);
-                    const i4 sky = z > wh;
-                    const i4 band = (z >= line_lo) & (z <= line_hi);
-                    const f4 e = 0.56f + (0.14f / wh) * z;
+                    const f4 z = vh + vdz * tw;
+                    const f4 hy = vLy + dyw * tw;
+                    const i4 goal = x_first & xpos & (vec::vabs(hy) < vG) & (z < vgh);
+                    const i4 sky = z > vwh;
+                    const i4 band = (z >= vlo) & (z <= vhi);
+                    const f4 e = 0.56f + vkz * z;
                     const i4 out = ~inside;
-                    lr = sel(out, sel(sky, splat(sr), sel(band, la[0] * e, wa[0] * e)), lr);
-                    lg = sel(out, sel(sky, splat(sg), sel(band, la[1] * e, wa[1] * e)), lg);
-                    lb = sel(out, sel(sky, splat(sb), sel(band, la[2] * e, wa[2] * e)), lb);
+                    lr = sel(out, sel(sky, sr, sel(band, la[0] * e, wa[0] * e)), lr);
+                    lg = sel(out, sel(sky, sg, sel(band, la[1] * e, wa[1] * e)), lg);
+                    lb = sel(out, sel(sky, sb, sel(band, la[2] * e, wa[2] * e)), lb);
                     t = sel(out, tw, t);
                     lab = out & ~sky & band & at_lanes(vision::kLine);
                     const i4 into_goal = out & goal;
@@ -367,9 +377,9 @@ void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
                         const f4 zg = h + dz * tg;
                         const i4 gsky = zg > gh;
                         const f4 eb = eg + (0.1f / gh) * zg;
-                        const f4 gr = sel(gfloor, fa[0] * ef, sel(gsky, splat(sr), ga[0] * eb));
-                        const f4 gg = sel(gfloor, fa[1] * ef, sel(gsky, splat(sg), ga[1] * eb));
-                        const f4 gb = sel(gfloor, fa[2] * ef, sel(gsky, splat(sb), ga[2] * eb));
+                        const f4 gr = sel(gfloor, fa[0] * ef, sel(gsky, sr, ga[0] * eb));
+                        const f4 gg = sel(gfloor, fa[1] * ef, sel(gsky, sg, ga[1] * eb));
+                        const f4 gb = sel(gfloor, fa[2] * ef, sel(gsky, sb, ga[2] * eb));
                         lr = sel(into_goal, gr, lr);
                         lg = sel(into_goal, gg, lg);
                         lb = sel(into_goal, gb, lb);
@@ -394,29 +404,33 @@ void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
     }
     if (!ball_row) return;
     // The ball, over what the row shows, only in its pixel box.
+    const f4 vdx0 = splat(dx0), vddx = splat(p.ddx), vdy0 = splat(dy0), vddy = splat(p.ddy);
+    const f4 vdz = splat(dz), vdz2 = splat(dz * dz), vocx = splat(p.ocx), vocy = splat(p.ocy), vocz = splat(p.ocz);
+    const f4 vcq = splat(p.cq), vir = splat(inv_r), vldx = splat(p.ldx), vldy = splat(p.ldy), vldz = splat(p.ldz);
+    const f4 vamb = splat(amb), vdiff = splat((1.0f - amb) * 1.1f), vtf = splat(tf);
     for (int u0 = p.bu0 & ~3; u0 <= p.bu1; u0 += 4) {
         const f4 uf = static_cast<float>(u0) + lane;
-        const f4 t = row_inside ? splat(tf) : vec::load(t_row + u0);
+        const f4 t = row_inside ? vtf : vec::load(t_row + u0);
         {
             // Ray-sphere on the unnormalised ray d: |d|^2 s^2 - 2 (d.oc) s + cq = 0, near root.
-            const f4 dxw = dx0 + uf * p.ddx, dyw = dy0 + uf * p.ddy;
-            const f4 A = dxw * dxw + dyw * dyw + dz * dz;
-            const f4 Bq = dxw * p.ocx + dyw * p.ocy + dz * p.ocz;
-            const f4 disc = Bq * Bq - A * p.cq;
+            const f4 dxw = vdx0 + uf * vddx, dyw = vdy0 + uf * vddy;
+            const f4 A = dxw * dxw + dyw * dyw + vdz2;
+            const f4 Bq = dxw * vocx + dyw * vocy + vdz * vocz;
+            const f4 disc = Bq * Bq - A * vcq;
             const f4 sbv = (Bq - vec::vsqrt(vec::vmax(disc, splat(0.0f)))) / A;
             const i4 hit = (disc >= 0.0f) & (sbv > 0.0f) & (sbv < t);
             if (vec::any(hit)) {
-                const f4 nx = (dxw * sbv - p.ocx) * inv_r, ny = (dyw * sbv - p.ocy) * inv_r;
-                const f4 nz = (dz * sbv - p.ocz) * inv_r;
-                const f4 ndl = vec::vmax(splat(0.0f), nx * p.ldx + ny * p.ldy + nz * p.ldz);
+                const f4 nx = (dxw * sbv - vocx) * vir, ny = (dyw * sbv - vocy) * vir;
+                const f4 nz = (vdz * sbv - vocz) * vir;
+                const f4 ndl = vec::vmax(splat(0.0f), nx * vldx + ny * vldy + nz * vldz);
                 // Floor bounce and occlusion make the underside dimmer than ambient.
                 const f4 occ = 0.55f + 0.45f * (0.5f + 0.5f * nz);
-                const f4 e = amb * occ + ((1.0f - amb) * 1.1f) * ndl;
+                const f4 e = vamb * occ + vdiff * ndl;
                 f4 br = ba[0] * e, bg = ba[1] * e, bb = ba[2] * e;
                 if (highlight) {
                     // Blinn highlight: the view vector is minus the ray.
                     const f4 il = 1.0f / vec::vsqrt(A);
-                    const f4 hx = p.ldx - dxw * il, hy = p.ldy - dyw * il, hz = p.ldz - dz * il;
+                    const f4 hx = vldx - dxw * il, hy = vldy - dyw * il, hz = vldz - vdz * il;
                     const f4 hn = 1.0f / vec::vsqrt(hx * hx + hy * hy + hz * hz);
                     const f4 ndh = vec::vmax(splat(0.0f), (nx * hx + ny * hy + nz * hz) * hn);
                     const f4 p2 = ndh * ndh, p4 = p2 * p2, p8 = p4 * p4, p16 = p8 * p8;
