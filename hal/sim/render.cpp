@@ -114,6 +114,7 @@ Renderer::Renderer(const WorldConfig& world, const CameraSimConfig& cam) : w_(wo
             const double tex = 1.0 + look.floor_texture * (0.7 * hash_noise(i, j) +
                                                            0.3 * hash_noise(i / 4 + 1000, j / 4));
             floor_light_[static_cast<std::size_t>(j) * map_nx_ + i] = static_cast<float>(e * occl * tex);
+            floor_light_max_ = std::max(floor_light_max_, static_cast<float>(e * occl * tex));
         }
     }
 }
@@ -225,7 +226,8 @@ Renderer::Plan Renderer::plan(const SceneState& s) const {
     return p;
 }
 
-void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, std::uint8_t* lab_out) const {
+bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, std::uint8_t* lab_out,
+                          float* E) const {
     const FieldConfig& fc = w_.field;
     const int W = grid_width();
     const float X = static_cast<float>(fc.length_cm / 2), Y = static_cast<float>(fc.width_cm / 2);
@@ -304,6 +306,7 @@ void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
             const f4 step_m = splat(4 * mdx), step_n = splat(4 * mdy);
             for (int u0 = 0; u0 < W; u0 += 4, mx += step_m, my += step_n) {
                 const f4 e = floor_e(mx, my, mx, my, false);
+                if (E) vec::store(E + u0, e);
                 vec::store(R + u0, fa[0] * e);
                 vec::store(Gc + u0, fa[1] * e);
                 vec::store(B + u0, fa[2] * e);
@@ -312,6 +315,7 @@ void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
             for (int u0 = 0; u0 < W; u0 += 4) {
                 const f4 uf = static_cast<float>(u0) + lane;
                 const f4 e = floor_e(mx0 + uf * mdx, my0 + uf * mdy, fx0 + uf * fdx, fy0 + uf * fdy, true);
+                if (E) vec::store(E + u0, e);
                 vec::store(R + u0, fa[0] * e);
                 vec::store(Gc + u0, fa[1] * e);
                 vec::store(B + u0, fa[2] * e);
@@ -402,7 +406,7 @@ void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
             std::memcpy(lab_out + u0, &lab4, sizeof lab4);
         }
     }
-    if (!ball_row) return;
+    if (!ball_row) return row_inside;
     // The ball, over what the row shows, only in its pixel box.
     const f4 vdx0 = splat(dx0), vddx = splat(p.ddx), vdy0 = splat(dy0), vddy = splat(p.ddy);
     const f4 vdz = splat(dz), vdz2 = splat(dz * dz), vocx = splat(p.ocx), vocy = splat(p.ocy), vocz = splat(p.ocz);
@@ -453,6 +457,7 @@ void Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
             }
         }
     }
+    return row_inside;
 }
 
 void double_labels(const std::uint8_t* half, int half_width, std::uint8_t* full) {

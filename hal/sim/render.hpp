@@ -90,8 +90,14 @@ public:
     };
     Plan plan(const SceneState& s) const;
     // Linear radiance of grid row v (grid_width() values per channel) and its labels
-    // (grid_width() bytes).
-    void render_row(const Plan& p, int v, float* r, float* g, float* b, std::uint8_t* lab) const;
+    // (grid_width() bytes). Returns true when the row sees the field floor only (and the ball,
+    // within the plan's pixel box); then, if e is not null, e[u] is the floor light, so outside
+    // the box r, g, b = floor_albedo() x e exactly.
+    bool render_row(const Plan& p, int v, float* r, float* g, float* b, std::uint8_t* lab,
+                    float* e = nullptr) const;
+    const float* floor_albedo() const { return floor_alb_; }
+    // Largest floor light of the map (lamps x occlusion x texture; the ball's shadow only darkens).
+    float floor_light_max() const { return floor_light_max_; }
 
     // Renders the instant s into grid_width() x grid_height() radiance values (the capture size,
     // or half of it with render_scale 2); labels (full capture size) may be null.
@@ -123,6 +129,7 @@ private:
     // so an index rounded up at the last cell stays inside.
     std::vector<float> floor_light_;
     int map_nx_ = 0, map_ny_ = 0;
+    float floor_light_max_ = 0;
     float floor_alb_[3], wall_alb_[3], line_alb_[3], goal_alb_[3], ball_alb_[3], sky_alb_[3];
 };
 

@@ -483,3 +483,37 @@ TEST(SimCamera, PortableSensorChainGivesTheSameBytesAsTheVectorOne) {
         }
     }
 }
+
+// Floor pixels of floor-only rows go through the floor table (floor light x gain x vignetting
+// -> R, G, B in one look-up); the motion-blur path averages radiance and takes the per-channel
+// level table for every pixel. On a scene at rest both must give the same picture up to the
+// tables' rounding: no pixel off by more than 1 DN, and almost all identical.
+TEST(SimCamera, FloorTableAgreesWithThePerChannelLevelTable) {
+    auto frame = [](bool blur, CameraFrame& f) {
+        World w(WorldConfig{});
+        w.place_robot(Pose2{-40, 10, 0.3});
+        w.place_ball(30, -5, 0, 0);
+        CameraSimConfig c;
+        c.motion_blur = blur;
+        c.blur_samples = 3;
+        SimCamera cam(w, c);
+        cam.capture(f, 10 * 58'824);
+    };
+    CameraFrame a, b;
+    frame(false, a);
+    frame(true, b);
+    ASSERT_EQ(a.sequence, b.sequence);
+    int max_diff = 0;
+    long differ = 0;
+    for (int i = 0; i < 160 * 120; ++i) {
+        const std::uint8_t* p = &a.image.px[i].r;
+        const std::uint8_t* q = &b.image.px[i].r;
+        for (int c = 0; c < 3; ++c) {
+            const int d = std::abs(int(p[c]) - int(q[c]));
+            max_diff = std::max(max_diff, d);
+            differ += d != 0;
+        }
+    }
+    EXPECT_LE(max_diff, 1);
+    EXPECT_LT(differ, 160 * 120 * 3 / 50);  // under 2 % of the values
+}

@@ -104,9 +104,9 @@ std::uint64_t run_hash(bool blur, int scale) {
 
 TEST(SimGolden, PosedFramesMatchTheRecordedHashes) {
     static const std::uint64_t kExpected[7][2] = {
-        {0xfea011b520fce3d1ull, 0xc7faa29ce1302ea7ull}, {0x0f39057c363a8425ull, 0x0f39057c363a8425ull},
-        {0xdedb2d0f825a0f9bull, 0xb520c92f5b1f41bfull}, {0x1f201a1e0467bcbcull, 0xbb18a97715f5d5adull},
-        {0x6ba7c5ee6f225ec2ull, 0x61200c560f569196ull}, {0xd1d9c6bf422336f8ull, 0x771b43b268ce32e7ull},
+        {0x9aa2ce1eb73f5103ull, 0xa8893c17e3b3b183ull}, {0x50e2c1766f8236d2ull, 0x50e2c1766f8236d2ull},
+        {0xee4ad2efeec00b2bull, 0x83cb11ae840cd773ull}, {0x2afa419d4568877eull, 0x224064dbe6d6ecc0ull},
+        {0x20ffbcb9baef4046ull, 0x0c88de3d15c6c9faull}, {0x209f8a9b6a8678b7ull, 0xf1b4cac99057ae3eull},
         {0x40e081f3b9927da5ull, 0x34e0eb81a48f275dull},
     };
     for (int which = 0; which < 7; ++which)
@@ -117,7 +117,7 @@ TEST(SimGolden, PosedFramesMatchTheRecordedHashes) {
 }
 
 TEST(SimGolden, CapturedRunsMatchTheRecordedHashes) {
-    static const std::uint64_t kExpected[3] = {0x0e38ba2200d3e3f6ull, 0x25b18eb451b23e3aull, 0x30137f1c8f2972abull};
+    static const std::uint64_t kExpected[3] = {0x1fa4d65d04a0828full, 0x25b18eb451b23e3aull, 0x30137f1c8f2972abull};
     const std::uint64_t got[3] = {run_hash(false, 1), run_hash(true, 1), run_hash(true, 2)};
     for (int i = 0; i < 3; ++i) {
         EXPECT_EQ(got[i], kExpected[i]) << "run " << i;
