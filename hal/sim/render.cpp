@@ -336,7 +336,8 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
             i4 lab = {0, 0, 0, 0};
             {
                 const i4 inside = has_floor ? (vec::vabs(fx) <= vX) & (vec::vabs(fy) <= vY) : i4{0, 0, 0, 0};
-                if (vec::any(inside)) {
+                const bool any_inside = vec::any(inside);
+                if (any_inside) {
                     // Clamped so that the index stays in the map; lanes outside are replaced below.
                     const f4 fxc = vec::vmin(vec::vmax(fx, vnX), vX);
                     const f4 fyc = vec::vmin(vec::vmax(fy, vnY), vY);
@@ -362,10 +363,29 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
                     const i4 band = (z >= vlo) & (z <= vhi);
                     const f4 e = 0.56f + vkz * z;
                     const i4 out = ~inside;
-                    lr = sel(out, sel(sky, sr, sel(band, la[0] * e, wa[0] * e)), lr);
-                    lg = sel(out, sel(sky, sg, sel(band, la[1] * e, wa[1] * e)), lg);
-                    lb = sel(out, sel(sky, sb, sel(band, la[2] * e, wa[2] * e)), lb);
-                    t = sel(out, tw, t);
+                    // Selects only where the group mixes surfaces (runs along a row are long).
+                    f4 wr = wa[0] * e, wg = wa[1] * e, wb = wa[2] * e;
+                    if (vec::any(band)) {
+                        wr = sel(band, la[0] * e, wr);
+                        wg = sel(band, la[1] * e, wg);
+                        wb = sel(band, la[2] * e, wb);
+                    }
+                    if (vec::any(sky)) {
+                        wr = sel(sky, sr, wr);
+                        wg = sel(sky, sg, wg);
+                        wb = sel(sky, sb, wb);
+                    }
+                    if (any_inside) {
+                        lr = sel(out, wr, lr);
+                        lg = sel(out, wg, lg);
+                        lb = sel(out, wb, lb);
+                        t = sel(out, tw, t);
+                    } else {
+                        lr = wr;
+                        lg = wg;
+                        lb = wb;
+                        t = tw;
+                    }
                     lab = out & ~sky & band & at_lanes(vision::kLine);
                     const i4 into_goal = out & goal;
                     if (vec::any(into_goal)) {
