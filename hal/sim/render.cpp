@@ -441,9 +441,11 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
             const f4 A = dxw * dxw + dyw * dyw + vdz2;
             const f4 Bq = dxw * vocx + dyw * vocy + vdz * vocz;
             const f4 disc = Bq * Bq - A * vcq;
-            const f4 sbv = (Bq - vec::vsqrt(vec::vmax(disc, splat(0.0f)))) / A;
-            const i4 hit = (disc >= 0.0f) & (sbv > 0.0f) & (sbv < t);
+            // The near root is num / A (A > 0): test it without dividing, divide only on a hit.
+            const f4 num = Bq - vec::vsqrt(vec::vmax(disc, splat(0.0f)));
+            const i4 hit = (disc >= 0.0f) & (num > 0.0f) & (num < t * A);
             if (vec::any(hit)) {
+                const f4 sbv = num / A;
                 const f4 nx = (dxw * sbv - vocx) * vir, ny = (dyw * sbv - vocy) * vir;
                 const f4 nz = (vdz * sbv - vocz) * vir;
                 const f4 ndl = vec::vmax(splat(0.0f), nx * vldx + ny * vldy + nz * vldz);
@@ -455,9 +457,10 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
                     // Blinn highlight: the view vector is minus the ray.
                     const f4 il = 1.0f / vec::vsqrt(A);
                     const f4 hx = vldx - dxw * il, hy = vldy - dyw * il, hz = vldz - vdz * il;
-                    const f4 hn = 1.0f / vec::vsqrt(hx * hx + hy * hy + hz * hz);
-                    const f4 ndh = vec::vmax(splat(0.0f), (nx * hx + ny * hy + nz * hz) * hn);
-                    const f4 p2 = ndh * ndh, p4 = p2 * p2, p8 = p4 * p4, p16 = p8 * p8;
+                    // (n.h / |h|)^2 straight from |h|^2: no square root for the half vector.
+                    const f4 nh = nx * hx + ny * hy + nz * hz;
+                    const f4 p2 = sel(nh > 0.0f, nh * nh / (hx * hx + hy * hy + hz * hz), splat(0.0f));
+                    const f4 p4 = p2 * p2, p8 = p4 * p4, p16 = p8 * p8;
                     const f4 spec = 0.35f * p16 * p16;
                     br += spec;
                     bg += spec;

@@ -1,7 +1,8 @@
 // Pins the simulated camera's output bit for bit: hashes of frames and labels, so a change that
 // alters one pixel fails here. Re-recorded when the output changed on purpose (last: the sensor
-// chain in 16-bit integers, whose rounding differs from the float chain's by a DN here and
-// there; the statistics checks are in test_camera.cpp).
+// chain in 16-bit integers and the floor table, whose rounding differs from the float chain's
+// by a DN here and there, and the ball's hit test and highlight without a division / square
+// root, which round differently; the statistics checks are in test_camera.cpp).
 // The hashes are of the x86-64 build (-O2, no FMA contraction); other targets may round
 // differently and are not checked against them.
 #include <gtest/gtest.h>
@@ -117,7 +118,7 @@ TEST(SimGolden, PosedFramesMatchTheRecordedHashes) {
 }
 
 TEST(SimGolden, CapturedRunsMatchTheRecordedHashes) {
-    static const std::uint64_t kExpected[3] = {0x1fa4d65d04a0828full, 0x25b18eb451b23e3aull, 0x30137f1c8f2972abull};
+    static const std::uint64_t kExpected[3] = {0xca62f64c792cda02ull, 0xa446a2606673ea33ull, 0x30137f1c8f2972abull};
     const std::uint64_t got[3] = {run_hash(false, 1), run_hash(true, 1), run_hash(true, 2)};
     for (int i = 0; i < 3; ++i) {
         EXPECT_EQ(got[i], kExpected[i]) << "run " << i;
