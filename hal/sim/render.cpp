@@ -82,6 +82,11 @@ Renderer::Renderer(const WorldConfig& world, const CameraSimConfig& cam) : w_(wo
         goal_alb_[c] = srgb_to_linear(look.goal_rgb[c]);
         ball_alb_[c] = srgb_to_linear(look.ball_rgb[c]);
         sky_alb_[c] = srgb_to_linear(look.sky_rgb[c]);
+        mat_alb_[kMatFloor][c] = floor_alb_[c];
+        mat_alb_[kMatWall][c] = wall_alb_[c];
+        mat_alb_[kMatBand][c] = line_alb_[c];
+        mat_alb_[kMatGoal][c] = goal_alb_[c];
+        mat_alb_[kMatSky][c] = sky_alb_[c];
     }
 
     // Floor light: four overhead lamps (cosine / distance^2), darker where walls shade it,
@@ -226,8 +231,10 @@ Renderer::Plan Renderer::plan(const SceneState& s) const {
     return p;
 }
 
-bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, std::uint8_t* lab_out,
-                          float* E) const {
+std::uint32_t Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B,
+                                   std::uint8_t* lab_out, float* E, std::int32_t* M) const {
+    static_assert(vision::kCaptureWidth / 8 <= 32, "one bit per group of 8 in a 32-bit mask");
+    if (!M) E = nullptr;
     const FieldConfig& fc = w_.field;
     const int W = grid_width();
     const float X = static_cast<float>(fc.length_cm / 2), Y = static_cast<float>(fc.width_cm / 2);
@@ -296,6 +303,10 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
     };
 
     const f4 lane = {0.0f, 1.0f, 2.0f, 3.0f};
+    // With light and material handed over, r, g, b are needed only in the groups of 8 the ball
+    // box touches (the sensor takes the per-channel path there).
+    const int rgb_lo = !E ? 0 : ball_row ? (p.bu0 & ~7) : W;
+    const int rgb_hi = !E ? W : ball_row ? (p.bu1 | 7) : -1;
     // Per lane: the distance parameter of the surface hit, for the ball's depth test.
     alignas(16) float t_row[vision::kCaptureWidth];
     if (row_inside) {
@@ -306,19 +317,29 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
             const f4 step_m = splat(4 * mdx), step_n = splat(4 * mdy);
             for (int u0 = 0; u0 < W; u0 += 4, mx += step_m, my += step_n) {
                 const f4 e = floor_e(mx, my, mx, my, false);
-                if (E) vec::store(E + u0, e);
-                vec::store(R + u0, fa[0] * e);
-                vec::store(Gc + u0, fa[1] * e);
-                vec::store(B + u0, fa[2] * e);
+                if (E) {
+                    vec::store(E + u0, e);
+                    vec::store(M + u0, i4{});
+                }
+                if (u0 + 3 >= rgb_lo && u0 <= rgb_hi) {
+                    vec::store(R + u0, fa[0] * e);
+                    vec::store(Gc + u0, fa[1] * e);
+                    vec::store(B + u0, fa[2] * e);
+                }
             }
         } else {
             for (int u0 = 0; u0 < W; u0 += 4) {
                 const f4 uf = static_cast<float>(u0) + lane;
                 const f4 e = floor_e(mx0 + uf * mdx, my0 + uf * mdy, fx0 + uf * fdx, fy0 + uf * fdy, true);
-                if (E) vec::store(E + u0, e);
-                vec::store(R + u0, fa[0] * e);
-                vec::store(Gc + u0, fa[1] * e);
-                vec::store(B + u0, fa[2] * e);
+                if (E) {
+                    vec::store(E + u0, e);
+                    vec::store(M + u0, i4{});
+                }
+                if (u0 + 3 >= rgb_lo && u0 <= rgb_hi) {
+                    vec::store(R + u0, fa[0] * e);
+                    vec::store(Gc + u0, fa[1] * e);
+                    vec::store(B + u0, fa[2] * e);
+                }
             }
         }
     } else {
@@ -333,7 +354,10 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
             const f4 uf = static_cast<float>(u0) + lane;
             const f4 fx = vfx0 + uf * vfdx, fy = vfy0 + uf * vfdy;
             f4 lr = {}, lg = {}, lb = {}, t = vtf;
+            f4 lt = {};      // light, for the material tables
+            i4 mat = {};     // material (kMat*)
             i4 lab = {0, 0, 0, 0};
+            const bool rgb = u0 + 3 >= rgb_lo && u0 <= rgb_hi;
             {
                 const i4 inside = has_floor ? (vec::vabs(fx) <= vX) & (vec::vabs(fy) <= vY) : i4{0, 0, 0, 0};
                 const bool any_inside = vec::any(inside);
@@ -342,9 +366,12 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
                     const f4 fxc = vec::vmin(vec::vmax(fx, vnX), vX);
                     const f4 fyc = vec::vmin(vec::vmax(fy, vnY), vY);
                     const f4 e = floor_e((fxc + vX) * vcell, (fyc + vY) * vcell, fxc, fyc, shadow_row);
-                    lr = fa[0] * e;
-                    lg = fa[1] * e;
-                    lb = fa[2] * e;
+                    if (rgb) {
+                        lr = fa[0] * e;
+                        lg = fa[1] * e;
+                        lb = fa[2] * e;
+                    }
+                    lt = e;
                 }
                 if (!vec::all(inside)) {
                     // Walls, band and sky; through the goal mouth the box's floor, back or sides.
@@ -364,26 +391,37 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
                     const f4 e = 0.56f + vkz * z;
                     const i4 out = ~inside;
                     // Selects only where the group mixes surfaces (runs along a row are long).
-                    f4 wr = wa[0] * e, wg = wa[1] * e, wb = wa[2] * e;
-                    if (vec::any(band)) {
-                        wr = sel(band, la[0] * e, wr);
-                        wg = sel(band, la[1] * e, wg);
-                        wb = sel(band, la[2] * e, wb);
+                    f4 wl = e;
+                    i4 wm = i4{} + int{kMatWall};
+                    const bool any_band = vec::any(band), any_sky = vec::any(sky);
+                    if (any_band) wm = sel(band, i4{} + int{kMatBand}, wm);
+                    if (any_sky) {
+                        wl = sel(sky, splat(0.8f), wl);
+                        wm = sel(sky, i4{} + int{kMatSky}, wm);
                     }
-                    if (vec::any(sky)) {
-                        wr = sel(sky, sr, wr);
-                        wg = sel(sky, sg, wg);
-                        wb = sel(sky, sb, wb);
+                    if (rgb) {
+                        f4 wr = wa[0] * e, wg = wa[1] * e, wb = wa[2] * e;
+                        if (any_band) {
+                            wr = sel(band, la[0] * e, wr);
+                            wg = sel(band, la[1] * e, wg);
+                            wb = sel(band, la[2] * e, wb);
+                        }
+                        if (any_sky) {
+                            wr = sel(sky, sr, wr);
+                            wg = sel(sky, sg, wg);
+                            wb = sel(sky, sb, wb);
+                        }
+                        lr = any_inside ? sel(out, wr, lr) : wr;
+                        lg = any_inside ? sel(out, wg, lg) : wg;
+                        lb = any_inside ? sel(out, wb, lb) : wb;
                     }
                     if (any_inside) {
-                        lr = sel(out, wr, lr);
-                        lg = sel(out, wg, lg);
-                        lb = sel(out, wb, lb);
+                        lt = sel(out, wl, lt);
+                        mat = out & wm;
                         t = sel(out, tw, t);
                     } else {
-                        lr = wr;
-                        lg = wg;
-                        lb = wb;
+                        lt = wl;
+                        mat = wm;
                         t = tw;
                     }
                     lab = out & ~sky & band & at_lanes(vision::kLine);
@@ -401,22 +439,34 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
                         const f4 zg = h + dz * tg;
                         const i4 gsky = zg > gh;
                         const f4 eb = eg + (0.1f / gh) * zg;
-                        const f4 gr = sel(gfloor, fa[0] * ef, sel(gsky, sr, ga[0] * eb));
-                        const f4 gg = sel(gfloor, fa[1] * ef, sel(gsky, sg, ga[1] * eb));
-                        const f4 gb = sel(gfloor, fa[2] * ef, sel(gsky, sb, ga[2] * eb));
-                        lr = sel(into_goal, gr, lr);
-                        lg = sel(into_goal, gg, lg);
-                        lb = sel(into_goal, gb, lb);
+                        if (rgb) {
+                            const f4 gr = sel(gfloor, fa[0] * ef, sel(gsky, sr, ga[0] * eb));
+                            const f4 gg = sel(gfloor, fa[1] * ef, sel(gsky, sg, ga[1] * eb));
+                            const f4 gb = sel(gfloor, fa[2] * ef, sel(gsky, sb, ga[2] * eb));
+                            lr = sel(into_goal, gr, lr);
+                            lg = sel(into_goal, gg, lg);
+                            lb = sel(into_goal, gb, lb);
+                        }
+                        const f4 gl = sel(gfloor, ef, sel(gsky, splat(0.8f), eb));
+                        const i4 gm = sel(gfloor, i4{} + int{kMatFloor}, sel(gsky, i4{} + int{kMatSky}, i4{} + int{kMatGoal}));
+                        lt = sel(into_goal, gl, lt);
+                        mat = sel(into_goal, gm, mat);
                         t = sel(into_goal, sel(gfloor, splat(tf), tg), t);
                         const i4 glab = ~(gfloor | gsky) & at_lanes(vision::kGoal);
                         lab = sel(into_goal, glab, lab);
                     }
                 }
             }
-            vec::store(R + u0, lr);
-            vec::store(Gc + u0, lg);
-            vec::store(B + u0, lb);
+            if (rgb) {
+                vec::store(R + u0, lr);
+                vec::store(Gc + u0, lg);
+                vec::store(B + u0, lb);
+            }
             vec::store(t_row + u0, t);
+            if (E) {
+                vec::store(E + u0, lt);
+                vec::store(M + u0, mat);
+            }
             // Lane k's label sits in byte k: OR the lanes together for the four label bytes.
             std::uint32_t lab4 = 0;
             if (vec::any(lab != 0)) {
@@ -426,7 +476,9 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
             std::memcpy(lab_out + u0, &lab4, sizeof lab4);
         }
     }
-    if (!ball_row) return row_inside;
+    const std::uint32_t all_groups = E ? (W / 8 == 32 ? ~0u : (1u << (W / 8)) - 1) : 0u;
+    if (!ball_row) return all_groups;
+    std::uint32_t groups = all_groups;
     // The ball, over what the row shows, only in its pixel box.
     const f4 vdx0 = splat(dx0), vddx = splat(p.ddx), vdy0 = splat(dy0), vddy = splat(p.ddy);
     const f4 vdz = splat(dz), vdz2 = splat(dz * dz), vocx = splat(p.ocx), vocy = splat(p.ocy), vocz = splat(p.ocz);
@@ -477,10 +529,11 @@ bool Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B, s
                 std::memcpy(&lab4, lab_out + u0, sizeof lab4);
                 lab4 = (lab4 & ~hmask) | (hmask & (0x01010101u * vision::kBall));
                 std::memcpy(lab_out + u0, &lab4, sizeof lab4);
+                groups &= ~(1u << (u0 / 8));
             }
         }
     }
-    return row_inside;
+    return groups;
 }
 
 void double_labels(const std::uint8_t* half, int half_width, std::uint8_t* full) {

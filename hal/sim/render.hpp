@@ -3,6 +3,7 @@
 // costs a few per-row constants and then four rays at a time in vector registers; nothing
 // is allocated per frame.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -90,14 +91,16 @@ public:
     };
     Plan plan(const SceneState& s) const;
     // Linear radiance of grid row v (grid_width() values per channel) and its labels
-    // (grid_width() bytes). Returns true when the row sees the field floor only (and the ball,
-    // within the plan's pixel box); then, if e is not null, e[u] is the floor light, so outside
-    // the box r, g, b = floor_albedo() x e exactly.
-    bool render_row(const Plan& p, int v, float* r, float* g, float* b, std::uint8_t* lab,
-                    float* e = nullptr) const;
-    const float* floor_albedo() const { return floor_alb_; }
-    // Largest floor light of the map (lamps x occlusion x texture; the ball's shadow only darkens).
-    float floor_light_max() const { return floor_light_max_; }
+    // (grid_width() bytes). If e and m are not null, every pixel not on the ball also gets its
+    // light e[u] and material m[u] (kMat*), with r, g, b = albedo(m) x e exactly; returns which
+    // groups of 8 pixels (bit k: pixels 8k..8k+7) have no ball pixel (0 without e and m).
+    std::uint32_t render_row(const Plan& p, int v, float* r, float* g, float* b, std::uint8_t* lab,
+                             float* e = nullptr, std::int32_t* m = nullptr) const;
+    enum : int { kMatFloor = 0, kMatWall, kMatBand, kMatGoal, kMatSky, kMaterials };
+    // Linear albedo of material k (sky: the sky colour; its light is 0.8).
+    const float* albedo(int k) const { return mat_alb_[k]; }
+    // Largest light any material can have (the floor map's brightest cell, or the sky's 0.8).
+    float light_max() const { return std::max(floor_light_max_, 0.8f); }
 
     // Renders the instant s into grid_width() x grid_height() radiance values (the capture size,
     // or half of it with render_scale 2); labels (full capture size) may be null.
@@ -131,6 +134,7 @@ private:
     int map_nx_ = 0, map_ny_ = 0;
     float floor_light_max_ = 0;
     float floor_alb_[3], wall_alb_[3], line_alb_[3], goal_alb_[3], ball_alb_[3], sky_alb_[3];
+    float mat_alb_[kMaterials][3];
 };
 
 // Each label of a half-size row twice, into a full-size row (render_scale 2).

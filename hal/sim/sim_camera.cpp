@@ -57,7 +57,7 @@ struct NoiseTables {
 // then runs in int16 lanes at DN x 2^6 (kQ), clamped to -128..384 DN so that luma, chroma and
 // the chroma sums of the 4:2:2 stage never overflow 16 bits.
 constexpr int kLutDnBits = 7, kMaddBits = 20, kQ = 6;
-constexpr int kFloorLevels = 4096;
+constexpr int kMatLevels = 4096;
 constexpr int kQLo = -(128 << kQ), kQHi = (384 << kQ) - 1;
 constexpr int kYBias = 128 << kQ;  // makes the channels unsigned for the luma multiplies
 // BT.601 weights and inverse, as 16-bit fractions (luma weights sum to 65536).
@@ -132,15 +132,18 @@ SimCamera::SimCamera(World& world, const CameraSimConfig& cfg)
         return static_cast<std::int32_t>(static_cast<std::uint32_t>(dnq) | (static_cast<std::uint32_t>(sdq) << 16));
     };
     for (int i = 0; i < 4096; ++i) level_lut_[i] = level_word(i / 4095.0);
-    // The floor table spans floor light x gain x vignetting up to the most this config gives
+    // The material tables span light x gain x vignetting up to the most this config gives
     // (drift at its bound: |sum of three sines| <= 3); entry i stands for the middle of its step.
     const double vig_max = std::max(1e-6, static_cast<double>(*std::max_element(vignette_.begin(), vignette_.end())));
     const double gain_max = cfg.gain * (cfg.gain_drift ? 1.0 + std::fabs(cfg.gain_drift_amplitude) * 3 / std::sqrt(1.5) : 1.0);
-    floor_step_ = gain_max * vig_max * renderer_.floor_light_max() * 1.0001 / kFloorLevels;
-    floor_lut_.assign(4 * kFloorLevels, 0);
-    const float* fa = renderer_.floor_albedo();
-    for (int i = 0; i < kFloorLevels; ++i)
-        for (int c = 0; c < 3; ++c) floor_lut_[4 * i + c] = level_word(fa[c] * (i + 0.5) * floor_step_);
+    mat_step_ = gain_max * vig_max * renderer_.light_max() * 1.0001 / kMatLevels;
+    mat_lut_.assign(4 * kMatLevels * Renderer::kMaterials, 0);
+    for (int k = 0; k < Renderer::kMaterials; ++k) {
+        const float* alb = renderer_.albedo(k);
+        for (int i = 0; i < kMatLevels; ++i)
+            for (int c = 0; c < 3; ++c)
+                mat_lut_[4 * (k * kMatLevels + i) + c] = level_word(alb[c] * (i + 0.5) * mat_step_);
+    }
     Rng g(mix_seed(cfg.seed, 0xC0FFEE));
     // The drift draws follow 4096 normals, as when this generator also filled a noise table:
     // a seed keeps the lighting drift it had.
@@ -225,7 +228,7 @@ void SimCamera::stamp(std::int64_t frame_index, Micros t_us, CameraFrame& out) {
 SimCamera::Exposure SimCamera::exposure(std::int64_t frame_index, Micros t_us) {
     Exposure x;
     x.gain = static_cast<float>(gain_at(t_us)) * 4095.0f;
-    x.floor_gain = static_cast<float>(gain_at(t_us) / floor_step_);
+    x.mat_gain = static_cast<float>(gain_at(t_us) / mat_step_);
     // The same seed and frame number give the same windows, hence the same pixels.
     const std::uint64_t h = mix_seed(cfg_.seed, static_cast<std::uint64_t>(frame_index));
     x.noise_at[0] = static_cast<std::uint32_t>(h & (kNoiseOffsets - 1));
@@ -242,17 +245,13 @@ void SimCamera::render_fused(const SceneState& s, std::int64_t frame_index, Micr
     if (labels) labels->set_size(vision::kCaptureWidth, vision::kCaptureHeight);
     alignas(16) float r[vision::kCaptureWidth], g[vision::kCaptureWidth], b[vision::kCaptureWidth];
     alignas(16) float e[vision::kCaptureWidth];
+    alignas(16) std::int32_t m[vision::kCaptureWidth];
     std::uint8_t lab[vision::kCaptureWidth];
-    const bool ball_box = p.bu1 >= p.bu0;
     for (int v = 0; v < GH; ++v) {
-        FloorRow fr;
-        if (renderer_.render_row(p, v, r, g, b, lab, e)) {
-            fr.e = e;
-            if (ball_box && v >= p.bv0 && v <= p.bv1) {
-                fr.b0 = p.bu0;
-                fr.b1 = p.bu1;
-            }
-        }
+        MaterialRow fr;
+        fr.e = e;
+        fr.m = m;
+        fr.groups = renderer_.render_row(p, v, r, g, b, lab, e, m);
         sensor_row(r, g, b, v, x, out, fr);
         if (!labels) continue;
         if (renderer_.scale() == 1) {
@@ -270,7 +269,7 @@ void SimCamera::finish(const Radiance& rad, std::int64_t frame_index, Micros t_u
     const Exposure x = exposure(frame_index, t_us);
     const int GW = renderer_.grid_width(), GH = renderer_.grid_height();
     for (int v = 0; v < GH; ++v)
-        sensor_row(rad.r.data() + v * GW, rad.g.data() + v * GW, rad.b.data() + v * GW, v, x, out, FloorRow());
+        sensor_row(rad.r.data() + v * GW, rad.g.data() + v * GW, rad.b.data() + v * GW, v, x, out, MaterialRow());
 }
 
 namespace {
@@ -294,10 +293,13 @@ inline i4 level_index(const float* rad, f4 gv) {
     return __builtin_convertvector(lin + 0.5f, i4);
 }
 
-// Floor light of four grid pixels times gain x vignetting / table step -> floor table rows.
-inline i4 floor_index(const float* e, f4 gf) {
-    const f4 x = vec::vmin(vec::vmax(vec::load(e) * gf, f4{} + 0.0f), f4{} + static_cast<float>(kFloorLevels - 1));
-    return __builtin_convertvector(x, i4);
+// Light of four grid pixels times gain x vignetting / table step, and their materials ->
+// material table rows.
+inline i4 mat_index(const float* e, const std::int32_t* m, f4 gf) {
+    const f4 x = vec::vmin(vec::vmax(vec::load(e) * gf, f4{} + 0.0f), f4{} + static_cast<float>(kMatLevels - 1));
+    i4 k;
+    std::memcpy(&k, m, sizeof k);
+    return __builtin_convertvector(x, i4) + k * kMatLevels;
 }
 
 }  // namespace
@@ -305,7 +307,7 @@ inline i4 floor_index(const float* e, f4 gf) {
 // Gain x vignetting, the level table (gamma and the noise std), noise, 4:2:2 chroma, packing;
 // in int16 lanes from the table on (see kQ).
 void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v, const Exposure& x,
-                           CameraFrame& out, FloorRow fr) const {
+                           CameraFrame& out, MaterialRow fr) const {
 #if !defined(__SSE2__)
     sensor_row_portable(R, G, B, v, x, out, fr);
 #else
@@ -348,10 +350,10 @@ void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v
     auto channel = [&](const float* rad, int c, int u, f4 gv0, f4 gv1) __attribute__((always_inline)) {
         finish(gather(level_index(rad + u, gv0)), gather(level_index(rad + u + 4, gv1)), c, u);
     };
-    const std::int32_t* const flut = floor_lut_.data();
-    // Four floor pixels: one 16-byte table row each (R, G, B words), transposed to channels.
+    const std::int32_t* const flut = mat_lut_.data();
+    // Four pixels off the ball: one 16-byte table row each (R, G, B words), transposed to channels.
     const char* const fbytes = reinterpret_cast<const char*>(flut);
-    auto floor4 = [&](i4 idx, __m128i& r, __m128i& g, __m128i& b) __attribute__((always_inline)) {
+    auto mat4 = [&](i4 idx, __m128i& r, __m128i& g, __m128i& b) __attribute__((always_inline)) {
         alignas(16) int ix[4];
         const i4 off = idx << 4;  // byte offsets of the 16-byte rows
         std::memcpy(ix, &off, sizeof ix);
@@ -366,10 +368,10 @@ void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v
         b = _mm_unpacklo_epi64(_mm_unpackhi_epi32(p0, p1), _mm_unpackhi_epi32(p2, p3));
     };
     for (int u = 0; u < GW; u += 8) {
-        if (fr.e && (u + 7 < fr.b0 || u > fr.b1)) {
+        if ((fr.groups >> (u / 8)) & 1) {
             __m128i r0, g0, b0, r1, g1, b1;
-            floor4(floor_index(fr.e + u, x.floor_gain * vec::load(vig + u)), r0, g0, b0);
-            floor4(floor_index(fr.e + u + 4, x.floor_gain * vec::load(vig + u + 4)), r1, g1, b1);
+            mat4(mat_index(fr.e + u, fr.m + u, x.mat_gain * vec::load(vig + u)), r0, g0, b0);
+            mat4(mat_index(fr.e + u + 4, fr.m + u + 4, x.mat_gain * vec::load(vig + u + 4)), r1, g1, b1);
             finish(r0, r1, 0, u);
             finish(g0, g1, 1, u);
             finish(b0, b1, 2, u);
@@ -480,7 +482,7 @@ void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v
 // The same integers as sensor_row(), one lane at a time (targets without SSE2, and the test
 // that the two agree).
 void SimCamera::sensor_row_portable(const float* R, const float* G, const float* B, int v,
-                                    const Exposure& x, CameraFrame& out, FloorRow fr) const {
+                                    const Exposure& x, CameraFrame& out, MaterialRow fr) const {
     const int GW = renderer_.grid_width(), S = renderer_.scale();
     const int base = v * GW, P = GW * renderer_.grid_height();
     const float* const vig = vignette_.data() + base;
@@ -491,14 +493,13 @@ void SimCamera::sensor_row_portable(const float* R, const float* G, const float*
     alignas(16) std::int16_t q[3][vision::kCaptureWidth];
     for (int u = 0; u < GW; u += 4) {
         const f4 gv = x.gain * vec::load(vig + u);
-        // Floor pixels in whole groups of eight outside the ball's box, as the vector path.
-        const int u8 = u & ~7;
-        const bool floor = fr.e && (u8 + 7 < fr.b0 || u8 > fr.b1);
-        const i4 fidx = floor ? floor_index(fr.e + u, x.floor_gain * vec::load(vig + u)) : i4{};
+        // Groups of eight without a ball pixel take the material tables, as in the vector path.
+        const bool table = (fr.groups >> (u / 8)) & 1;
+        const i4 fidx = table ? mat_index(fr.e + u, fr.m + u, x.mat_gain * vec::load(vig + u)) : i4{};
         for (int c = 0; c < 3; ++c) {
             const i4 idx = level_index(rad[c] + u, gv);
             for (int k = 0; k < 4; ++k) {
-                const std::int32_t t = floor ? floor_lut_[4 * fidx[k] + c] : level_lut_[idx[k]];
+                const std::int32_t t = table ? mat_lut_[4 * fidx[k] + c] : level_lut_[idx[k]];
                 const int w = static_cast<std::int16_t>(n1[c * P + u + k] + n2[c * P + u + k]);
                 const int d = (t & 0xFFFF) * (1 << (kMaddBits - kLutDnBits)) + (t >> 16) * w;
                 const int qq = sat16((d + (1 << (kMaddBits - kQ - 1))) >> (kMaddBits - kQ));

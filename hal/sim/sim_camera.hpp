@@ -40,21 +40,22 @@ private:
     // Per-frame constants of the sensor chain.
     struct Exposure {
         float gain;                // gain x drift x 4095 (linear level -> table index)
-        float floor_gain;          // gain x drift / floor table step (floor light -> index)
+        float mat_gain;          // gain x drift / material table step (light -> index)
         std::uint32_t noise_at[2]; // where this frame's window starts in each noise table
     };
     Exposure exposure(std::int64_t frame_index, Micros t_us);
     // Sensor chain of grid row v (grid_width() values per channel) into the frame.
-    // Floor rows: e (floor light per grid pixel, or null) stands for r, g, b outside grid
-    // columns [b0, b1] (the ball's box), through the floor table.
-    struct FloorRow {
+    // Material groups of a row: for each group of 8 grid pixels whose bit is set, light e and
+    // material m stand for r, g, b, through the material table.
+    struct MaterialRow {
         const float* e = nullptr;
-        int b0 = 0, b1 = -1;
+        const std::int32_t* m = nullptr;
+        std::uint32_t groups = 0;
     };
     void sensor_row(const float* r, const float* g, const float* b, int v, const Exposure& x,
-                    CameraFrame& out, FloorRow fr) const;
+                    CameraFrame& out, MaterialRow fr) const;
     void sensor_row_portable(const float* r, const float* g, const float* b, int v,
-                             const Exposure& x, CameraFrame& out, FloorRow fr) const;
+                             const Exposure& x, CameraFrame& out, MaterialRow fr) const;
     void stamp(std::int64_t frame_index, Micros t_us, CameraFrame& out);
     // Renders the instant s and runs the sensor chain row by row (the row stays in cache).
     void render_fused(const SceneState& s, std::int64_t frame_index, Micros t_us, CameraFrame& out,
@@ -69,11 +70,11 @@ private:
     // Linear level 0..4095 -> sRGB DN x 128 (low 16 bits) and the noise std at that DN
     // (high 16 bits, in units that make std x noise-table sum come out in DN x 2^20).
     std::int32_t level_lut_[4096];
-    // Floor light x gain x vignetting (kFloorLevels steps up to the largest the config can
-    // give) -> the level table's words for R, G, B (and a pad word): one 16-byte load per floor
-    // pixel instead of three look-ups.
-    std::vector<std::int32_t> floor_lut_;
-    double floor_step_ = 1;  // floor light x gain x vignetting per table entry
+    // Per material (Renderer::kMat*): light x gain x vignetting (kMatLevels steps up to the
+    // largest the config can give) -> the level table's words for R, G, B (and a pad word): one
+    // 16-byte load per pixel instead of three look-ups.
+    std::vector<std::int32_t> mat_lut_;
+    double mat_step_ = 1;  // light x gain x vignetting per table entry
     bool portable_ = false;
     double drift_period_s_[3], drift_phase_[3];
     CameraFrame cached_;

@@ -484,11 +484,12 @@ TEST(SimCamera, PortableSensorChainGivesTheSameBytesAsTheVectorOne) {
     }
 }
 
-// Floor pixels of floor-only rows go through the floor table (floor light x gain x vignetting
-// -> R, G, B in one look-up); the motion-blur path averages radiance and takes the per-channel
-// level table for every pixel. On a scene at rest both must give the same picture up to the
-// tables' rounding: no pixel off by more than 1 DN, and almost all identical.
-TEST(SimCamera, FloorTableAgreesWithThePerChannelLevelTable) {
+// Pixels off the ball go through the material tables (light x gain x vignetting -> R, G, B of
+// floor, wall, band, goal or sky in one look-up); the motion-blur path averages radiance and
+// takes the per-channel level table for every pixel. On a scene at rest (floor, walls, band,
+// goal and ball in view) both must give the same picture up to the tables' rounding: no value
+// off by more than 1 DN, and almost all identical.
+TEST(SimCamera, MaterialTablesAgreeWithThePerChannelLevelTable) {
     auto frame = [](bool blur, CameraFrame& f) {
         World w(WorldConfig{});
         w.place_robot(Pose2{-40, 10, 0.3});
@@ -515,5 +516,5 @@ TEST(SimCamera, FloorTableAgreesWithThePerChannelLevelTable) {
         }
     }
     EXPECT_LE(max_diff, 1);
-    EXPECT_LT(differ, 160 * 120 * 3 / 50);  // under 2 % of the values
+    EXPECT_LT(differ, 160 * 120 * 3 / 20);  // under 5 % of the values (rounding at half a DN)
 }

@@ -1,6 +1,6 @@
 // Pins the simulated camera's output bit for bit: hashes of frames and labels, so a change that
 // alters one pixel fails here. Re-recorded when the output changed on purpose (last: the sensor
-// chain in 16-bit integers and the floor table, whose rounding differs from the float chain's
+// chain in 16-bit integers and the material tables, whose rounding differs from the float chain's
 // by a DN here and there, and the ball's hit test and highlight without a division / square
 // root, which round differently; the statistics checks are in test_camera.cpp).
 // The hashes are of the x86-64 build (-O2, no FMA contraction); other targets may round
@@ -105,10 +105,10 @@ std::uint64_t run_hash(bool blur, int scale) {
 
 TEST(SimGolden, PosedFramesMatchTheRecordedHashes) {
     static const std::uint64_t kExpected[7][2] = {
-        {0x9aa2ce1eb73f5103ull, 0xa8893c17e3b3b183ull}, {0x50e2c1766f8236d2ull, 0x50e2c1766f8236d2ull},
-        {0xee4ad2efeec00b2bull, 0x83cb11ae840cd773ull}, {0x2afa419d4568877eull, 0x224064dbe6d6ecc0ull},
-        {0x20ffbcb9baef4046ull, 0x0c88de3d15c6c9faull}, {0x209f8a9b6a8678b7ull, 0xf1b4cac99057ae3eull},
-        {0x40e081f3b9927da5ull, 0x34e0eb81a48f275dull},
+        {0xea65b7be6febcc56ull, 0x435de758f295bde0ull}, {0xdf160b9185316840ull, 0xdf160b9185316840ull},
+        {0x3a5ce014bf4b3a1bull, 0x9bd4e1d152659617ull}, {0xeb611e2a443c45d2ull, 0x738e64bbfff1016aull},
+        {0x354f9dc8e1cecc42ull, 0xb39045b34f5dc265ull}, {0x97105dceeabef9c1ull, 0xaab4196e251f8e79ull},
+        {0xd8ffa1d9663e941aull, 0xe77d5326c83b6263ull},
     };
     for (int which = 0; which < 7; ++which)
         for (int si = 0; si < 2; ++si) {
@@ -118,7 +118,7 @@ TEST(SimGolden, PosedFramesMatchTheRecordedHashes) {
 }
 
 TEST(SimGolden, CapturedRunsMatchTheRecordedHashes) {
-    static const std::uint64_t kExpected[3] = {0xca62f64c792cda02ull, 0xa446a2606673ea33ull, 0x30137f1c8f2972abull};
+    static const std::uint64_t kExpected[3] = {0x0252171502321725ull, 0xa446a2606673ea33ull, 0x30137f1c8f2972abull};
     const std::uint64_t got[3] = {run_hash(false, 1), run_hash(true, 1), run_hash(true, 2)};
     for (int i = 0; i < 3; ++i) {
         EXPECT_EQ(got[i], kExpected[i]) << "run " << i;
