@@ -493,11 +493,14 @@ std::uint32_t Renderer::render_row(const Plan& p, int v, float* R, float* Gc, fl
             const f4 A = dxw * dxw + dyw * dyw + vdz2;
             const f4 Bq = dxw * vocx + dyw * vocy + vdz * vocz;
             const f4 disc = Bq * Bq - A * vcq;
+            const i4 cut = disc >= 0.0f;
+            if (!vec::any(cut)) continue;  // the box's corners: no ray meets the sphere
             // The near root is num / A (A > 0): test it without dividing, divide only on a hit.
             const f4 num = Bq - vec::vsqrt(vec::vmax(disc, splat(0.0f)));
-            const i4 hit = (disc >= 0.0f) & (num > 0.0f) & (num < t * A);
+            const i4 hit = cut & (num > 0.0f) & (num < t * A);
             if (vec::any(hit)) {
-                const f4 sbv = num / A;
+                const f4 inv_a = 1.0f / A;
+                const f4 sbv = num * inv_a;
                 const f4 nx = (dxw * sbv - vocx) * vir, ny = (dyw * sbv - vocy) * vir;
                 const f4 nz = (vdz * sbv - vocz) * vir;
                 const f4 ndl = vec::vmax(splat(0.0f), nx * vldx + ny * vldy + nz * vldz);
@@ -507,7 +510,7 @@ std::uint32_t Renderer::render_row(const Plan& p, int v, float* R, float* Gc, fl
                 f4 br = ba[0] * e, bg = ba[1] * e, bb = ba[2] * e;
                 if (highlight) {
                     // Blinn highlight: the view vector is minus the ray.
-                    const f4 il = 1.0f / vec::vsqrt(A);
+                    const f4 il = vec::vsqrt(inv_a);  // 1 / |d|
                     const f4 hx = vldx - dxw * il, hy = vldy - dyw * il, hz = vldz - vdz * il;
                     // (n.h / |h|)^2 straight from |h|^2: no square root for the half vector.
                     const f4 nh = nx * hx + ny * hy + nz * hz;

@@ -1,8 +1,8 @@
 // Pins the simulated camera's output bit for bit: hashes of frames and labels, so a change that
 // alters one pixel fails here. Re-recorded when the output changed on purpose (last: the sensor
 // chain in 16-bit integers and the material tables, whose rounding differs from the float chain's
-// by a DN here and there, and the ball's hit test and highlight without a division / square
-// root, which round differently; the statistics checks are in test_camera.cpp).
+// by a DN here and there, and the ball's hit test and shading with fewer divisions and square
+// roots, which round differently; the statistics checks are in test_camera.cpp).
 // The hashes are of the x86-64 build (-O2, no FMA contraction); other targets may round
 // differently and are not checked against them.
 #include <gtest/gtest.h>
@@ -105,8 +105,8 @@ std::uint64_t run_hash(bool blur, int scale) {
 
 TEST(SimGolden, PosedFramesMatchTheRecordedHashes) {
     static const std::uint64_t kExpected[7][2] = {
-        {0xea65b7be6febcc56ull, 0x435de758f295bde0ull}, {0xdf160b9185316840ull, 0xdf160b9185316840ull},
-        {0x3a5ce014bf4b3a1bull, 0x9bd4e1d152659617ull}, {0xeb611e2a443c45d2ull, 0x738e64bbfff1016aull},
+        {0xea65b7be6febcc56ull, 0x435de758f295bde0ull}, {0xe2449ae1453adbc2ull, 0xe2449ae1453adbc2ull},
+        {0x3a5ce014bf4b3a1bull, 0x9bd4e1d152659617ull}, {0x21f5ca2402436e1full, 0x738e64bbfff1016aull},
         {0x354f9dc8e1cecc42ull, 0xb39045b34f5dc265ull}, {0x97105dceeabef9c1ull, 0xaab4196e251f8e79ull},
         {0xd8ffa1d9663e941aull, 0xe77d5326c83b6263ull},
     };
@@ -118,7 +118,7 @@ TEST(SimGolden, PosedFramesMatchTheRecordedHashes) {
 }
 
 TEST(SimGolden, CapturedRunsMatchTheRecordedHashes) {
-    static const std::uint64_t kExpected[3] = {0x0252171502321725ull, 0xa446a2606673ea33ull, 0x30137f1c8f2972abull};
+    static const std::uint64_t kExpected[3] = {0xe7ac4dab9d4d29a1ull, 0x6bb04de6ac871f6bull, 0x30137f1c8f2972abull};
     const std::uint64_t got[3] = {run_hash(false, 1), run_hash(true, 1), run_hash(true, 2)};
     for (int i = 0; i < 3; ++i) {
         EXPECT_EQ(got[i], kExpected[i]) << "run " << i;
