@@ -44,7 +44,11 @@ struct RobotConfig {
     // Fixed fork in front of the bumper: a padded backstop, two prongs with flared tips.
     double fork_pad_cm = 1.0;          // backstop face this far ahead of the bumper
     double fork_slot_cm = 21.0;        // clear width between the prongs
-    double fork_length_cm = 14.0;      // prong tips this far ahead of the backstop face
+    // Prong tips this far ahead of the backstop face: 0.5 cm past the held ball's centre (9.5),
+    // so the prongs wrap the ball to just beyond its equator and no further. With 14 cm prongs
+    // (4.5 cm past it) a ball in a corner could not be reached at all and a ball at a wall only
+    // within ~18 deg of square; docs/sim.md has the measured effect.
+    double fork_length_cm = 10.0;
     double fork_flare_cm = 2.0;        // each tip bends outward by this much (a funnel whose
                                        // tips stay inside the body's width)
     double fork_thickness_cm = 1.5;

@@ -99,12 +99,14 @@ TEST(ClosedLoop, JammedFirstTurnIsEscapedAndTheBallScored) {
     EXPECT_GT(o.stats.stall_escapes, 0u);
 }
 
-// A ball flush against a side wall, the robot 80 cm from it and 30 deg off the wall's normal,
+// A ball flush against a side wall, the robot 80 cm from it and 50 deg off the wall's normal,
 // either side: aiming off the ball toward the normal (wall_square_gain, from the wall line's
 // tilt) it comes in square enough for the fork and catches the ball; aiming at the ball a prong
-// tip meets the wall first and it does not within the same time.
+// tip meets the wall first and it does not within the same time. (With the 10 cm prongs a ball
+// at a wall is caught aiming straight at it from up to ~40 deg off the normal; from 45-50 deg
+// only with the aim.)
 TEST(ClosedLoop, ABallAtASideWallIsCaughtComingInSquare) {
-    for (double a_deg : {30.0, -30.0}) {
+    for (double a_deg : {50.0, -50.0}) {
         const double bx = 0, by = 50.5, a = a_deg * M_PI / 180, r = 80;
         const double rx = bx + r * std::sin(a), ry = by - r * std::cos(a);
         const hal::sim::Pose2 start{rx, ry, std::atan2(by - ry, bx - rx)};

@@ -118,7 +118,7 @@ TEST(SimGolden, PosedFramesMatchTheRecordedHashes) {
 }
 
 TEST(SimGolden, CapturedRunsMatchTheRecordedHashes) {
-    static const std::uint64_t kExpected[3] = {0xe7ac4dab9d4d29a1ull, 0x6bb04de6ac871f6bull, 0x30137f1c8f2972abull};
+    static const std::uint64_t kExpected[3] = {0x25e6d9317f0f86d6ull, 0xf7d574be385c8248ull, 0x43dafdaaa3610a97ull};
     const std::uint64_t got[3] = {run_hash(false, 1), run_hash(true, 1), run_hash(true, 2)};
     for (int i = 0; i < 3; ++i) {
         EXPECT_EQ(got[i], kExpected[i]) << "run " << i;
