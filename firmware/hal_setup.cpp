@@ -52,6 +52,7 @@ bool HalSet::init(const Config& cfg_in, hal::Micros now_us, std::string& error) 
             world_ = std::make_unique<hal::sim::World>(cfg.sim.world);
             world_->reset(cfg.sim.world.seed, now_us);
             sim_camera_ = std::make_unique<hal::sim::SimCamera>(*world_, cfg.sim.camera);
+            sim_camera_->set_labels(false);  // ground truth is for tools and tests, not the cycle
             sim_base_ = std::make_unique<hal::sim::SimBase>(*world_, cfg.sim.base);
         } catch (const std::exception& ex) {
             error = std::string("simulated field: ") + ex.what();
@@ -185,6 +186,7 @@ bool HalSet::init_serial(const Config& cfg, hal::Micros now_us, std::string& err
             camera_ = odo_camera_.get();
         } else {
             sim_camera_ = std::make_unique<hal::sim::SimCamera>(*world_, cfg.sim.camera);
+            sim_camera_->set_labels(false);  // ground truth is for tools and tests, not the cycle
             camera_ = sim_camera_.get();
         }
     } catch (const std::exception& ex) {

@@ -233,6 +233,14 @@ Renderer::Plan Renderer::plan(const SceneState& s) const {
 
 std::uint32_t Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B,
                                    std::uint8_t* lab_out, float* E, std::int32_t* M) const {
+    return lab_out ? row_impl<true>(p, v, R, Gc, B, lab_out, E, M)
+                   : row_impl<false>(p, v, R, Gc, B, nullptr, E, M);
+}
+
+// kLabels false: no label bytes are formed or stored (lab_out is null), the rest is the same.
+template <bool kLabels>
+std::uint32_t Renderer::row_impl(const Plan& p, int v, float* R, float* Gc, float* B,
+                                 std::uint8_t* lab_out, float* E, std::int32_t* M) const {
     static_assert(vision::kCaptureWidth / 8 <= 32, "one bit per group of 8 in a 32-bit mask");
     if (!M) E = nullptr;
     const FieldConfig& fc = w_.field;
@@ -311,7 +319,7 @@ std::uint32_t Renderer::render_row(const Plan& p, int v, float* R, float* Gc, fl
     alignas(16) float t_row[vision::kCaptureWidth];
     if (row_inside) {
         // Most rows: field floor only, no labels.
-        std::memset(lab_out, 0, static_cast<std::size_t>(W));
+        if (kLabels) std::memset(lab_out, 0, static_cast<std::size_t>(W));
         if (!shadow_row) {
             f4 mx = mx0 + lane * mdx, my = my0 + lane * mdy;
             const f4 step_m = splat(4 * mdx), step_n = splat(4 * mdy);
@@ -468,12 +476,14 @@ std::uint32_t Renderer::render_row(const Plan& p, int v, float* R, float* Gc, fl
                 vec::store(M + u0, mat);
             }
             // Lane k's label sits in byte k: OR the lanes together for the four label bytes.
-            std::uint32_t lab4 = 0;
-            if (vec::any(lab != 0)) {
-                const i4 l2 = lab | __builtin_shuffle(lab, i4{2, 3, 0, 1});
-                lab4 = static_cast<std::uint32_t>((l2 | __builtin_shuffle(l2, i4{1, 0, 3, 2}))[0]);
+            if (kLabels) {
+                std::uint32_t lab4 = 0;
+                if (vec::any(lab != 0)) {
+                    const i4 l2 = lab | __builtin_shuffle(lab, i4{2, 3, 0, 1});
+                    lab4 = static_cast<std::uint32_t>((l2 | __builtin_shuffle(l2, i4{1, 0, 3, 2}))[0]);
+                }
+                std::memcpy(lab_out + u0, &lab4, sizeof lab4);
             }
-            std::memcpy(lab_out + u0, &lab4, sizeof lab4);
         }
     }
     const std::uint32_t all_groups = E ? (W / 8 == 32 ? ~0u : (1u << (W / 8)) - 1) : 0u;
@@ -525,13 +535,15 @@ std::uint32_t Renderer::render_row(const Plan& p, int v, float* R, float* Gc, fl
                 vec::store(Gc + u0, sel(hit, bg, vec::load(Gc + u0)));
                 vec::store(B + u0, sel(hit, bb, vec::load(B + u0)));
                 // The hit lanes' label bytes become kBall.
-                const i4 hb = hit & at_lanes(0xFF);
-                const i4 h2 = hb | __builtin_shuffle(hb, i4{2, 3, 0, 1});
-                const std::uint32_t hmask = static_cast<std::uint32_t>((h2 | __builtin_shuffle(h2, i4{1, 0, 3, 2}))[0]);
-                std::uint32_t lab4;
-                std::memcpy(&lab4, lab_out + u0, sizeof lab4);
-                lab4 = (lab4 & ~hmask) | (hmask & (0x01010101u * vision::kBall));
-                std::memcpy(lab_out + u0, &lab4, sizeof lab4);
+                if (kLabels) {
+                    const i4 hb = hit & at_lanes(0xFF);
+                    const i4 h2 = hb | __builtin_shuffle(hb, i4{2, 3, 0, 1});
+                    const std::uint32_t hmask = static_cast<std::uint32_t>((h2 | __builtin_shuffle(h2, i4{1, 0, 3, 2}))[0]);
+                    std::uint32_t lab4;
+                    std::memcpy(&lab4, lab_out + u0, sizeof lab4);
+                    lab4 = (lab4 & ~hmask) | (hmask & (0x01010101u * vision::kBall));
+                    std::memcpy(lab_out + u0, &lab4, sizeof lab4);
+                }
                 groups &= ~(1u << (u0 / 8));
             }
         }
@@ -561,7 +573,8 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
     std::uint8_t lab[vision::kCaptureWidth];
     for (int v = 0; v < H; ++v) {
         const int base = v * W;
-        render_row(p, v, out.r.data() + base, out.g.data() + base, out.b.data() + base, lab);
+        render_row(p, v, out.r.data() + base, out.g.data() + base, out.b.data() + base,
+                   labels ? lab : nullptr);
         if (!labels) continue;
         if (scale_ == 1) {
             std::memcpy(labels->row(v), lab, static_cast<std::size_t>(W));

@@ -91,7 +91,7 @@ public:
     };
     Plan plan(const SceneState& s) const;
     // Linear radiance of grid row v (grid_width() values per channel) and its labels
-    // (grid_width() bytes). If e and m are not null, every pixel not on the ball also gets its
+    // (grid_width() bytes; lab may be null: then no labels are made, the radiance is the same). If e and m are not null, every pixel not on the ball also gets its
     // light e[u] and material m[u] (kMat*), with r, g, b = albedo(m) x e exactly; returns which
     // groups of 8 pixels (bit k: pixels 8k..8k+7) have no ball pixel (0 without e and m).
     std::uint32_t render_row(const Plan& p, int v, float* r, float* g, float* b, std::uint8_t* lab,
@@ -116,6 +116,9 @@ public:
     int grid_height() const { return vision::kCaptureHeight / scale_; }
 
 private:
+    template <bool kLabels>
+    std::uint32_t row_impl(const Plan& p, int v, float* r, float* g, float* b, std::uint8_t* lab,
+                           float* e, std::int32_t* m) const;
     void lens_world(const SceneState& s, float& lx, float& ly) const;
     // Field point -> camera coordinates (X right, Y down, Z forward), cm.
     void to_camera(const SceneState& s, double x, double y, double z, double& X, double& Y,

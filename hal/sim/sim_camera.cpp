@@ -157,6 +157,12 @@ SimCamera::SimCamera(World& world, const CameraSimConfig& cfg)
     cached_.image.set_size(W, H);
 }
 
+void SimCamera::set_labels(bool on) {
+    labels_on_ = on;
+    // Off: no stale ground truth of an older frame is left to be read as this one's.
+    if (!on) std::memset(labels_.px, 0, sizeof labels_.px);
+}
+
 double SimCamera::gain_at(Micros t_us) const {
     if (!cfg_.gain_drift) return cfg_.gain;
     const double t = static_cast<double>(t_us) * 1e-6;
@@ -184,7 +190,7 @@ CaptureStatus SimCamera::capture(CameraFrame& out, Micros now_us) {
 
     const int n = cfg_.motion_blur ? cfg_.blur_samples : 1;
     if (n == 1) {
-        render_fused(world_.sample_at(t_mid).scene, k, t_mid, cached_, &labels_);
+        render_fused(world_.sample_at(t_mid).scene, k, t_mid, cached_, labels_on_ ? &labels_ : nullptr);
     } else {
         // Average sub-frames across the exposure; labels are those of the middle instant.
         const int grid = renderer_.grid_width() * renderer_.grid_height();
@@ -193,7 +199,7 @@ CaptureStatus SimCamera::capture(CameraFrame& out, Micros now_us) {
         std::fill(acc_.b.begin(), acc_.b.end(), 0.0f);
         for (int j = 0; j < n; ++j) {
             const Micros t = t_mid + (cfg_.exposure_us * (2 * j - (n - 1))) / (2 * (n - 1));
-            renderer_.render(world_.sample_at(t).scene, rad_, j == n / 2 ? &labels_ : nullptr);
+            renderer_.render(world_.sample_at(t).scene, rad_, labels_on_ && j == n / 2 ? &labels_ : nullptr);
             for (int i = 0; i < grid; ++i) {
                 acc_.r[i] += rad_.r[i];
                 acc_.g[i] += rad_.g[i];
@@ -251,7 +257,7 @@ void SimCamera::render_fused(const SceneState& s, std::int64_t frame_index, Micr
         MaterialRow fr;
         fr.e = e;
         fr.m = m;
-        fr.groups = renderer_.render_row(p, v, r, g, b, lab, e, m);
+        fr.groups = renderer_.render_row(p, v, r, g, b, labels ? lab : nullptr, e, m);
         sensor_row(r, g, b, v, x, out, fr);
         if (!labels) continue;
         if (renderer_.scale() == 1) {

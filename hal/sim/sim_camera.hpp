@@ -20,8 +20,13 @@ public:
     // latency is <= now_us (the same frame again, same sequence, when no newer one exists yet).
     CaptureStatus capture(CameraFrame& out, Micros now_us) override;
 
-    // Ground truth of the last frame delivered: one label per capture pixel.
+    // Ground truth of the last frame delivered: one label per capture pixel (all 0 while
+    // labels are off).
     const LabelImage& labels() const { return labels_; }
+    // Whether capture() also makes the label image (default on, for tools and tests). The
+    // firmware never reads it, so it turns it off; the frames are the same either way.
+    void set_labels(bool on);
+    bool labels_on() const { return labels_on_; }
     std::uint32_t frames_rendered() const { return frames_rendered_; }
 
     // Renders one instant with the effects of frame number frame_index at time t_us (no blur);
@@ -76,6 +81,7 @@ private:
     std::vector<std::int32_t> mat_lut_;
     double mat_step_ = 1;  // light x gain x vignetting per table entry
     bool portable_ = false;
+    bool labels_on_ = true;
     double drift_period_s_[3], drift_phase_[3];
     CameraFrame cached_;
     LabelImage labels_;

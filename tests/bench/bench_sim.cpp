@@ -130,9 +130,12 @@ BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond)->Repetitions(5)->Report
 
 // One simulated second of what the executive does with the sim: 17 cycles of capture, poll,
 // command; default camera effects.
-void sim_second(benchmark::State& st, const CameraSimConfig& c) {
+// labels: whether the camera also makes the ground-truth label image (tools and tests ask for
+// it; the firmware turns it off).
+void sim_second(benchmark::State& st, const CameraSimConfig& c, bool labels = false) {
     World w(WorldConfig{});
     SimCamera cam(w, c);
+    cam.set_labels(labels);
     SimBase base(w, BaseSimConfig{});
     CameraFrame f;
     BaseState bs;
@@ -168,6 +171,7 @@ void BM_WorldSecond(benchmark::State& st) {
 BENCHMARK(BM_WorldSecond)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 void BM_SimSecondDefault(benchmark::State& st) { sim_second(st, CameraSimConfig{}); }
+void BM_SimSecondLabelsDefault(benchmark::State& st) { sim_second(st, CameraSimConfig{}, true); }
 void BM_SimSecondClean(benchmark::State& st) { sim_second(st, clean_camera()); }
 void BM_SimSecondHalfRays(benchmark::State& st) {
     CameraSimConfig c;
@@ -176,6 +180,7 @@ void BM_SimSecondHalfRays(benchmark::State& st) {
 }
 BENCHMARK(BM_SimSecondHalfRays)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimSecondDefault)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_SimSecondLabelsDefault)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimSecondClean)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 // Console output as usual, and the CPU-time medians kept for the summary lines (the machine is
@@ -220,7 +225,9 @@ int main(int argc, char** argv) {
     std::printf("bench: sim.realtime_factor_world_only %.0f x\n", 1e6 / world_sec);
     std::printf("bench: sim.realtime_factor_with_camera_clean %.0f x\n", 1e6 / sec_clean);
     std::printf("bench: sim.realtime_factor_with_camera_half_rays %.0f x\n", 1e6 / get(rep, "BM_SimSecondHalfRays"));
-    // The figure the goal is about: world + default camera at 17 Hz + base, full resolution.
+    std::printf("bench: sim.realtime_factor_with_labels %.0f x\n", 1e6 / get(rep, "BM_SimSecondLabelsDefault"));
+    // The figure the goal is about: world + default camera at 17 Hz + base, full resolution,
+    // as the firmware runs it (no label image).
     std::printf("bench: sim.realtime_factor %.0f x\n", 1e6 / sec_def);
     return 0;
 }

@@ -209,6 +209,33 @@ TEST(SimCamera, FramesFollowTheFrameClockAndLatency) {
     EXPECT_EQ(g.sequence, f.sequence + 1);
 }
 
+// The firmware turns labels off: the frames must not change, and no old ground truth remains.
+TEST(SimCamera, LabelsOffGivesTheSameFramesAndNoLabels) {
+    for (bool blur : {false, true}) {
+        World w1(WorldConfig{}), w2(WorldConfig{});
+        CameraSimConfig c;
+        c.motion_blur = blur;
+        SimCamera on(w1, c), off(w2, c);
+        for (World* w : {&w1, &w2}) {
+            ASSERT_TRUE(w->place_robot(Pose2{-60, 0, 0}));
+            ASSERT_TRUE(w->place_ball(40, 10, 0, -30));
+        }
+        CameraFrame f1, f2;
+        ASSERT_EQ(off.capture(f2, 100'000), hal::CaptureStatus::ok);  // labels made while on
+        ASSERT_GT(blob(off.labels(), vision::kBall).area, 20);
+        off.set_labels(false);
+        EXPECT_FALSE(off.labels_on());
+        for (int k = 2; k <= 6; ++k) {
+            ASSERT_EQ(on.capture(f1, k * 100'000), hal::CaptureStatus::ok);
+            ASSERT_EQ(off.capture(f2, k * 100'000), hal::CaptureStatus::ok);
+            EXPECT_EQ(std::memcmp(f1.image.px, f2.image.px, sizeof f1.image.px), 0) << k;
+            EXPECT_GT(blob(on.labels(), vision::kBall).area, 20) << k;
+            EXPECT_EQ(blob(off.labels(), vision::kBall).area, 0) << k;
+            EXPECT_EQ(blob(off.labels(), vision::kGoal).area, 0) << k;
+        }
+    }
+}
+
 TEST(SimCamera, SameSeedSameFramesBitForBit) {
     auto run = [](std::uint64_t seed, std::uint64_t* hash) {
         WorldConfig wc;
