@@ -11,6 +11,7 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#include <tmmintrin.h>  // pshufb, used only behind a run-time SSSE3 check
 #endif
 
 namespace hal::sim {
@@ -94,6 +95,48 @@ void write_rgb(const std::uint32_t* px, int n, std::uint8_t* dst) {
             std::memcpy(d + 8, &tail, 4);
         }
     }
+}
+
+// Planar channel bytes of n pixels (n a multiple of 16) -> n packed 3-byte pixels at dst, 16
+// pixels (48 bytes) at a time with byte shuffles: 9 pshufb + 6 por + 3 stores, against ~50
+// unpack, mask and shift operations of the SSE2 way. Bytes stay inside [dst, dst + 3n).
+__attribute__((target("ssse3"))) void pack_rgb_ssse3(const std::uint8_t* r, const std::uint8_t* g,
+                                                    const std::uint8_t* b, int n, std::uint8_t* dst) {
+    // Output byte j of a 48-byte block is channel j % 3 of pixel j / 3; -128 (0x80) gives 0.
+    alignas(16) static const auto masks = [] {
+        struct M { std::int8_t m[3][3][16]; } t{};  // [output register][channel][byte]
+        for (int k = 0; k < 3; ++k)
+            for (int i = 0; i < 16; ++i)
+                for (int c = 0; c < 3; ++c) {
+                    const int j = 16 * k + i;
+                    t.m[k][c][i] = static_cast<std::int8_t>(j % 3 == c ? j / 3 : -128);
+                }
+        return t;
+    }();
+    auto mk = [&](int k, int c) {
+        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(masks.m[k][c]));
+    };
+    const __m128i m00 = mk(0, 0), m01 = mk(0, 1), m02 = mk(0, 2);
+    const __m128i m10 = mk(1, 0), m11 = mk(1, 1), m12 = mk(1, 2);
+    const __m128i m20 = mk(2, 0), m21 = mk(2, 1), m22 = mk(2, 2);
+    for (int u = 0; u < n; u += 16) {
+        const __m128i R = _mm_load_si128(reinterpret_cast<const __m128i*>(r + u));
+        const __m128i G = _mm_load_si128(reinterpret_cast<const __m128i*>(g + u));
+        const __m128i B = _mm_load_si128(reinterpret_cast<const __m128i*>(b + u));
+        __m128i* d = reinterpret_cast<__m128i*>(dst + 3 * u);
+        _mm_storeu_si128(d, _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(R, m00), _mm_shuffle_epi8(G, m01)),
+                                         _mm_shuffle_epi8(B, m02)));
+        _mm_storeu_si128(d + 1, _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(R, m10), _mm_shuffle_epi8(G, m11)),
+                                             _mm_shuffle_epi8(B, m12)));
+        _mm_storeu_si128(d + 2, _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(R, m20), _mm_shuffle_epi8(G, m21)),
+                                             _mm_shuffle_epi8(B, m22)));
+    }
+}
+
+// Checked once: every x86-64 built since ~2006 has SSSE3, but the SSE2 baseline does not promise it.
+bool have_ssse3() {
+    static const bool yes = __builtin_cpu_supports("ssse3");
+    return yes;
 }
 #endif
 
@@ -395,8 +438,18 @@ void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v
     };
     auto ld = [](const std::int16_t* p) { return _mm_load_si128(reinterpret_cast<const __m128i*>(p)); };
     alignas(16) std::uint32_t rgb[vision::kCaptureWidth];
+    // Full-size rows on an SSSE3 machine: planar bytes, packed by byte shuffles straight into
+    // the frame; otherwise 0x00BBGGRR words for write_rgb (and for the doubled pixels).
+    const bool planar = S == 1 && !pack_sse2_ && have_ssse3();
+    alignas(16) std::uint8_t p8[3][vision::kCaptureWidth];
     // 16 pixels' bytes per channel -> 0x00BBGGRR words.
     auto put16 = [&](int u, __m128i r8, __m128i g8, __m128i b8) __attribute__((always_inline)) {
+        if (planar) {
+            _mm_store_si128(reinterpret_cast<__m128i*>(p8[0] + u), r8);
+            _mm_store_si128(reinterpret_cast<__m128i*>(p8[1] + u), g8);
+            _mm_store_si128(reinterpret_cast<__m128i*>(p8[2] + u), b8);
+            return;
+        }
         const __m128i z = _mm_setzero_si128();
         const __m128i rg0 = _mm_unpacklo_epi8(r8, g8), rg1 = _mm_unpackhi_epi8(r8, g8);
         const __m128i b0 = _mm_unpacklo_epi8(b8, z), b1 = _mm_unpackhi_epi8(b8, z);
@@ -469,7 +522,9 @@ void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v
     }
     auto* dst = reinterpret_cast<std::uint8_t*>(out.image.row(S * v));
     static_assert(sizeof(vision::Rgb8) == 3, "packed RGB");
-    if (S == 1) {
+    if (planar) {
+        pack_rgb_ssse3(p8[0], p8[1], p8[2], GW, dst);
+    } else if (S == 1) {
         write_rgb(rgb, GW, dst);
     } else {
         // Each grid pixel twice, in both rows of its block.

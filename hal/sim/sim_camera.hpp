@@ -39,6 +39,8 @@ public:
     // Tests: run the portable (plain C++) sensor chain instead of the SSE2 one; both compute
     // the same integers, so the frames must be identical.
     void use_portable_sensor_chain(bool on) { portable_ = on; }
+    // Tests: pack the bytes the SSE2 way even where SSSE3 byte shuffles exist (same bytes).
+    void use_sse2_packing(bool on) { pack_sse2_ = on; }
 
 private:
     static const CameraSimConfig& checked(const World& world, const CameraSimConfig& cfg);
@@ -81,6 +83,7 @@ private:
     std::vector<std::int32_t> mat_lut_;
     double mat_step_ = 1;  // light x gain x vignetting per table entry
     bool portable_ = false;
+    bool pack_sse2_ = false;
     bool labels_on_ = true;
     double drift_period_s_[3], drift_phase_[3];
     CameraFrame cached_;

@@ -479,8 +479,9 @@ TEST(SimCamera, HalfRayRenderMatchesTheFullOneAtTheWorkSize) {
     EXPECT_NEAR(ga.area, gb.area, 0.05 * ga.area + 8);
 }
 
-// The sensor chain runs in 16-bit integer lanes (SSE2 on x86-64); the plain C++ path that other
-// targets use computes the same integers, so both must give the same bytes, for every effect
+// The sensor chain runs in 16-bit integer lanes (SSE2 on x86-64, packed by SSSE3 shuffles where
+// the CPU has them); the plain C++ path that other targets use computes the same integers, so
+// all must give the same bytes, for every effect
 // combination, at render_scale 1 and 2, on a bright (high gain) and a dark (low gain) scene.
 TEST(SimCamera, PortableSensorChainGivesTheSameBytesAsTheVectorOne) {
     World w(WorldConfig{});
@@ -495,9 +496,11 @@ TEST(SimCamera, PortableSensorChainGivesTheSameBytesAsTheVectorOne) {
             c.gain = 0.05;  // near black: the noise drives values below zero
             c.read_noise_dn = 6.0;
         }
-        SimCamera vec(w, c), plain(w, c);
+        // vec packs with SSSE3 byte shuffles where the CPU has them, sse2 the SSE2 way.
+        SimCamera vec(w, c), plain(w, c), sse2(w, c);
         plain.use_portable_sensor_chain(true);
-        CameraFrame fv, fp;
+        sse2.use_sse2_packing(true);
+        CameraFrame fv, fp, fs;
         for (int k = 0; k < 4; ++k) {
             SceneState s;
             s.robot = Pose2{-40.0 + 20 * k, 10.0 - 5 * k, 0.3 * k - 0.2};
@@ -505,8 +508,11 @@ TEST(SimCamera, PortableSensorChainGivesTheSameBytesAsTheVectorOne) {
             s.ball_y_cm = -5 + 8 * k;
             vec.render_scene(s, k, k * 58'824, fv, nullptr);
             plain.render_scene(s, k, k * 58'824, fp, nullptr);
+            sse2.render_scene(s, k, k * 58'824, fs, nullptr);
             ASSERT_EQ(std::memcmp(fv.image.px, fp.image.px, sizeof fv.image.px), 0)
                 << "variant " << variant << " scene " << k;
+            ASSERT_EQ(std::memcmp(fs.image.px, fp.image.px, sizeof fs.image.px), 0)
+                << "SSE2 packing, variant " << variant << " scene " << k;
         }
     }
 }
