@@ -403,14 +403,17 @@ void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v
     // Four pixels off the ball: one 16-byte table row each (R, G, B words), transposed to channels.
     const char* const fbytes = reinterpret_cast<const char*>(flut);
     auto mat4 = [&](i4 idx, __m128i& r, __m128i& g, __m128i& b) __attribute__((always_inline)) {
-        alignas(16) int ix[4];
-        const i4 off = idx << 4;  // byte offsets of the 16-byte rows
-        std::memcpy(ix, &off, sizeof ix);
-        asm("" : "+m"(ix));
-        const __m128i p0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(fbytes + ix[0]));
-        const __m128i p1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(fbytes + ix[1]));
-        const __m128i p2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(fbytes + ix[2]));
-        const __m128i p3 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(fbytes + ix[3]));
+        // Offsets two at a time out of the register (movq + a shift): a 16-byte store read
+        // back as four words stalls on store forwarding.
+        __m128i off;
+        const i4 o4 = idx << 4;  // byte offsets of the 16-byte rows (non-negative)
+        std::memcpy(&off, &o4, sizeof off);
+        const std::uint64_t a01 = static_cast<std::uint64_t>(_mm_cvtsi128_si64(off));
+        const std::uint64_t a23 = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(off, off)));
+        const __m128i p0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(fbytes + static_cast<std::uint32_t>(a01)));
+        const __m128i p1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(fbytes + (a01 >> 32)));
+        const __m128i p2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(fbytes + static_cast<std::uint32_t>(a23)));
+        const __m128i p3 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(fbytes + (a23 >> 32)));
         const __m128i a = _mm_unpacklo_epi32(p0, p1), c2 = _mm_unpacklo_epi32(p2, p3);
         r = _mm_unpacklo_epi64(a, c2);
         g = _mm_unpackhi_epi64(a, c2);
