@@ -118,6 +118,17 @@ struct BehaviorConfig {
     // this long, still turning the way it was (measured: better than backing straight), and the
     // level below carries on; 0 = it does nothing (the stall rules remain).
     std::int64_t avoid_turning_back_us = 600000;
+    // ...unless the wall line's centroid lies more than avoid_line_side_deg toward the side the
+    // turn goes: reversing while turning toward a wall swings the fork tips into it (the rear and
+    // sides are blind). 0 = keep turning anyway (default: 1 and 2 measured, not better for
+    // avoiding, docs/experiments.md), 1 = back off straight, 2 = turn the other way.
+    int avoid_toward_wall_back = 0;
+    // A search that must draw a random side (nothing ever seen of its target) turns away from the
+    // side the wall line in view leans to (its centroid beyond avoid_line_side_deg), if it is in
+    // view now: a robot started next to a wall sees the corner ahead on that wall's side, and
+    // turning toward it on the spot sweeps a fork tip into a wall the camera cannot see.
+    // false = a random side (before).
+    bool search_away_from_wall = true;
     // Ball first: approaching a ball seen within avoid_ball_ahead_deg of straight ahead and
     // closer than avoid_ball_ahead_cm, the tree is not asked. The ball is between the fork and
     // whatever wall is behind it, so the fork meets the ball first; a ball against a wall would

@@ -60,6 +60,8 @@ void Memory::update(const vision::Percept& p, std::int64_t now_us, const Behavio
         while (phi_deg < -90.0f) phi_deg += 180.0f;
         wall.tilt_deg = phi_deg;
         wall.bottom_row = p.line_features.sr_row2;
+        wall.bearing_known = p.line.seen;
+        wall.bearing_deg = p.line.seen ? p.line.bearing_deg : 0.0f;
         wall.last_seen_us = now_us;
     }
     if (ball_in_gripper(p.ball, cfg)) {

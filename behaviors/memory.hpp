@@ -40,6 +40,8 @@ struct WallSighting {
     std::int64_t last_seen_us = -1;
     float tilt_deg = 0;      // line orientation folded into [-90, 90) deg (+ = counter-clockwise)
     float bottom_row = 0;    // lowest image row of the line region
+    bool bearing_known = false;  // the line region's centroid was measured with the last sighting
+    float bearing_deg = 0;       // ...its bearing (+ = left): a wall's near end pulls it to its side
 };
 
 struct Memory {

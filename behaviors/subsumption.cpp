@@ -104,6 +104,9 @@ void Controller::command_search(Side side, Side lateral, float rot_deg_s, bool g
     }
     Side s = side == Side::centre ? lateral : side;
     if (s == Side::unknown || s == Side::centre) {
+        if (search_drawn_ == Side::unknown && cfg_.search_away_from_wall && memory_.wall.seen_now &&
+            memory_.wall.bearing_known && std::fabs(memory_.wall.bearing_deg) > cfg_.avoid_line_side_deg)
+            search_drawn_ = memory_.wall.bearing_deg > 0 ? Side::right : Side::left;
         if (search_drawn_ == Side::unknown) search_drawn_ = rng_.next_side();
         s = search_drawn_;
     }
@@ -398,6 +401,10 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
         // so the fork's sweep clears the wall; the level below then carries on.
         avoid_turn_at_us_ = avoid_end_us_ = now_us + cfg_.avoid_turning_back_us;
         avoid_rot_deg_s_ = static_cast<float>(out.rot_deg_s);
+        const bool toward_wall = p.line.seen && std::fabs(p.line.bearing_deg) > cfg_.avoid_line_side_deg &&
+                                 (p.line.bearing_deg > 0) == (out.rot_deg_s > 0);
+        if (toward_wall && cfg_.avoid_toward_wall_back == 1) avoid_rot_deg_s_ = 0;
+        if (toward_wall && cfg_.avoid_toward_wall_back == 2) avoid_rot_deg_s_ = -avoid_rot_deg_s_;
         avoid_keep_rot_ = true;
     }
     collision = false;

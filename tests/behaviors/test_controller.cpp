@@ -847,3 +847,51 @@ TEST(AvoidGate, ABlockedShortBackOffBecomesAFullEscape) {
     ASSERT_EQ(m.active, Behaviour::avoiding);
     EXPECT_LT(static_cast<long>(m.rot_deg_s) * search.rot_deg_s, 0);
 }
+
+TEST(FindingBall, AnUnknownSideIsDrawnAwayFromTheWallLinesSide) {
+    // clear_line() is no collision, so the search runs; the line leans 20 deg left or right.
+    for (int seed = 1; seed <= 20; ++seed) {
+        BehaviorConfig cfg = scripted();
+        cfg.seed = seed;
+        Rig l(cfg), r(cfg), c(cfg);
+        EXPECT_LT(l.step(with_line(nothing(), clear_line(), 20)).rot_deg_s, 0) << "line left: turn right";
+        EXPECT_GT(r.step(with_line(nothing(), clear_line(), -20)).rot_deg_s, 0) << "line right: turn left";
+        // A centred line says nothing: the seeded random side, as with nothing in view.
+        Rig plain(cfg);
+        EXPECT_EQ(c.step(with_line(nothing(), clear_line(), 0)).rot_deg_s, plain.step(nothing()).rot_deg_s);
+    }
+    // Off: the line is ignored, so both leanings give the seeded side.
+    for (int seed = 1; seed <= 20; ++seed) {
+        BehaviorConfig cfg = scripted();
+        cfg.seed = seed;
+        cfg.search_away_from_wall = false;
+        Rig l(cfg), plain(cfg);
+        EXPECT_EQ(l.step(with_line(nothing(), clear_line(), 20)).rot_deg_s, plain.step(nothing()).rot_deg_s);
+    }
+}
+
+TEST(AvoidGate, TurningTowardTheWallLinesSideBacksOffPerAvoidTowardWallBack) {
+    for (int mode = 0; mode <= 2; ++mode) {
+        BehaviorConfig cfg = scripted();
+        cfg.avoid_min_forward_mm_s = 100;
+        cfg.avoid_turning_back_us = 600000;
+        cfg.avoid_toward_wall_back = mode;
+        Rig r(cfg);
+        const MotionCommand search = r.step(nothing());
+        ASSERT_EQ(search.trans_mm_s, 0);
+        ASSERT_NE(search.rot_deg_s, 0);
+        // The line lies on the side the search turns to.
+        const float toward = search.rot_deg_s > 0 ? 20.0f : -20.0f;
+        const MotionCommand m = r.step(with_line(nothing(), collision_line(), toward));
+        ASSERT_EQ(m.active, Behaviour::avoiding) << mode;
+        EXPECT_EQ(m.trans_mm_s, -static_cast<int>(cfg.avoid_back_mm_s)) << mode;
+        const int want = mode == 0 ? search.rot_deg_s : mode == 1 ? 0 : -search.rot_deg_s;
+        EXPECT_EQ(m.rot_deg_s, want) << mode;
+        // On the other side (the turn leaves it) every mode keeps turning.
+        Rig q(cfg);
+        const MotionCommand s2 = q.step(nothing());
+        const MotionCommand k = q.step(with_line(nothing(), collision_line(), -toward));
+        ASSERT_EQ(k.active, Behaviour::avoiding) << mode;
+        EXPECT_EQ(k.rot_deg_s, s2.rot_deg_s) << mode;
+    }
+}
