@@ -59,10 +59,15 @@ inline f4 vabs(f4 a) { return reinterpret_cast<f4>(reinterpret_cast<i4>(a) & 0x7
 // Table look-up per lane; the indices go through memory, which is cheaper than extracting
 // lanes from a register on SSE2.
 inline f4 gather(const float* t, i4 i) {
-    alignas(16) int ix[4];
-    std::memcpy(ix, &i, sizeof ix);
-    asm("" : "+m"(ix));  // keep the round trip: GCC would otherwise extract lanes again
-    return f4{t[ix[0]], t[ix[1]], t[ix[2]], t[ix[3]]};
+    // Indices two at a time out of the register (64-bit lane moves, a shift each): cheaper than
+    // four 32-bit lane extractions, and than a store read back as four words, which stalls on
+    // store forwarding.
+    typedef long long i2 __attribute__((vector_size(16)));
+    i2 q;
+    std::memcpy(&q, &i, sizeof q);
+    const long long a = q[0], b = q[1];
+    return f4{t[static_cast<std::int32_t>(a)], t[static_cast<std::int32_t>(a >> 32)],
+              t[static_cast<std::int32_t>(b)], t[static_cast<std::int32_t>(b >> 32)]};
 }
 // Correctly rounded square root (IEEE), so every target gives the same bits.
 inline f4 vsqrt(f4 x) {

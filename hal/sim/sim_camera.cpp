@@ -377,11 +377,15 @@ void SimCamera::sensor_row(const float* R, const float* G, const float* B, int v
     const __m128i rnd = _mm_set1_epi32(1 << (kMaddBits - kQ - 1));
     const __m128i lo = _mm_set1_epi16(kQLo), hi = _mm_set1_epi16(kQHi);
     auto gather = [&](i4 idx) __attribute__((always_inline)) {
-        alignas(16) int ix[4];
-        std::memcpy(ix, &idx, sizeof ix);
-        asm("" : "+m"(ix));  // indices through memory: cheaper than lane extraction on SSE2
-        const __m128i a = _mm_unpacklo_epi32(_mm_cvtsi32_si128(lut[ix[0]]), _mm_cvtsi32_si128(lut[ix[1]]));
-        const __m128i b = _mm_unpacklo_epi32(_mm_cvtsi32_si128(lut[ix[2]]), _mm_cvtsi32_si128(lut[ix[3]]));
+        // Indices two at a time (movq + a shift), as in mat4 below.
+        __m128i ix;
+        std::memcpy(&ix, &idx, sizeof ix);
+        const std::uint64_t i01 = static_cast<std::uint64_t>(_mm_cvtsi128_si64(ix));
+        const std::uint64_t i23 = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(ix, ix)));
+        const __m128i a = _mm_unpacklo_epi32(_mm_cvtsi32_si128(lut[static_cast<std::uint32_t>(i01)]),
+                                             _mm_cvtsi32_si128(lut[i01 >> 32]));
+        const __m128i b = _mm_unpacklo_epi32(_mm_cvtsi32_si128(lut[static_cast<std::uint32_t>(i23)]),
+                                             _mm_cvtsi32_si128(lut[i23 >> 32]));
         return _mm_unpacklo_epi64(a, b);
     };
     // With noise off the table's std is 0, so the samples read add nothing (no branch here).
