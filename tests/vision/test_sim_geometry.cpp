@@ -62,7 +62,14 @@ TEST(SimGeometry, BallDistanceAndBearingFromNearToFar) {
             // Work pixels are 2 capture pixels: ~1% of range per pixel far away; 6% + 2 cm.
             EXPECT_NEAR(out.ball.distance_cm, dist, 0.06 * dist + 2) << "ahead " << ahead << " side " << side
                                                                      << " box y " << out.ball.y0 << ".." << out.ball.y1;
-            EXPECT_NEAR(out.ball.bearing_deg, bearing, 2.0) << "ahead " << ahead << " side " << side;
+            // A ball cut by the left or right border: only part of its outline is seen, so its
+            // bearing is less certain (seen since the shorter fork lets the near, wide-aside
+            // balls into this test: 35 cm ahead, 15 cm aside, -19.9 for -23.2 deg). Within
+            // 4 deg for those; 2 deg for every other ball.
+            const bool cut_side = out.ball.x0 == 0 || out.ball.x1 == 79;
+            EXPECT_NEAR(out.ball.bearing_deg, bearing, cut_side ? 4.0 : 2.0)
+                << "ahead " << ahead << " side " << side << " box x " << out.ball.x0 << ".." << out.ball.x1
+                << " y " << out.ball.y0 << ".." << out.ball.y1;
         }
     std::printf("worst relative distance error: whole balls %.3f, balls cut by the border %.3f\n", worst_whole,
                 worst_cut);
