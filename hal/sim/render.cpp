@@ -320,34 +320,30 @@ std::uint32_t Renderer::row_impl(const Plan& p, int v, float* R, float* Gc, floa
     if (row_inside) {
         // Most rows: field floor only, no labels.
         if (kLabels) std::memset(lab_out, 0, static_cast<std::size_t>(W));
+        // Four floor pixels' light: to the sensor's material table, and as RGB near the ball.
+        auto put_floor = [&](int u0, f4 e) __attribute__((always_inline)) {
+            if (E) {
+                vec::store(E + u0, e);
+                vec::store(M + u0, i4{});
+            }
+            if (u0 + 3 >= rgb_lo && u0 <= rgb_hi) {
+                vec::store(R + u0, fa[0] * e);
+                vec::store(Gc + u0, fa[1] * e);
+                vec::store(B + u0, fa[2] * e);
+            }
+        };
         if (!shadow_row) {
             f4 mx = mx0 + lane * mdx, my = my0 + lane * mdy;
             const f4 step_m = splat(4 * mdx), step_n = splat(4 * mdy);
             for (int u0 = 0; u0 < W; u0 += 4, mx += step_m, my += step_n) {
                 const f4 e = floor_e(mx, my, mx, my, false);
-                if (E) {
-                    vec::store(E + u0, e);
-                    vec::store(M + u0, i4{});
-                }
-                if (u0 + 3 >= rgb_lo && u0 <= rgb_hi) {
-                    vec::store(R + u0, fa[0] * e);
-                    vec::store(Gc + u0, fa[1] * e);
-                    vec::store(B + u0, fa[2] * e);
-                }
+                put_floor(u0, e);
             }
         } else {
             for (int u0 = 0; u0 < W; u0 += 4) {
                 const f4 uf = static_cast<float>(u0) + lane;
                 const f4 e = floor_e(mx0 + uf * mdx, my0 + uf * mdy, fx0 + uf * fdx, fy0 + uf * fdy, true);
-                if (E) {
-                    vec::store(E + u0, e);
-                    vec::store(M + u0, i4{});
-                }
-                if (u0 + 3 >= rgb_lo && u0 <= rgb_hi) {
-                    vec::store(R + u0, fa[0] * e);
-                    vec::store(Gc + u0, fa[1] * e);
-                    vec::store(B + u0, fa[2] * e);
-                }
+                put_floor(u0, e);
             }
         }
     } else {
