@@ -206,6 +206,20 @@ void print(const Node& n, int depth, const char* const* names, std::string& out)
     }
 }
 
+// A model's answers against the labels: collisions caught / missed, false alarms / quiet.
+struct Confusion {
+    long tp = 0, fn = 0, fp = 0, tn = 0;
+};
+Confusion score(const behaviors::J48Tree& tree, const std::vector<Sample>& data) {
+    const int collision = tree.class_index("1");
+    Confusion c;
+    for (const Sample& smp : data) {
+        const bool say = tree.classify(smp.x) == collision;
+        (smp.cls ? (say ? c.tp : c.fn) : (say ? c.fp : c.tn))++;
+    }
+    return c;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -323,12 +337,7 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "%s\n", err.c_str());
             return 2;
         }
-        const int k1 = model.class_index("1");
-        long tp = 0, fp = 0, fn = 0, tn = 0;
-        for (const Sample& smp : data) {
-            const bool say = model.classify(smp.x) == k1;
-            (smp.cls ? (say ? tp : fn) : (say ? fp : tn))++;
-        }
+        const auto [tp, fn, fp, tn] = score(model, data);
         std::printf("%s on %zu frames with a line: collisions caught %ld/%ld (%.1f%%), false collisions %ld/%ld (%.1f%%)\n",
                     test_path.c_str(), data.size(), tp, tp + fn, tp + fn ? 100.0 * tp / (tp + fn) : 0.0, fp, fp + tn,
                     fp + tn ? 100.0 * fp / (fp + tn) : 0.0);
@@ -368,12 +377,7 @@ int main(int argc, char** argv) {
         std::fputs(text.c_str(), stderr);
         return 1;
     }
-    const int c1 = tree.class_index("1");
-    long tp = 0, fp = 0, fn = 0, tn = 0;
-    for (const Sample& smp : data) {
-        const bool say = tree.classify(smp.x) == c1;
-        (smp.cls ? (say ? tp : fn) : (say ? fp : tn))++;
-    }
+    const auto [tp, fn, fp, tn] = score(tree, data);
     std::fprintf(stderr, "avoid_train: %d leaves, size %d; on the training frames: collisions caught %ld/%ld, false %ld/%ld\n",
                  leaves, size, tp, tp + fn, fp, fp + tn);
     if (out_path.empty()) {
