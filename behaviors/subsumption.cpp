@@ -343,73 +343,73 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
     out.t_us = p.t_us;
     // Twice at most: the second time when the forward gate lets a collision answer take over.
     for (int pass = 0; pass < 2; ++pass) {
-    // ---- the wiring: suppressions (inputs) and inhibitions (outputs) of active levels ----
-    suppressed = inhibited = 0;
-    for (const Wire& w : kWiring) {
-        if (!(active & bit(w.from))) continue;
-        (w.link == Link::suppress ? suppressed : inhibited) |= bit(w.to);
-    }
-    // The winner: the highest active level whose output is neither blocked nor taken over.
-    winner = Behaviour::none;
-    for (int b = kBehaviourCount - 1; b > 0; --b) {
-        const Behaviour beh = static_cast<Behaviour>(b);
-        if ((active & bit(beh)) && !(inhibited & bit(beh)) && !(suppressed & bit(beh))) {
-            winner = beh;
-            break;
+        // ---- the wiring: suppressions (inputs) and inhibitions (outputs) of active levels ----
+        suppressed = inhibited = 0;
+        for (const Wire& w : kWiring) {
+            if (!(active & bit(w.from))) continue;
+            (w.link == Link::suppress ? suppressed : inhibited) |= bit(w.to);
         }
-    }
-
-    switch (winner) {
-        case Behaviour::finding_ball:
-            command_search(memory_.ball.side, memory_.ball.lateral, cfg_.ball_search_rot_deg_s, false, now_us, out);
-            break;
-        case Behaviour::finding_goal:  // runs the search module on its suppressing input
-            command_search(memory_.goal.side, memory_.goal.lateral, cfg_.goal_search_rot_deg_s, true, now_us, out);
-            break;
-        case Behaviour::approaching_ball: command_servo(false, out); break;
-        case Behaviour::approaching_goal: command_servo(true, out); break;  // on its suppressing input
-        case Behaviour::shooting:
-            out.trans_mm_s = static_cast<std::int32_t>(
-                std::lround(now_us < shot_kick_end_us_ ? shot_mm_s_ : cfg_.shot_brake_mm_s));
-            out.rot_deg_s = 0;
-            break;
-        case Behaviour::avoiding:
-            if (now_us < avoid_turn_at_us_) {
-                out.trans_mm_s = static_cast<std::int32_t>(std::lround(avoid_trans_sign_ * cfg_.avoid_back_mm_s));
-                // Driving forward out of a jam, curve gently toward the turn side: alongside a
-                // wall neither turn on the spot fits, a wide arc away from it does.
-                out.rot_deg_s = avoid_keep_rot_ ? static_cast<std::int32_t>(std::lround(avoid_rot_deg_s_))
-                                : avoid_trans_sign_ > 0 && avoid_rot_deg_s_ != 0
-                                    ? static_cast<std::int32_t>(std::lround(avoid_rot_deg_s_ > 0 ? cfg_.avoid_arc_deg_s
-                                                                                                 : -cfg_.avoid_arc_deg_s))
-                                    : 0;
-            } else {
-                out.trans_mm_s = 0;
-                out.rot_deg_s = static_cast<std::int32_t>(std::lround(avoid_rot_deg_s_));
+        // The winner: the highest active level whose output is neither blocked nor taken over.
+        winner = Behaviour::none;
+        for (int b = kBehaviourCount - 1; b > 0; --b) {
+            const Behaviour beh = static_cast<Behaviour>(b);
+            if ((active & bit(beh)) && !(inhibited & bit(beh)) && !(suppressed & bit(beh))) {
+                winner = beh;
+                break;
             }
-            break;
-        case Behaviour::none:
-        case Behaviour::count: break;
-    }
-    if (!collision || winner == Behaviour::avoiding) break;
-    const bool forward = static_cast<float>(out.trans_mm_s) >= cfg_.avoid_min_forward_mm_s;
-    if (!forward && cfg_.avoid_turning_back_us <= 0) break;
-    // The level below drives forward into what the tree calls a collision: avoid takes over.
-    start_manoeuvre(now_us, collision_away, false);
-    if (!forward) {
-        // Turning (on the spot) toward a wall: only a short back-off that keeps the turn going,
-        // so the fork's sweep clears the wall; the level below then carries on.
-        avoid_turn_at_us_ = avoid_end_us_ = now_us + cfg_.avoid_turning_back_us;
-        avoid_rot_deg_s_ = static_cast<float>(out.rot_deg_s);
-        const bool toward_wall = p.line.seen && std::fabs(p.line.bearing_deg) > cfg_.avoid_line_side_deg &&
-                                 (p.line.bearing_deg > 0) == (out.rot_deg_s > 0);
-        if (toward_wall && cfg_.avoid_toward_wall_back == 1) avoid_rot_deg_s_ = 0;
-        if (toward_wall && cfg_.avoid_toward_wall_back == 2) avoid_rot_deg_s_ = -avoid_rot_deg_s_;
-        avoid_keep_rot_ = true;
-    }
-    collision = false;
-    avoiding = true;
-    active |= bit(Behaviour::avoiding);
+        }
+
+        switch (winner) {
+            case Behaviour::finding_ball:
+                command_search(memory_.ball.side, memory_.ball.lateral, cfg_.ball_search_rot_deg_s, false, now_us, out);
+                break;
+            case Behaviour::finding_goal:  // runs the search module on its suppressing input
+                command_search(memory_.goal.side, memory_.goal.lateral, cfg_.goal_search_rot_deg_s, true, now_us, out);
+                break;
+            case Behaviour::approaching_ball: command_servo(false, out); break;
+            case Behaviour::approaching_goal: command_servo(true, out); break;  // on its suppressing input
+            case Behaviour::shooting:
+                out.trans_mm_s = static_cast<std::int32_t>(
+                    std::lround(now_us < shot_kick_end_us_ ? shot_mm_s_ : cfg_.shot_brake_mm_s));
+                out.rot_deg_s = 0;
+                break;
+            case Behaviour::avoiding:
+                if (now_us < avoid_turn_at_us_) {
+                    out.trans_mm_s = static_cast<std::int32_t>(std::lround(avoid_trans_sign_ * cfg_.avoid_back_mm_s));
+                    // Driving forward out of a jam, curve gently toward the turn side: alongside a
+                    // wall neither turn on the spot fits, a wide arc away from it does.
+                    out.rot_deg_s = avoid_keep_rot_ ? static_cast<std::int32_t>(std::lround(avoid_rot_deg_s_))
+                                    : avoid_trans_sign_ > 0 && avoid_rot_deg_s_ != 0
+                                        ? static_cast<std::int32_t>(std::lround(avoid_rot_deg_s_ > 0 ? cfg_.avoid_arc_deg_s
+                                                                                                     : -cfg_.avoid_arc_deg_s))
+                                        : 0;
+                } else {
+                    out.trans_mm_s = 0;
+                    out.rot_deg_s = static_cast<std::int32_t>(std::lround(avoid_rot_deg_s_));
+                }
+                break;
+            case Behaviour::none:
+            case Behaviour::count: break;
+        }
+        if (!collision || winner == Behaviour::avoiding) break;
+        const bool forward = static_cast<float>(out.trans_mm_s) >= cfg_.avoid_min_forward_mm_s;
+        if (!forward && cfg_.avoid_turning_back_us <= 0) break;
+        // The level below drives forward into what the tree calls a collision: avoid takes over.
+        start_manoeuvre(now_us, collision_away, false);
+        if (!forward) {
+            // Turning (on the spot) toward a wall: only a short back-off that keeps the turn going,
+            // so the fork's sweep clears the wall; the level below then carries on.
+            avoid_turn_at_us_ = avoid_end_us_ = now_us + cfg_.avoid_turning_back_us;
+            avoid_rot_deg_s_ = static_cast<float>(out.rot_deg_s);
+            const bool toward_wall = p.line.seen && std::fabs(p.line.bearing_deg) > cfg_.avoid_line_side_deg &&
+                                     (p.line.bearing_deg > 0) == (out.rot_deg_s > 0);
+            if (toward_wall && cfg_.avoid_toward_wall_back == 1) avoid_rot_deg_s_ = 0;
+            if (toward_wall && cfg_.avoid_toward_wall_back == 2) avoid_rot_deg_s_ = -avoid_rot_deg_s_;
+            avoid_keep_rot_ = true;
+        }
+        collision = false;
+        avoiding = true;
+        active |= bit(Behaviour::avoiding);
     }
     // A search interrupted by the avoid layer keeps its source and, where it had to draw a
     // random side, continues on the side the manoeuvre turned to (away from the wall).
