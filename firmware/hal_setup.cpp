@@ -12,6 +12,16 @@
 
 namespace fw {
 
+namespace {
+// The simulated camera as the cycle uses it: no ground-truth labels (they are for tools and
+// tests, which build their own SimCamera).
+std::unique_ptr<hal::sim::SimCamera> cycle_sim_camera(hal::sim::World& world, const hal::sim::CameraSimConfig& c) {
+    auto cam = std::make_unique<hal::sim::SimCamera>(world, c);
+    cam->set_labels(false);
+    return cam;
+}
+}  // namespace
+
 void HalSet::clear() {
     camera_ = nullptr;
     base_ = nullptr;
@@ -51,8 +61,7 @@ bool HalSet::init(const Config& cfg_in, hal::Micros now_us, std::string& error) 
         try {
             world_ = std::make_unique<hal::sim::World>(cfg.sim.world);
             world_->reset(cfg.sim.world.seed, now_us);
-            sim_camera_ = std::make_unique<hal::sim::SimCamera>(*world_, cfg.sim.camera);
-            sim_camera_->set_labels(false);  // ground truth is for tools and tests, not the cycle
+            sim_camera_ = cycle_sim_camera(*world_, cfg.sim.camera);
             sim_base_ = std::make_unique<hal::sim::SimBase>(*world_, cfg.sim.base);
         } catch (const std::exception& ex) {
             error = std::string("simulated field: ") + ex.what();
@@ -185,8 +194,7 @@ bool HalSet::init_serial(const Config& cfg, hal::Micros now_us, std::string& err
             odo_camera_ = std::make_unique<hal::hil::OdometryCamera>(*stepped_, cfg.sim.world, cfg.sim.camera, oc);
             camera_ = odo_camera_.get();
         } else {
-            sim_camera_ = std::make_unique<hal::sim::SimCamera>(*world_, cfg.sim.camera);
-            sim_camera_->set_labels(false);  // ground truth is for tools and tests, not the cycle
+            sim_camera_ = cycle_sim_camera(*world_, cfg.sim.camera);
             camera_ = sim_camera_.get();
         }
     } catch (const std::exception& ex) {
