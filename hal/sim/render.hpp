@@ -111,6 +111,14 @@ public:
     // or half of it with render_scale 2); labels (full capture size) may be null.
     void render(const SceneState& s, Radiance& out, LabelImage* labels) const;
 
+    // Whether render_row() takes the 16-lane AVX-512 path where it can (rows without labels,
+    // with light and material handed over). On by default when the CPU has AVX-512 F/BW/DQ/VL;
+    // tests turn it off to compare (both paths give the same floats). Asking for it on a CPU
+    // without it leaves it off.
+    void use_avx512(bool on);
+    bool avx512() const { return avx512_; }
+    static bool cpu_has_avx512();
+
     // Continuous pixel coordinates (pixel (u, v) spans [u, u+1) x [v, v+1)) of a field point;
     // false when it is behind the lens.
     bool project(const SceneState& s, double x_cm, double y_cm, double z_cm, double& u,
@@ -121,6 +129,16 @@ public:
     int grid_height() const { return vision::kCaptureHeight / scale_; }
 
 private:
+    // Per-row scalars both row paths start from.
+    struct RowSetup {
+        float dx0, dy0, dz;         // field-frame ray direction of column 0 (plus u (ddx, ddy, 0))
+        float tf;                   // ray parameter of the floor (kFar when the row sees none)
+        float fx0, fy0, fdx, fdy;   // floor point of column 0 and its step per column
+        bool has_floor, row_inside, shadow_row, ball_row;
+    };
+    RowSetup setup_row(const Plan& p, int v) const;
+    std::uint32_t row_avx512(const Plan& p, int v, float* r, float* g, float* b, float* e,
+                             std::int32_t* m) const;
     template <bool kLabels>
     std::uint32_t row_impl(const Plan& p, int v, float* r, float* g, float* b, std::uint8_t* lab,
                            float* e, std::int32_t* m) const;
@@ -143,6 +161,7 @@ private:
     float floor_light_max_ = 0;
     float floor_alb_[3], wall_alb_[3], line_alb_[3], goal_alb_[3], ball_alb_[3], sky_alb_[3];
     float mat_alb_[kMaterials][3];
+    bool avx512_ = false;
 };
 
 // Each label of a half-size row twice, into a full-size row (render_scale 2).

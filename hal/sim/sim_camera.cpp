@@ -200,6 +200,11 @@ SimCamera::SimCamera(World& world, const CameraSimConfig& cfg)
     cached_.image.set_size(W, H);
 }
 
+void SimCamera::use_avx512(bool render, bool sensor) {
+    renderer_.use_avx512(render);
+    avx512_sensor_ = sensor && Renderer::cpu_has_avx512();
+}
+
 void SimCamera::set_labels(bool on) {
     labels_on_ = on;
     // Off: no stale ground truth of an older frame is left to be read as this one's.

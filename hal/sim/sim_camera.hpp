@@ -41,6 +41,11 @@ public:
     void use_portable_sensor_chain(bool on) { portable_ = on; }
     // Tests: pack the bytes the SSE2 way even where SSSE3 byte shuffles exist (same bytes).
     void use_sse2_packing(bool on) { pack_sse2_ = on; }
+    // Tests: the 16-lane AVX-512 renderer rows and sensor rows where the CPU has AVX-512
+    // (default) or the SSE2/SSSE3 ones; asking for AVX-512 on a CPU without it is a no-op.
+    // Every combination gives the same bytes.
+    void use_avx512(bool render, bool sensor);
+    static bool cpu_has_avx512() { return Renderer::cpu_has_avx512(); }
 
 private:
     static const CameraSimConfig& checked(const World& world, const CameraSimConfig& cfg);
@@ -61,6 +66,8 @@ private:
     };
     void sensor_row(const float* r, const float* g, const float* b, int v, const Exposure& x,
                     CameraFrame& out, MaterialRow fr) const;
+    void sensor_row_avx512(const float* r, const float* g, const float* b, int v, const Exposure& x,
+                           CameraFrame& out, MaterialRow fr) const;
     void sensor_row_portable(const float* r, const float* g, const float* b, int v,
                              const Exposure& x, CameraFrame& out, MaterialRow fr) const;
     void stamp(std::int64_t frame_index, Micros t_us, CameraFrame& out);
@@ -84,6 +91,7 @@ private:
     double mat_step_ = 1;  // light x gain x vignetting per table entry
     bool portable_ = false;
     bool pack_sse2_ = false;
+    bool avx512_sensor_ = false;
     bool labels_on_ = true;
     double drift_period_s_[3], drift_phase_[3];
     CameraFrame cached_;

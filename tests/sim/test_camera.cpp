@@ -517,6 +517,67 @@ TEST(SimCamera, PortableSensorChainGivesTheSameBytesAsTheVectorOne) {
     }
 }
 
+// Where the CPU has AVX-512, rows without labels render 16 rays at a time and run the sensor
+// chain 16 pixels at a time; the same float and integer operations as the 4-lane SSE2 code,
+// so every combination (AVX-512 render and/or sensor, SSE2/SSSE3, portable) must give the same
+// bytes: over 60 seeded random layouts (walls, band, goal box, shadows, the ball anywhere, also
+// inside the goal or behind the lens) per effect variant, and the layouts of the test above.
+TEST(SimCamera, Avx512PathsGiveTheSameBytesAsTheSse2Ones) {
+    if (!SimCamera::cpu_has_avx512()) GTEST_SKIP() << "this CPU has no AVX-512";
+    World w(WorldConfig{});
+    hal::sim::Rng rng(2024);
+    for (int variant = 0; variant < 7; ++variant) {
+        CameraSimConfig c;
+        c.seed = 9 + variant;
+        if (variant == 1) c = clean();
+        if (variant == 2) c.yuyv_chroma = false;
+        if (variant == 3) c.gain = 3.0;
+        if (variant == 4) {
+            c.gain = 0.05;
+            c.read_noise_dn = 6.0;
+        }
+        if (variant == 5) c.look.ball_highlight = false;
+        if (variant == 6) {
+            c.model.tilt_deg = 0;  // rows above the horizon: no floor, sky over the walls
+            c.model.pan_deg = 20;
+        }
+        SimCamera both(w, c), render_only(w, c), sensor_only(w, c), sse(w, c), plain(w, c);
+        render_only.use_avx512(true, false);
+        sensor_only.use_avx512(false, true);
+        sse.use_avx512(false, false);
+        plain.use_avx512(false, false);
+        plain.use_portable_sensor_chain(true);
+        CameraFrame fb, fr, fs, fe, fp;
+        for (int k = 0; k < 64; ++k) {
+            SceneState s;
+            if (k < 4) {
+                s.robot = Pose2{-40.0 + 20 * k, 10.0 - 5 * k, 0.3 * k - 0.2};
+                s.ball_x_cm = 30 - 10 * k;
+                s.ball_y_cm = -5 + 8 * k;
+            } else {
+                s.robot = Pose2{rng.uniform() * 160 - 80, rng.uniform() * 100 - 50, rng.uniform() * 6.3 - 3.15};
+                // Ball near the robot's view most of the time, sometimes in the goal box.
+                const double d = 15 + 80 * rng.uniform(), a = s.robot.theta_rad + (rng.uniform() - 0.5) * 1.2;
+                s.ball_x_cm = k % 9 == 0 ? 100 : std::max(-85.0, std::min(85.0, s.robot.x_cm + d * std::cos(a)));
+                s.ball_y_cm = k % 9 == 0 ? 20 * rng.uniform() - 10 : std::max(-55.0, std::min(55.0, s.robot.y_cm + d * std::sin(a)));
+            }
+            both.render_scene(s, k, k * 58'824, fb, nullptr);
+            render_only.render_scene(s, k, k * 58'824, fr, nullptr);
+            sensor_only.render_scene(s, k, k * 58'824, fs, nullptr);
+            sse.render_scene(s, k, k * 58'824, fe, nullptr);
+            plain.render_scene(s, k, k * 58'824, fp, nullptr);
+            ASSERT_EQ(std::memcmp(fe.image.px, fp.image.px, sizeof fe.image.px), 0)
+                << "SSE2 vs portable, variant " << variant << " scene " << k;
+            ASSERT_EQ(std::memcmp(fr.image.px, fe.image.px, sizeof fe.image.px), 0)
+                << "AVX-512 render, variant " << variant << " scene " << k;
+            ASSERT_EQ(std::memcmp(fs.image.px, fe.image.px, sizeof fe.image.px), 0)
+                << "AVX-512 sensor, variant " << variant << " scene " << k;
+            ASSERT_EQ(std::memcmp(fb.image.px, fe.image.px, sizeof fe.image.px), 0)
+                << "AVX-512 render + sensor, variant " << variant << " scene " << k;
+        }
+    }
+}
+
 // Pixels off the ball go through the material tables (light x gain x vignetting -> R, G, B of
 // floor, wall, band, goal or sky in one look-up); the motion-blur path averages radiance and
 // takes the per-channel level table for every pixel. On a scene at rest (floor, walls, band,
