@@ -643,6 +643,7 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
 // GCC 12's own intrinsics pass _mm512_undefined_*() through and then warn about it.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 namespace hal::sim {
 
 std::uint32_t Renderer::row_avx512(const Plan& p, int v, float* R, float* Gc, float* B, float* E,
