@@ -685,7 +685,7 @@ void SimCamera::sensor_row_avx512(const float* R, const float* G, const float* B
         const __mmask16 km = static_cast<__mmask16>((g2 & 1u ? 0x00FFu : 0u) | (g2 & 2u ? 0xFF00u : 0u));
         const __mmask16 kl = static_cast<__mmask16>(~km);
         const __m512 vg = _mm512_loadu_ps(vig + u);
-        __m512i tm[3] = {_mm512_setzero_si512(), _mm512_setzero_si512(), _mm512_setzero_si512()};
+        __m512i tr = _mm512_setzero_si512(), tg = tr, tb = tr;
         if (km) {
             // Light x gain x vignetting -> material table row (every lane has a light and a
             // material, so every row read is inside the table); then one 16-byte row per
@@ -696,24 +696,24 @@ void SimCamera::sensor_row_avx512(const float* R, const float* G, const float* B
             alignas(64) std::uint32_t off[16];
             _mm512_store_si512(off, _mm512_slli_epi32(_mm512_add_epi32(_mm512_cvttps_epi32(xm), k), 4));
             const char* const rows = reinterpret_cast<const char*>(flut);
-            auto row = [&](int i) { return reinterpret_cast<const __m128i*>(rows + off[i]); };
-            __m512i px4[4];  // pixels 4i..4i+3, one row each
-            for (int i = 0; i < 4; ++i)
-                px4[i] = _mm512_inserti64x4(_mm512_castsi256_si512(_mm256_loadu2_m128i(row(4 * i + 1), row(4 * i))),
-                                            _mm256_loadu2_m128i(row(4 * i + 3), row(4 * i + 2)), 1);
+            auto four = [&](int i) {  // pixels i..i+3, one row each
+                auto row = [&](int j) { return reinterpret_cast<const __m128i*>(rows + off[j]); };
+                return _mm512_inserti64x4(_mm512_castsi256_si512(_mm256_loadu2_m128i(row(i + 1), row(i))),
+                                          _mm256_loadu2_m128i(row(i + 3), row(i + 2)), 1);
+            };
+            const __m512i p0 = four(0), p1 = four(4), p2 = four(8), p3 = four(12);
             const __m512i pick_rg = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
             const __m512i pick_b = _mm512_setr_epi32(2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
-            const __m512i rg01 = _mm512_permutex2var_epi32(px4[0], pick_rg, px4[1]);
-            const __m512i rg23 = _mm512_permutex2var_epi32(px4[2], pick_rg, px4[3]);
-            const __m512i b01 = _mm512_permutex2var_epi32(px4[0], pick_b, px4[1]);
-            const __m512i b23 = _mm512_permutex2var_epi32(px4[2], pick_b, px4[3]);
-            tm[0] = _mm512_shuffle_i64x2(rg01, rg23, 0x44);
-            tm[1] = _mm512_shuffle_i64x2(rg01, rg23, 0xEE);
-            tm[2] = _mm512_shuffle_i64x2(b01, b23, 0x44);
+            const __m512i rg01 = _mm512_permutex2var_epi32(p0, pick_rg, p1);
+            const __m512i rg23 = _mm512_permutex2var_epi32(p2, pick_rg, p3);
+            const __m512i b01 = _mm512_permutex2var_epi32(p0, pick_b, p1);
+            const __m512i b23 = _mm512_permutex2var_epi32(p2, pick_b, p3);
+            tr = _mm512_shuffle_i64x2(rg01, rg23, 0x44);
+            tg = _mm512_shuffle_i64x2(rg01, rg23, 0xEE);
+            tb = _mm512_shuffle_i64x2(b01, b23, 0x44);
         }
         const __m512 gv = _mm512_mul_ps(vgain, vg);
-        for (int c = 0; c < 3; ++c) {
-            __m512i t = tm[c];
+        auto channel = [&](int c, __m512i t) {
             if (kl) {
                 const __m512 lin = _mm512_min_ps(_mm512_max_ps(_mm512_mul_ps(_mm512_loadu_ps(rad[c] + u), gv), zero), top_level);
                 t = _mm512_mask_i32gather_epi32(t, kl, _mm512_cvttps_epi32(_mm512_add_ps(lin, half)), level_lut_, 4);
@@ -725,7 +725,10 @@ void SimCamera::sensor_row_avx512(const float* R, const float* G, const float* B
             __m512i d = _mm512_srai_epi32(_mm512_add_epi32(_mm512_madd_epi16(t, pair), rnd), kMaddBits - kQ);
             d = _mm512_min_epi32(_mm512_max_epi32(d, lo), hi);
             _mm256_store_si256(reinterpret_cast<__m256i*>(q[c] + u), _mm512_cvtepi32_epi16(d));
-        }
+        };
+        channel(0, tr);
+        channel(1, tg);
+        channel(2, tb);
     }
     const __m512i half16 = _mm512_set1_epi16(1 << (kQ - 1)), zero16 = _mm512_setzero_si512();
     const __m512i top8 = _mm512_set1_epi16(255);
