@@ -136,6 +136,9 @@ __attribute__((target("ssse3"))) void pack_rgb_ssse3(const std::uint8_t* r, cons
     }
 }
 
+// Defined with the AVX-512 sensor rows below (x86-64 only).
+void pack_rgb_vbmi(const std::uint8_t* r, const std::uint8_t* g, const std::uint8_t* b, std::uint8_t* dst);
+
 // Checked once: every x86-64 built since ~2006 has SSSE3, but the SSE2 baseline does not promise it.
 bool have_ssse3() {
     static const bool yes = __builtin_cpu_supports("ssse3");
@@ -202,11 +205,22 @@ SimCamera::SimCamera(World& world, const CameraSimConfig& cfg)
     labels_.set_size(W, H);
     cached_.image.set_size(W, H);
     avx512_sensor_ = Renderer::cpu_has_avx512();
+    vbmi_packing_ = cpu_has_vbmi();
 }
 
-void SimCamera::use_avx512(bool render, bool sensor) {
+void SimCamera::use_avx512(bool render, bool sensor, bool vbmi) {
     renderer_.use_avx512(render);
     avx512_sensor_ = sensor && Renderer::cpu_has_avx512();
+    vbmi_packing_ = avx512_sensor_ && vbmi && cpu_has_vbmi();
+}
+
+bool SimCamera::cpu_has_vbmi() {
+#if defined(__x86_64__) && defined(__GNUC__)
+    static const bool yes = Renderer::cpu_has_avx512() && __builtin_cpu_supports("avx512vbmi");
+    return yes;
+#else
+    return false;
+#endif
 }
 
 void SimCamera::set_labels(bool on) {
@@ -793,8 +807,37 @@ void SimCamera::sensor_row_avx512(const float* R, const float* G, const float* B
             st8(p8[2] + 2 * j, dn8(bo));
         }
     }
-    pack_rgb_ssse3(p8[0], p8[1], p8[2], GW, reinterpret_cast<std::uint8_t*>(out.image.row(v)));
+    if (vbmi_packing_)
+        pack_rgb_vbmi(p8[0], p8[1], p8[2], reinterpret_cast<std::uint8_t*>(out.image.row(v)));
+    else
+        pack_rgb_ssse3(p8[0], p8[1], p8[2], GW, reinterpret_cast<std::uint8_t*>(out.image.row(v)));
 }
+
+namespace {
+
+// Planar channel bytes of a full-size row -> packed 3-byte pixels, 32 pixels (96 bytes) per
+// two byte permutes across two registers (AVX-512 VBMI), against 18 SSSE3 shuffles and ORs.
+__attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx512vbmi"))) void pack_rgb_vbmi(
+    const std::uint8_t* r, const std::uint8_t* g, const std::uint8_t* b, std::uint8_t* dst) {
+    // Output byte j of a 96-byte block is channel j % 3 of pixel j / 3: byte j / 3 of R (0..31),
+    // of G (32..63, the upper half of the first register) or of B (64..95, the second).
+    alignas(64) static const auto idx = [] {
+        struct I { std::uint8_t i[2][64]; } t{};
+        for (int j = 0; j < 96; ++j) t.i[j / 64][j % 64] = static_cast<std::uint8_t>(32 * (j % 3) + j / 3);
+        return t;
+    }();
+    const __m512i i0 = _mm512_load_si512(idx.i[0]), i1 = _mm512_load_si512(idx.i[1]);
+    for (int u = 0; u < vision::kCaptureWidth; u += 32) {
+        auto ld = [&](const std::uint8_t* p) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(p + u)); };
+        const __m512i rg = _mm512_inserti64x4(_mm512_castsi256_si512(ld(r)), ld(g), 1);
+        const __m512i bb = _mm512_castsi256_si512(ld(b));
+        _mm512_storeu_si512(dst + 3 * u, _mm512_permutex2var_epi8(rg, i0, bb));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + 3 * u + 64),
+                            _mm512_castsi512_si256(_mm512_permutex2var_epi8(rg, i1, bb)));
+    }
+}
+
+}  // namespace
 
 }  // namespace hal::sim
 #pragma GCC diagnostic pop

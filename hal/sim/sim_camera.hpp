@@ -42,10 +42,12 @@ public:
     // Tests: pack the bytes the SSE2 way even where SSSE3 byte shuffles exist (same bytes).
     void use_sse2_packing(bool on) { pack_sse2_ = on; }
     // Tests: the 16-lane AVX-512 renderer rows and sensor rows where the CPU has AVX-512
-    // (default) or the SSE2/SSSE3 ones; asking for AVX-512 on a CPU without it is a no-op.
-    // Every combination gives the same bytes.
-    void use_avx512(bool render, bool sensor);
+    // (default) or the SSE2/SSSE3 ones; the AVX-512 sensor rows pack bytes with VBMI byte
+    // permutes where the CPU has them (default) or with SSSE3 shuffles. Asking for what the
+    // CPU lacks is a no-op. Every combination gives the same bytes.
+    void use_avx512(bool render, bool sensor, bool vbmi = true);
     static bool cpu_has_avx512() { return Renderer::cpu_has_avx512(); }
+    static bool cpu_has_vbmi();
 
 private:
     static const CameraSimConfig& checked(const World& world, const CameraSimConfig& cfg);
@@ -92,6 +94,7 @@ private:
     bool portable_ = false;
     bool pack_sse2_ = false;
     bool avx512_sensor_ = false;
+    bool vbmi_packing_ = false;
     bool labels_on_ = true;
     double drift_period_s_[3], drift_phase_[3];
     CameraFrame cached_;

@@ -519,7 +519,8 @@ TEST(SimCamera, PortableSensorChainGivesTheSameBytesAsTheVectorOne) {
 
 // Where the CPU has AVX-512, rows without labels render 16 rays at a time and run the sensor
 // chain 16 pixels at a time; the same float and integer operations as the 4-lane SSE2 code,
-// so every combination (AVX-512 render and/or sensor, SSE2/SSSE3, portable) must give the same
+// so every combination (AVX-512 render and/or sensor, VBMI or SSSE3 byte packing, SSE2/SSSE3,
+// portable) must give the same
 // bytes: over 60 seeded random layouts (walls, band, goal box, shadows, the ball anywhere, also
 // inside the goal or behind the lens) per effect variant, and the layouts of the test above.
 TEST(SimCamera, Avx512PathsGiveTheSameBytesAsTheSse2Ones) {
@@ -541,13 +542,14 @@ TEST(SimCamera, Avx512PathsGiveTheSameBytesAsTheSse2Ones) {
             c.model.tilt_deg = 0;  // rows above the horizon: no floor, sky over the walls
             c.model.pan_deg = 20;
         }
-        SimCamera both(w, c), render_only(w, c), sensor_only(w, c), sse(w, c), plain(w, c);
+        SimCamera both(w, c), render_only(w, c), sensor_only(w, c), sse(w, c), plain(w, c), ssse3_pack(w, c);
         render_only.use_avx512(true, false);
         sensor_only.use_avx512(false, true);
+        ssse3_pack.use_avx512(true, true, false);  // AVX-512 rows, bytes packed by SSSE3 shuffles
         sse.use_avx512(false, false);
         plain.use_avx512(false, false);
         plain.use_portable_sensor_chain(true);
-        CameraFrame fb, fr, fs, fe, fp;
+        CameraFrame fb, fr, fs, fe, fp, fk;
         for (int k = 0; k < 64; ++k) {
             SceneState s;
             if (k < 4) {
@@ -566,6 +568,7 @@ TEST(SimCamera, Avx512PathsGiveTheSameBytesAsTheSse2Ones) {
             sensor_only.render_scene(s, k, k * 58'824, fs, nullptr);
             sse.render_scene(s, k, k * 58'824, fe, nullptr);
             plain.render_scene(s, k, k * 58'824, fp, nullptr);
+            ssse3_pack.render_scene(s, k, k * 58'824, fk, nullptr);
             ASSERT_EQ(std::memcmp(fe.image.px, fp.image.px, sizeof fe.image.px), 0)
                 << "SSE2 vs portable, variant " << variant << " scene " << k;
             ASSERT_EQ(std::memcmp(fr.image.px, fe.image.px, sizeof fe.image.px), 0)
@@ -574,6 +577,8 @@ TEST(SimCamera, Avx512PathsGiveTheSameBytesAsTheSse2Ones) {
                 << "AVX-512 sensor, variant " << variant << " scene " << k;
             ASSERT_EQ(std::memcmp(fb.image.px, fe.image.px, sizeof fe.image.px), 0)
                 << "AVX-512 render + sensor, variant " << variant << " scene " << k;
+            ASSERT_EQ(std::memcmp(fk.image.px, fe.image.px, sizeof fe.image.px), 0)
+                << "AVX-512 with SSSE3 packing, variant " << variant << " scene " << k;
         }
     }
 }
