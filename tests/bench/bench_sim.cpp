@@ -1,6 +1,7 @@
 // Cost of the simulated field: render and sensor chain per frame, physics per step and per
 // 17 Hz cycle, and how much faster than real time the world + camera + base run
-// (sim.realtime_factor: default camera effects, full 160 x 120 rays; issue #4's goal is 1000 x).
+// (sim.realtime_factor: default camera effects, full 160 x 120 rays; issue #4's goal is 1000 x;
+// sim.realtime_factor_sse2_rows: the same with the camera held to its SSE2/SSSE3 rows).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
@@ -132,10 +133,13 @@ BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond)->Repetitions(5)->Report
 // command; default camera effects.
 // labels: whether the camera also makes the ground-truth label image (tools and tests ask for
 // it; the firmware turns it off).
-void sim_second(benchmark::State& st, const CameraSimConfig& c, bool labels = false) {
+// sse2: the camera on its SSE2/SSSE3 rows even where the CPU has AVX-512 (the 16-lane rows
+// are the default there; same bytes either way).
+void sim_second(benchmark::State& st, const CameraSimConfig& c, bool labels = false, bool sse2 = false) {
     World w(WorldConfig{});
     SimCamera cam(w, c);
     cam.set_labels(labels);
+    if (sse2) cam.use_avx512(false, false);
     SimBase base(w, BaseSimConfig{});
     CameraFrame f;
     BaseState bs;
@@ -172,6 +176,7 @@ BENCHMARK(BM_WorldSecond)->Unit(benchmark::kMicrosecond)->Repetitions(5)->Report
 
 void BM_SimSecondDefault(benchmark::State& st) { sim_second(st, CameraSimConfig{}); }
 void BM_SimSecondLabelsDefault(benchmark::State& st) { sim_second(st, CameraSimConfig{}, true); }
+void BM_SimSecondSse2Default(benchmark::State& st) { sim_second(st, CameraSimConfig{}, false, true); }
 void BM_SimSecondClean(benchmark::State& st) { sim_second(st, clean_camera()); }
 void BM_SimSecondHalfRays(benchmark::State& st) {
     CameraSimConfig c;
@@ -181,6 +186,7 @@ void BM_SimSecondHalfRays(benchmark::State& st) {
 BENCHMARK(BM_SimSecondHalfRays)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimSecondDefault)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimSecondLabelsDefault)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_SimSecondSse2Default)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimSecondClean)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 // Console output as usual, and the CPU-time medians kept for the summary lines (the machine is
@@ -226,6 +232,12 @@ int main(int argc, char** argv) {
     std::printf("bench: sim.realtime_factor_with_camera_clean %.0f x\n", 1e6 / sec_clean);
     std::printf("bench: sim.realtime_factor_with_camera_half_rays %.0f x\n", 1e6 / get(rep, "BM_SimSecondHalfRays"));
     std::printf("bench: sim.realtime_factor_with_labels %.0f x\n", 1e6 / get(rep, "BM_SimSecondLabelsDefault"));
+    // The same with the camera held to its SSE2/SSSE3 rows, and whether this CPU runs the
+    // 16-lane AVX-512 rows by default (1) or not (0, and then both figures measure the same).
+    const double sec_sse2 = get(rep, "BM_SimSecondSse2Default");
+    std::printf("bench: sim.realtime_factor_sse2_rows %.0f x\n", 1e6 / sec_sse2);
+    std::printf("bench: sim.avx512_rows %d flag\n", SimCamera::cpu_has_avx512() ? 1 : 0);
+    std::printf("bench: sim.realtime_factor_over_sse2_rows %.2f x\n", sec_sse2 / sec_def);
     // The figure the goal is about: world + default camera at 17 Hz + base, full resolution,
     // as the firmware runs it (no label image).
     std::printf("bench: sim.realtime_factor %.0f x\n", 1e6 / sec_def);
