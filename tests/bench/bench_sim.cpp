@@ -90,22 +90,25 @@ void BM_PeerOpenCvFloorWarp(benchmark::State& st) {
 }
 BENCHMARK(BM_PeerOpenCvFloorWarp)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
-void frame_bench(benchmark::State& st, const CameraSimConfig& c) {
+void frame_bench(benchmark::State& st, const CameraSimConfig& c, bool labels_on = true) {
     World w(WorldConfig{});
     SimCamera cam(w, c);
     CameraFrame f;
     LabelImage labels;
     int k = 0;
     for (auto _ : st) {
-        cam.render_scene(scene(k), k, k * 33'367, f, &labels);
+        cam.render_scene(scene(k), k, k * 33'367, f, labels_on ? &labels : nullptr);
         ++k;
         benchmark::DoNotOptimize(f.image.px[100]);
     }
 }
 void BM_FrameClean(benchmark::State& st) { frame_bench(st, clean_camera()); }
 void BM_FrameDefault(benchmark::State& st) { frame_bench(st, CameraSimConfig{}); }
+// As the firmware asks for frames: no label image (the AVX-512 rows where the CPU has them).
+void BM_FrameDefaultNoLabels(benchmark::State& st) { frame_bench(st, CameraSimConfig{}, false); }
 BENCHMARK(BM_FrameClean)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_FrameDefault)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_FrameDefaultNoLabels)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 void BM_PhysicsStep(benchmark::State& st) {
     World w(WorldConfig{});
@@ -226,6 +229,7 @@ int main(int argc, char** argv) {
     std::printf("bench: sim.render_over_opencv_floor_warp %.2f x\n", render / peer);
     std::printf("bench: sim.frame_clean_us %.1f us\n", clean);
     std::printf("bench: sim.frame_default_us %.1f us\n", def);
+    std::printf("bench: sim.frame_default_no_labels_us %.1f us\n", get(rep, "BM_FrameDefaultNoLabels"));
     std::printf("bench: sim.physics_step_us %.3f us\n", step);
     std::printf("bench: sim.physics_per_frame_us %.1f us\n", step * steps_per_frame);
     std::printf("bench: sim.realtime_factor_world_only %.0f x\n", 1e6 / world_sec);
