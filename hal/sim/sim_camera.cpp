@@ -707,15 +707,20 @@ void SimCamera::sensor_row_avx512(const float* R, const float* G, const float* B
             // 16-lane hardware gathers.
             const __m512 xm = _mm512_min_ps(_mm512_max_ps(_mm512_mul_ps(_mm512_loadu_ps(fr.e + u), _mm512_mul_ps(vmat, vg)), zero), top_mat);
             const __m512i k = _mm512_slli_epi32(_mm512_loadu_si512(fr.m + u), 12);
-            alignas(64) std::uint32_t off[16];
-            _mm512_store_si512(off, _mm512_slli_epi32(_mm512_add_epi32(_mm512_cvttps_epi32(xm), k), 4));
+            const __m512i off = _mm512_slli_epi32(_mm512_add_epi32(_mm512_cvttps_epi32(xm), k), 4);
             const char* const rows = reinterpret_cast<const char*>(flut);
-            auto four = [&](int i) {  // pixels i..i+3, one row each
-                auto row = [&](int j) { return reinterpret_cast<const __m128i*>(rows + off[j]); };
-                return _mm512_inserti64x4(_mm512_castsi256_si512(_mm256_loadu2_m128i(row(i + 1), row(i))),
-                                          _mm256_loadu2_m128i(row(i + 3), row(i + 2)), 1);
+            // Byte offsets two at a time out of the register (64-bit lane moves, a shift each):
+            // through memory they would add 16 loads to the 16 row loads.
+            auto four = [&](__m128i o4) __attribute__((always_inline)) {  // four pixels, one row each
+                const std::uint64_t a = static_cast<std::uint64_t>(_mm_cvtsi128_si64(o4));
+                const std::uint64_t b = static_cast<std::uint64_t>(_mm_extract_epi64(o4, 1));
+                auto row = [&](std::uint64_t o) { return reinterpret_cast<const __m128i*>(rows + o); };
+                return _mm512_inserti64x4(
+                    _mm512_castsi256_si512(_mm256_loadu2_m128i(row(a >> 32), row(static_cast<std::uint32_t>(a)))),
+                    _mm256_loadu2_m128i(row(b >> 32), row(static_cast<std::uint32_t>(b))), 1);
             };
-            const __m512i p0 = four(0), p1 = four(4), p2 = four(8), p3 = four(12);
+            const __m512i p0 = four(_mm512_castsi512_si128(off)), p1 = four(_mm512_extracti32x4_epi32(off, 1));
+            const __m512i p2 = four(_mm512_extracti32x4_epi32(off, 2)), p3 = four(_mm512_extracti32x4_epi32(off, 3));
             const __m512i pick_rg = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
             const __m512i pick_b = _mm512_setr_epi32(2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
             const __m512i rg01 = _mm512_permutex2var_epi32(p0, pick_rg, p1);
