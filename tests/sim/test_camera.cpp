@@ -518,18 +518,19 @@ TEST(SimCamera, PortableSensorChainGivesTheSameBytesAsTheVectorOne) {
 }
 
 // Where the CPU has AVX-512, rows without labels render 16 rays at a time and run the sensor
-// chain 16 pixels at a time; the same float and integer operations as the 4-lane SSE2 code,
-// so every combination (AVX-512 render and/or sensor, VBMI or SSSE3 byte packing, SSE2/SSSE3,
-// portable) must give the same
-// bytes: over 60 seeded random layouts (walls, band, goal box, shadows, the ball anywhere, also
-// inside the goal or behind the lens) per effect variant, and the layouts of the test above.
+// chain 16 pixels at a time; the same float and integer operations as the 4-lane SSE2 code, so
+// every combination (AVX-512 render and/or sensor, VBMI or SSSE3 byte packing, SSE2/SSSE3,
+// portable) must give the same bytes: over 60 seeded random layouts (walls, band, goal box,
+// shadows, the ball anywhere, also inside the goal or behind the lens) per effect variant
+// (render_scale 2 among them), and the layouts of the test above.
 TEST(SimCamera, Avx512PathsGiveTheSameBytesAsTheSse2Ones) {
     if (!SimCamera::cpu_has_avx512()) GTEST_SKIP() << "this CPU has no AVX-512";
     World w(WorldConfig{});
     hal::sim::Rng rng(2024);
-    for (int variant = 0; variant < 7; ++variant) {
+    for (int variant = 0; variant < 8; ++variant) {
         CameraSimConfig c;
         c.seed = 9 + variant;
+        if (variant == 7) c.render_scale = 2;  // 16-ray rows of 80; the sensor keeps SSE2 there
         if (variant == 1) c = clean();
         if (variant == 2) c.yuyv_chroma = false;
         if (variant == 3) c.gain = 3.0;
