@@ -478,7 +478,11 @@ std::uint32_t Renderer::row_impl(const Plan& p, int v, float* R, float* Gc, floa
                     const i4 into_goal = out & goal;
                     if (vec::any(into_goal)) {
                         const i4 gfloor = has_floor ? (fx <= X + D) & (vec::vabs(fy) <= G) : i4{0, 0, 0, 0};
-                        const f4 gx = sel(gfloor, fx, splat(0.0f)), gy = sel(gfloor, fy, splat(0.0f));
+                        // Lanes not into the goal look up the map's centre: their floor point
+                        // can lie far outside the map (near-horizontal rays), and the result
+                        // is not used.
+                        const i4 gmap = gfloor & into_goal;
+                        const f4 gx = sel(gmap, fx, splat(0.0f)), gy = sel(gmap, fy, splat(0.0f));
                         const f4 ef = floor_e((gx + X) * inv_cell, (gy + Y) * inv_cell, gx, gy, true);
                         const f4 tb = (X + D - p.Lx) / dxw;
                         const f4 yb = p.Ly + dyw * tb;
@@ -799,7 +803,8 @@ std::uint32_t Renderer::row_avx512(const Plan& p, int v, float* R, float* Gc, fl
                 const K into_goal = out & goal;
                 if (into_goal) {
                     const K gfloor = has_floor ? K(le(fx, vXD) & le(vabs(fy), vG)) : K(0);
-                    const F gx = sel(gfloor, fx, zero), gy = sel(gfloor, fy, zero);
+                    const K gmap = gfloor & into_goal;  // as in row_impl: other lanes read the centre
+                    const F gx = sel(gmap, fx, zero), gy = sel(gmap, fy, zero);
                     const F ef = floor_e(mul(add(gx, vX), vcell), mul(add(gy, vY), vcell), gx, gy, true);
                     const F tb = _mm512_div_ps(vtb, dxw);
                     const F yb = add(vLyp, mul(dyw, tb));
