@@ -294,7 +294,7 @@ void Renderer::use_avx512(bool on) { avx512_ = on && cpu_has_avx512(); }
 std::uint32_t Renderer::render_row(const Plan& p, int v, float* R, float* Gc, float* B,
                                    std::uint8_t* lab_out, float* E, std::int32_t* M) const {
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (avx512_ && !lab_out && E && M) return row_avx512(p, v, R, Gc, B, E, M);
+    if (avx512_ && E && M) return row_avx512(p, v, R, Gc, B, lab_out, E, M);
 #endif
     return lab_out ? row_impl<true>(p, v, R, Gc, B, lab_out, E, M)
                    : row_impl<false>(p, v, R, Gc, B, nullptr, E, M);
@@ -633,7 +633,7 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
 
 }  // namespace hal::sim
 
-// The 16-lane AVX-512 row (rows without labels, light and material handed over): the same
+// The 16-lane AVX-512 row (light and material handed over; labels if asked): the same
 // float operations, in the same order, as row_impl's four lanes, so the same bits; only the
 // lane count differs. Compiled for AVX-512 in this region only and called only after
 // cpu_has_avx512(); no library template is instantiated in here (its out-of-line copy could
@@ -650,8 +650,8 @@ void Renderer::render(const SceneState& s, Radiance& out, LabelImage* labels) co
 #pragma GCC diagnostic ignored "-Wuninitialized"
 namespace hal::sim {
 
-std::uint32_t Renderer::row_avx512(const Plan& p, int v, float* R, float* Gc, float* B, float* E,
-                                   std::int32_t* M) const {
+std::uint32_t Renderer::row_avx512(const Plan& p, int v, float* R, float* Gc, float* B,
+                                   std::uint8_t* lab_out, float* E, std::int32_t* M) const {
     typedef __m512 F;
     typedef __mmask16 K;
     const FieldConfig& fc = w_.field;
@@ -709,7 +709,10 @@ std::uint32_t Renderer::row_avx512(const Plan& p, int v, float* R, float* Gc, fl
     const int rgb_lo = ball_row ? (p.bu0 & ~7) : W;
     const int rgb_hi = ball_row ? (p.bu1 | 7) : -1;
     alignas(64) float t_row[vision::kCaptureWidth];
+    // Labels (lab_out not null): one byte per lane, the 4-lane row's bits.
+    const __m512i line_bit = _mm512_set1_epi32(vision::kLine), goal_bit = _mm512_set1_epi32(vision::kGoal);
     if (rs.row_inside) {
+        if (lab_out) std::memset(lab_out, 0, static_cast<std::size_t>(W));
         auto put_floor = [&](int u0, F e) {
             _mm512_storeu_ps(E + u0, e);
             _mm512_storeu_si512(M + u0, _mm512_setzero_si512());
@@ -760,7 +763,7 @@ std::uint32_t Renderer::row_avx512(const Plan& p, int v, float* R, float* Gc, fl
             const F uf = add(bc(static_cast<float>(u0)), lane);
             const F fx = add(vfx0, mul(uf, vfdx)), fy = add(vfy0, mul(uf, vfdy));
             F lr = zero, lg = zero, lb = zero, t = vtf, light = zero;
-            __m512i mat = _mm512_setzero_si512();
+            __m512i mat = _mm512_setzero_si512(), lab = _mm512_setzero_si512();
             const bool rgb = u0 + 15 >= rgb_lo && u0 <= rgb_hi;
             const K inside = has_floor ? K(le(vabs(fx), vX) & le(vabs(fy), vY)) : K(0);
             if (inside) {
@@ -800,6 +803,7 @@ std::uint32_t Renderer::row_avx512(const Plan& p, int v, float* R, float* Gc, fl
                 light = sel(out, wl, light);
                 mat = seli(out, wm, mat);
                 t = sel(out, tw, t);
+                lab = _mm512_maskz_mov_epi32(out & static_cast<K>(~sky) & band, line_bit);
                 const K into_goal = out & goal;
                 if (into_goal) {
                     const K gfloor = has_floor ? K(le(fx, vXD) & le(vabs(fy), vG)) : K(0);
@@ -823,8 +827,10 @@ std::uint32_t Renderer::row_avx512(const Plan& p, int v, float* R, float* Gc, fl
                     light = sel(into_goal, sel(gfloor, ef, sel(gsky, v08, eb)), light);
                     mat = seli(into_goal, seli(gfloor, mfloor, seli(gsky, msky, mgoal)), mat);
                     t = sel(into_goal, sel(gfloor, vtf, tg), t);
+                    lab = _mm512_mask_mov_epi32(lab, into_goal, _mm512_maskz_mov_epi32(static_cast<K>(~(gfloor | gsky)), goal_bit));
                 }
             }
+            if (lab_out) _mm_storeu_si128(reinterpret_cast<__m128i*>(lab_out + u0), _mm512_cvtepi32_epi8(lab));
             if (rgb) {
                 _mm512_storeu_ps(R + u0, lr);
                 _mm512_storeu_ps(Gc + u0, lg);
@@ -883,6 +889,7 @@ std::uint32_t Renderer::row_avx512(const Plan& p, int v, float* R, float* Gc, fl
         _mm512_mask_storeu_ps(R + u0, hit, br);
         _mm512_mask_storeu_ps(Gc + u0, hit, bg);
         _mm512_mask_storeu_ps(B + u0, hit, bb);
+        if (lab_out) _mm_mask_storeu_epi8(lab_out + u0, hit, _mm_set1_epi8(static_cast<char>(vision::kBall)));
         if (hit & 0xFF) groups &= ~(1u << (u0 / 8));
         if (hit & 0xFF00) groups &= ~(1u << (u0 / 8 + 1));
     }

@@ -111,8 +111,8 @@ public:
     // or half of it with render_scale 2); labels (full capture size) may be null.
     void render(const SceneState& s, Radiance& out, LabelImage* labels) const;
 
-    // Whether render_row() takes the 16-lane AVX-512 path where it can (rows without labels,
-    // with light and material handed over). On by default when the CPU has AVX-512 F/BW/DQ/VL;
+    // Whether render_row() takes the 16-lane AVX-512 path where it can (rows with light and
+    // material handed over, with or without labels). On by default when the CPU has AVX-512 F/BW/DQ/VL;
     // tests turn it off to compare (both paths give the same floats). Asking for it on a CPU
     // without it leaves it off.
     void use_avx512(bool on);
@@ -137,8 +137,8 @@ private:
         bool has_floor, row_inside, shadow_row, ball_row;
     };
     RowSetup setup_row(const Plan& p, int v) const;
-    std::uint32_t row_avx512(const Plan& p, int v, float* r, float* g, float* b, float* e,
-                             std::int32_t* m) const;
+    std::uint32_t row_avx512(const Plan& p, int v, float* r, float* g, float* b, std::uint8_t* lab,
+                             float* e, std::int32_t* m) const;
     template <bool kLabels>
     std::uint32_t row_impl(const Plan& p, int v, float* r, float* g, float* b, std::uint8_t* lab,
                            float* e, std::int32_t* m) const;

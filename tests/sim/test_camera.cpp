@@ -517,12 +517,12 @@ TEST(SimCamera, PortableSensorChainGivesTheSameBytesAsTheVectorOne) {
     }
 }
 
-// Where the CPU has AVX-512, rows without labels render 16 rays at a time and run the sensor
-// chain 16 pixels at a time; the same float and integer operations as the 4-lane SSE2 code, so
-// every combination (AVX-512 render and/or sensor, VBMI or SSSE3 byte packing, SSE2/SSSE3,
-// portable) must give the same bytes: over 60 seeded random layouts (walls, band, goal box,
-// shadows, the ball anywhere, also inside the goal or behind the lens) per effect variant
-// (render_scale 2 among them), and the layouts of the test above.
+// Where the CPU has AVX-512, rows render 16 rays at a time and run the sensor chain 16 pixels
+// at a time; the same float and integer operations as the 4-lane SSE2 code, so every
+// combination (AVX-512 render and/or sensor, VBMI or SSSE3 byte packing, SSE2/SSSE3, portable)
+// must give the same bytes, and the same labels: over 60 seeded random layouts (walls, band,
+// goal box, shadows, the ball anywhere, also inside the goal or behind the lens) per effect
+// variant (render_scale 2 among them), and the layouts of the test above.
 TEST(SimCamera, Avx512PathsGiveTheSameBytesAsTheSse2Ones) {
     if (!SimCamera::cpu_has_avx512()) GTEST_SKIP() << "this CPU has no AVX-512";
     World w(WorldConfig{});
@@ -580,6 +580,14 @@ TEST(SimCamera, Avx512PathsGiveTheSameBytesAsTheSse2Ones) {
                 << "AVX-512 render + sensor, variant " << variant << " scene " << k;
             ASSERT_EQ(std::memcmp(fk.image.px, fe.image.px, sizeof fe.image.px), 0)
                 << "AVX-512 with SSSE3 packing, variant " << variant << " scene " << k;
+            // With labels: the same frame, and the same label image from both row paths.
+            LabelImage lb, le;
+            both.render_scene(s, k, k * 58'824, fb, &lb);
+            sse.render_scene(s, k, k * 58'824, fe, &le);
+            ASSERT_EQ(std::memcmp(fb.image.px, fp.image.px, sizeof fb.image.px), 0)
+                << "AVX-512 with labels, variant " << variant << " scene " << k;
+            ASSERT_EQ(std::memcmp(lb.px, le.px, sizeof lb.px), 0)
+                << "AVX-512 labels, variant " << variant << " scene " << k;
         }
     }
 }
