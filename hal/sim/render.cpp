@@ -1,5 +1,6 @@
 // Ray casting of floor, walls with the purple band, the goal box and the shaded ball, four
-// rays at a time with selects instead of branches.
+// rays at a time with selects instead of branches (sixteen on a CPU with AVX-512: the same
+// operations, see row_avx512 at the end).
 #include "hal/sim/render.hpp"
 
 #include <algorithm>

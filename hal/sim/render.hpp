@@ -1,7 +1,7 @@
 // Ray-cast renderer of the simulated field for one camera model. Along an image row the rays'
 // directions are linear in the column (a pinhole row is a plane through the lens), so a row
-// costs a few per-row constants and then four rays at a time in vector registers; nothing
-// is allocated per frame.
+// costs a few per-row constants and then four rays at a time in vector registers (sixteen
+// with AVX-512, chosen at run time); nothing is allocated per frame.
 #pragma once
 #include <algorithm>
 #include <cstdint>

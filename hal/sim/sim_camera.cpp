@@ -1,5 +1,6 @@
 // Simulated camera: frame clock and latency over the World's history, then the sensor chain
-// (gain, vignetting, gamma, noise, YUYV chroma) on the rendered radiance.
+// (gain, vignetting, gamma, noise, YUYV chroma) on the rendered radiance: SSE2 (SSSE3 packing),
+// 16/32-lane AVX-512 chosen at run time, or plain C++ elsewhere, all giving the same bytes.
 #include "hal/sim/sim_camera.hpp"
 
 #include <algorithm>
