@@ -4,16 +4,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace hal::sim {
 namespace {
 
-constexpr int kWalls = 8;
+using world_geometry::Capsule;
+using world_geometry::Rect;
+using world_geometry::RobotShape;
+using world_geometry::Seg;
+constexpr int kWalls = World::kWalls;
 constexpr int kSlipEvery = 10;  // physics steps per slip update
-struct Seg {
-    double x0, y0, x1, y1;
-};
+// Margin of the bounding tests that skip an exact distance test: far above the rounding of the
+// few operations between the bound and the exact figure, far below anything physical.
+constexpr double kBoundMargin_cm = 1e-6;
 
 // The enclosure as segments: side walls, back wall, the end wall either side of the mouth and
 // the goal box (two sides and the back).
@@ -44,20 +49,6 @@ bool inside_region(const FieldConfig& f, double x, double y) {
     if (std::fabs(x) <= X && std::fabs(y) <= Y) return true;
     return x >= X && x <= X + f.goal_depth_cm && std::fabs(y) <= G;
 }
-
-// Robot-frame shapes of body and fork.
-struct Rect {
-    double x0, y0, x1, y1;
-};
-struct Capsule {
-    double x0, y0, x1, y1, radius;
-};
-struct RobotShape {
-    Rect rects[2];       // body, backstop pad
-    Capsule caps[4];     // left straight, left flare, right straight, right flare
-    double pocket_x;     // held ball centre
-    double tip_x, tip_y; // outer corner of a prong tip (mirror for the other)
-};
 
 RobotShape robot_shape(const WorldConfig& c) {
     const RobotConfig& r = c.robot;
@@ -126,17 +117,20 @@ double capsule_distance(const Capsule& c, double px, double py, double& nx, doub
     return d - c.radius;
 }
 
-void to_robot(const Pose2& p, double x, double y, double& rx, double& ry) {
-    const double c = std::cos(p.theta_rad), s = std::sin(p.theta_rad);
+// c, s: cos and sin of p.theta_rad.
+void to_robot(const Pose2& p, double c, double s, double x, double y, double& rx, double& ry) {
     const double dx = x - p.x_cm, dy = y - p.y_cm;
     rx = c * dx + s * dy;
     ry = -s * dx + c * dy;
 }
 
-void to_world(const Pose2& p, double rx, double ry, double& x, double& y) {
-    const double c = std::cos(p.theta_rad), s = std::sin(p.theta_rad);
+void to_world(const Pose2& p, double c, double s, double rx, double ry, double& x, double& y) {
     x = p.x_cm + c * rx - s * ry;
     y = p.y_cm + s * rx + c * ry;
+}
+
+void to_robot(const Pose2& p, double x, double y, double& rx, double& ry) {
+    to_robot(p, std::cos(p.theta_rad), std::sin(p.theta_rad), x, y, rx, ry);
 }
 
 double wrap_angle(double a) {
@@ -152,7 +146,89 @@ World::World(const WorldConfig& cfg) : cfg_(cfg) {
     sc.world = cfg;
     char buf[256];
     if (const char* err = check_config(sc, buf, sizeof buf)) throw std::invalid_argument(err);
+    // The invariants, by the same expressions robot_fits / ball_robot / robot_step evaluated per
+    // call (so the same bits).
+    shape_ = robot_shape(cfg_);
+    wall_segments(cfg_.field, walls_);
+    for (int k = 0; k < kWalls; ++k) {
+        wall_along_x_[k] = walls_[k].y0 == walls_[k].y1;
+        wall_along_y_[k] = walls_[k].x0 == walls_[k].x1;
+    }
+    {
+        const Rect& b = shape_.rects[0];
+        const double pts[6][2] = {{b.x0, b.y0}, {b.x0, b.y1}, {b.x1, b.y0},
+                                  {b.x1, b.y1}, {shape_.tip_x, shape_.tip_y}, {shape_.tip_x, -shape_.tip_y}};
+        double reach2 = 0;
+        for (const auto& q : pts) reach2 = std::max(reach2, q[0] * q[0] + q[1] * q[1]);
+        fit_reach2_ = reach2;
+        const double G = cfg_.field.goal_width_cm / 2;
+        fit_post_clear2_ = reach2 + 2 * std::sqrt(reach2) * G + G * G;
+        // A corner is at most sqrt(reach2) from the centre (|c|, |s| <= 1 and c^2 + s^2 = 1 up
+        // to rounding): with the centre this far inside, all six are inside the field.
+        const double reach = std::sqrt(reach2) + kBoundMargin_cm;
+        fit_inner_x_ = cfg_.field.length_cm / 2 - reach;
+        fit_inner_y_ = cfg_.field.width_cm / 2 - reach;
+    }
+    ball_reach_ = std::hypot(shape_.tip_x, shape_.tip_y) + cfg_.ball.radius_cm;
+    {
+        const double dt = static_cast<double>(cfg_.step_us) * 1e-6;
+        const RobotConfig& r = cfg_.robot;
+        slip_phi_ = std::exp(-kSlipEvery * dt * 1e6 / static_cast<double>(r.slip_tau_us));
+        slip_k_ = r.slip_sigma * std::sqrt(1 - slip_phi_ * slip_phi_);
+    }
+    for (int i = 0; i < kTrigMemo; ++i) {
+        const double a = 0.0;
+        std::memcpy(&trig_key_[i], &a, sizeof a);
+        trig_c_[i] = std::cos(a);
+        trig_s_[i] = std::sin(a);
+    }
     reset(cfg.seed, 0);
+}
+
+void World::cos_sin(double a, double& c, double& s) const {
+    std::uint64_t key;
+    std::memcpy(&key, &a, sizeof a);
+    for (int i = 0; i < kTrigMemo; ++i)
+        if (trig_key_[i] == key) {
+            c = trig_c_[i];
+            s = trig_s_[i];
+            return;
+        }
+    c = std::cos(a);
+    s = std::sin(a);
+    trig_key_[trig_next_] = key;
+    trig_c_[trig_next_] = c;
+    trig_s_[trig_next_] = s;
+    trig_next_ = (trig_next_ + 1) % kTrigMemo;
+}
+
+bool World::fits(const Pose2& p) const {
+    const FieldConfig& f = cfg_.field;
+    double cs = 0, sn = 0;
+    bool have_trig = false;
+    if (!(std::fabs(p.x_cm) <= fit_inner_x_ && std::fabs(p.y_cm) <= fit_inner_y_)) {
+        const Rect& b = shape_.rects[0];
+        const double pts[6][2] = {{b.x0, b.y0}, {b.x0, b.y1}, {b.x1, b.y0},
+                                  {b.x1, b.y1}, {shape_.tip_x, shape_.tip_y}, {shape_.tip_x, -shape_.tip_y}};
+        cos_sin(p.theta_rad, cs, sn);
+        have_trig = true;
+        for (const auto& q : pts) {
+            const double x = p.x_cm + cs * q[0] - sn * q[1], y = p.y_cm + sn * q[0] + cs * q[1];
+            if (!inside_region(f, x, y)) return false;
+        }
+    }
+    const double X = f.length_cm / 2, G = f.goal_width_cm / 2;
+    if ((p.x_cm - X) * (p.x_cm - X) > fit_post_clear2_) return true;
+    if (!have_trig) cos_sin(p.theta_rad, cs, sn);
+    for (double py : {G, -G}) {
+        double rx, ry, nx, ny, qx, qy;
+        to_robot(p, cs, sn, X, py, rx, ry);
+        for (const Rect& r : shape_.rects)
+            if (rect_distance(r, rx, ry, nx, ny, qx, qy) < 0) return false;
+        for (const Capsule& cp : shape_.caps)
+            if (capsule_distance(cp, rx, ry, nx, ny, qx, qy) < 0) return false;
+    }
+    return true;
 }
 
 double World::pocket_x_cm(const WorldConfig& c) { return robot_shape(c).pocket_x; }
@@ -401,10 +477,8 @@ void World::robot_step(double dt, Pose2& next, bool& blocked) {
     const double vl = v_ - w_ * b / 2, vr = v_ + w_ * b / 2;
     if (r.slip_sigma > 0 && step_index_ % kSlipEvery == 0) {
         // Slip wanders slowly (tau ~ 0.5 s): drawing it every few steps is enough.
-        const double phi = std::exp(-kSlipEvery * dt * 1e6 / static_cast<double>(r.slip_tau_us));
-        const double k = r.slip_sigma * std::sqrt(1 - phi * phi);
-        slip_l_ = slip_l_ * phi + k * rng_.normal();
-        slip_r_ = slip_r_ * phi + k * rng_.normal();
+        slip_l_ = slip_l_ * slip_phi_ + slip_k_ * rng_.normal();
+        slip_r_ = slip_r_ * slip_phi_ + slip_k_ * rng_.normal();
     }
     const double gl = vl * (1 - slip_l_), gr = vr * (1 - slip_r_);
     const double ds = 0.5 * (gl + gr) * dt, dth = (gr - gl) / b * dt;
@@ -412,8 +486,10 @@ void World::robot_step(double dt, Pose2& next, bool& blocked) {
     auto moved = [&](double d, double a) {
         Pose2 p = pose_;
         const double mid = p.theta_rad + a / 2;
-        p.x_cm += d * std::cos(mid);
-        p.y_cm += d * std::sin(mid);
+        double c, s;
+        cos_sin(mid, c, s);
+        p.x_cm += d * c;
+        p.y_cm += d * s;
         p.theta_rad = wrap_angle(p.theta_rad + a);
         return p;
     };
@@ -422,17 +498,17 @@ void World::robot_step(double dt, Pose2& next, bool& blocked) {
     stall_l_ = stall_r_ = false;
     next = moved(ds, dth);
     if (ds == 0 && dth == 0) return;
-    if (robot_fits(cfg_, next)) return;
+    if (fits(next)) return;
 
     // Against a wall: keep what part of the motion still fits; the wheels that cannot turn stall.
     blocked = true;
     const Pose2 rot_only = moved(0, dth), trans_only = moved(ds, 0);
-    if (dth != 0 && robot_fits(cfg_, rot_only)) {
+    if (dth != 0 && fits(rot_only)) {
         next = rot_only;
         v_ = 0;
         enc_l_cm_s_ = -w_ * b / 2;
         enc_r_cm_s_ = w_ * b / 2;
-    } else if (ds != 0 && robot_fits(cfg_, trans_only)) {
+    } else if (ds != 0 && fits(trans_only)) {
         next = trans_only;
         w_ = 0;
         enc_l_cm_s_ = enc_r_cm_s_ = v_;
@@ -450,12 +526,15 @@ void World::robot_step(double dt, Pose2& next, bool& blocked) {
 bool World::ball_hits_wall(double x, double y, double tol) const {
     const double r = cfg_.ball.radius_cm;
     if (std::fabs(x) < cfg_.field.length_cm / 2 - r && std::fabs(y) < cfg_.field.width_cm / 2 - r) return false;
-    Seg segs[kWalls];
-    wall_segments(cfg_.field, segs);
-    for (const Seg& s : segs) {
+    const double lim = cfg_.ball.radius_cm - tol;
+    for (int k = 0; k < kWalls; ++k) {
+        const Seg& s = walls_[k];
+        // The distance to an axis-parallel segment is at least the offset across it.
+        if (wall_along_x_[k] && std::fabs(y - s.y0) > lim + kBoundMargin_cm) continue;
+        if (wall_along_y_[k] && std::fabs(x - s.x0) > lim + kBoundMargin_cm) continue;
         double qx, qy;
         closest_on_segment(s, x, y, qx, qy);
-        if (std::hypot(x - qx, y - qy) < cfg_.ball.radius_cm - tol) return true;
+        if (std::hypot(x - qx, y - qy) < lim) return true;
     }
     return false;
 }
@@ -463,10 +542,11 @@ bool World::ball_hits_wall(double x, double y, double tol) const {
 void World::ball_walls(double& x, double& y, double& vx, double& vy, double e_wall) const {
     const double r = cfg_.ball.radius_cm;
     if (std::fabs(x) < cfg_.field.length_cm / 2 - r && std::fabs(y) < cfg_.field.width_cm / 2 - r) return;
-    Seg segs[kWalls];
-    wall_segments(cfg_.field, segs);
     for (int k = 0; k < kWalls; ++k) {
-        const Seg& s = segs[k];
+        const Seg& s = walls_[k];
+        // The distance to an axis-parallel segment is at least the offset across it.
+        if (wall_along_x_[k] && std::fabs(y - s.y0) > r + kBoundMargin_cm) continue;
+        if (wall_along_y_[k] && std::fabs(x - s.x0) > r + kBoundMargin_cm) continue;
         const double e = k >= 5 ? cfg_.field.goal_restitution : e_wall;
         double qx, qy;
         closest_on_segment(s, x, y, qx, qy);
@@ -486,12 +566,13 @@ void World::ball_walls(double& x, double& y, double& vx, double& vy, double e_wa
 
 bool World::ball_robot(const Pose2& p, double v, double w, double& x, double& y, double& vx,
                        double& vy) const {
-    const RobotShape s = robot_shape(cfg_);
+    const RobotShape& s = shape_;
     const double r = cfg_.ball.radius_cm, e = cfg_.robot.restitution;
     // Nothing to do beyond the robot's reach (fork tips are its farthest points).
-    const double reach = std::hypot(s.tip_x, s.tip_y) + r;
+    const double reach = ball_reach_;
     if ((x - p.x_cm) * (x - p.x_cm) + (y - p.y_cm) * (y - p.y_cm) > reach * reach) return false;
-    const double c = std::cos(p.theta_rad), sn = std::sin(p.theta_rad);
+    double c, sn;
+    cos_sin(p.theta_rad, c, sn);
     bool contact = false;
     auto resolve = [&](double dist, double nx, double ny, double qx, double qy) {
         if (dist >= r) return;
@@ -500,7 +581,7 @@ bool World::ball_robot(const Pose2& p, double v, double w, double& x, double& y,
         x += nwx * (r - dist);
         y += nwy * (r - dist);
         double qwx, qwy;
-        to_world(p, qx, qy, qwx, qwy);
+        to_world(p, c, sn, qx, qy, qwx, qwy);
         const double svx = v * c - w * (qwy - p.y_cm), svy = v * sn + w * (qwx - p.x_cm);
         const double vn = (vx - svx) * nwx + (vy - svy) * nwy;
         if (vn < 0) {
@@ -510,13 +591,13 @@ bool World::ball_robot(const Pose2& p, double v, double w, double& x, double& y,
     };
     for (const Rect& rc : s.rects) {
         double rx, ry, nx, ny, qx, qy;
-        to_robot(p, x, y, rx, ry);
+        to_robot(p, c, sn, x, y, rx, ry);
         const double d = rect_distance(rc, rx, ry, nx, ny, qx, qy);
         resolve(d, nx, ny, qx, qy);
     }
     for (const Capsule& cp : s.caps) {
         double rx, ry, nx, ny, qx, qy;
-        to_robot(p, x, y, rx, ry);
+        to_robot(p, c, sn, x, y, rx, ry);
         const double d = capsule_distance(cp, rx, ry, nx, ny, qx, qy);
         resolve(d, nx, ny, qx, qy);
     }
@@ -525,13 +606,19 @@ bool World::ball_robot(const Pose2& p, double v, double w, double& x, double& y,
 
 void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& blocked) {
     const RobotConfig& rc = cfg_.robot;
-    const double pocket = pocket_x_cm(cfg_);
+    const double pocket = shape_.pocket_x;
     const double half_play = rc.fork_slot_cm / 2 - cfg_.ball.radius_cm;
     auto pocket_velocity = [&](const Pose2& p, double& vx, double& vy) {
-        double px, py;
-        to_world(p, pocket, held_y_, px, py);
-        vx = v_ * std::cos(p.theta_rad) - w_ * (py - p.y_cm);
-        vy = v_ * std::sin(p.theta_rad) + w_ * (px - p.x_cm);
+        double px, py, c, s;
+        cos_sin(p.theta_rad, c, s);
+        to_world(p, c, s, pocket, held_y_, px, py);
+        vx = v_ * c - w_ * (py - p.y_cm);
+        vy = v_ * s + w_ * (px - p.x_cm);
+    };
+    auto pocket_at = [&](const Pose2& p, double y, double& px, double& py) {
+        double c, s;
+        cos_sin(p.theta_rad, c, s);
+        to_world(p, c, s, pocket, y, px, py);
     };
 
     if (held_) {
@@ -541,7 +628,7 @@ void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& block
         const double a_fwd = (v_ - truth_.trans_cm_s) / dt;
         const double pull = w_ * w_ * pocket + std::max(0.0, -a_fwd);
         double px, py;
-        to_world(pose, pocket, held_y_, px, py);
+        pocket_at(pose, held_y_, px, py);
         if (ball_hits_wall(px, py, 0.05)) {
             // The ball is pinned between fork and wall: the robot cannot move that way.
             pose = old_pose;
@@ -549,7 +636,7 @@ void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& block
             enc_l_cm_s_ = enc_r_cm_s_ = 0;
             stall_l_ = stall_r_ = true;
             blocked = true;
-            to_world(pose, pocket, held_y_, px, py);
+            pocket_at(pose, held_y_, px, py);
         }
         const double pocket_speed = std::hypot(truth_.trans_cm_s, truth_.rot_rad_s * pocket);
         if (pull > rc.hold_accel_cm_s2 && pocket_speed >= rc.release_speed_cm_s) {
@@ -557,7 +644,8 @@ void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& block
             capture_armed_ = false;  // not again until it has left the pocket
             // Leaves with the pocket's velocity before this step's change of speed.
             const double tv = truth_.trans_cm_s, tw = truth_.rot_rad_s;
-            const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
+            double c, s;
+            cos_sin(pose.theta_rad, c, s);
             bvx_ = tv * c - tw * (py - pose.y_cm);
             bvy_ = tv * s + tw * (px - pose.x_cm);
         } else {
@@ -568,8 +656,10 @@ void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& block
         return;
     }
 
-    const double speed = std::hypot(bvx_, bvy_);
     const double dec = cfg_.ball.rolling_decel_cm_s2 * dt;
+    // A ball at rest: hypot would give 0 <= dec (dec >= 0, check_config) and the branch below
+    // the same +0 speeds.
+    const double speed = bvx_ == 0 && bvy_ == 0 ? 0.0 : std::hypot(bvx_, bvy_);
     if (speed <= dec) {
         bvx_ = bvy_ = 0;
     } else {
@@ -601,8 +691,9 @@ void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& block
         ball_robot(pose, 0, 0, bx_, by_, bvx_, bvy_);
     }
 
-    double rx, ry;
-    to_robot(pose, bx_, by_, rx, ry);
+    double rx, ry, pc, ps;
+    cos_sin(pose.theta_rad, pc, ps);
+    to_robot(pose, pc, ps, bx_, by_, rx, ry);
     const bool in_pocket = std::fabs(rx - pocket) <= 1.0 && std::fabs(ry) <= half_play + 0.5;
     if (!in_pocket) capture_armed_ = true;
     if (in_pocket && capture_armed_) {
@@ -611,7 +702,7 @@ void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& block
         pocket_velocity(pose, pvx, pvy);
         if (std::hypot(bvx_ - pvx, bvy_ - pvy) < rc.capture_speed_cm_s) {
             held_ = true;
-            to_world(pose, pocket, held_y_, bx_, by_);
+            to_world(pose, pc, ps, pocket, held_y_, bx_, by_);
             bvx_ = pvx;
             bvy_ = pvy;
         }

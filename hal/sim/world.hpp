@@ -10,6 +10,26 @@
 
 namespace hal::sim {
 
+// Field and robot geometry in the form the physics step uses (world.cpp builds them).
+namespace world_geometry {
+struct Seg {
+    double x0, y0, x1, y1;
+};
+struct Rect {
+    double x0, y0, x1, y1;
+};
+struct Capsule {
+    double x0, y0, x1, y1, radius;
+};
+// Robot-frame shapes of body and fork.
+struct RobotShape {
+    Rect rects[2];       // body, backstop pad
+    Capsule caps[4];     // left straight, left flare, right straight, right flare
+    double pocket_x;     // held ball centre
+    double tip_x, tip_y; // outer corner of a prong tip (mirror for the other)
+};
+}  // namespace world_geometry
+
 struct Pose2 {
     double x_cm = 0, y_cm = 0, theta_rad = 0;
 };
@@ -55,6 +75,7 @@ class World {
 public:
     static constexpr int kHistory = 1024;      // samples kept (1.024 s at 1 ms steps)
     static constexpr int kPendingCommands = 16;
+    static constexpr int kWalls = 8;           // segments of the enclosure (walls, goal box)
 
     // Throws std::invalid_argument (init time only) when check_config() rejects cfg.
     explicit World(const WorldConfig& cfg);
@@ -94,8 +115,14 @@ private:
         Micros t_us;
         double v, w;
     };
+    static constexpr int kTrigMemo = 4;
     void step();
     void record();
+    // cos and sin of a, remembered for the last few angles (bit-equal input, so the same bits
+    // as calling std::cos / std::sin): a step asks for the same heading several times.
+    void cos_sin(double a, double& c, double& s) const;
+    // robot_fits() for this world's config with its invariants precomputed (same result).
+    bool fits(const Pose2& p) const;
     void robot_step(double dt, Pose2& next, bool& blocked_out);
     void ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& blocked);
     void ball_walls(double& x, double& y, double& vx, double& vy, double e) const;
@@ -106,6 +133,18 @@ private:
     void update_goal();
 
     WorldConfig cfg_;
+    // Invariants of cfg_, computed once by the same expressions the per-step code used.
+    world_geometry::RobotShape shape_;
+    world_geometry::Seg walls_[kWalls];
+    bool wall_along_x_[kWalls], wall_along_y_[kWalls];  // axis-parallel segments
+    double fit_reach2_ = 0;       // robot_fits: squared reach of body corners and fork tips
+    double fit_post_clear2_ = 0;  // robot_fits: beyond this squared x distance no goal post reaches
+    double fit_inner_x_ = 0, fit_inner_y_ = 0;  // centre within these: every corner inside
+    double ball_reach_ = 0;       // ball_robot: no contact farther than this from the centre
+    double slip_phi_ = 0, slip_k_ = 0;  // slip process per update
+    mutable std::uint64_t trig_key_[kTrigMemo];
+    mutable double trig_c_[kTrigMemo], trig_s_[kTrigMemo];
+    mutable int trig_next_ = 0;
     Rng rng_;
     Micros now_ = 0;
     std::uint64_t step_index_ = 0;
