@@ -171,6 +171,16 @@ World::World(const WorldConfig& cfg) : cfg_(cfg) {
     }
     ball_reach_ = std::hypot(shape_.tip_x, shape_.tip_y) + cfg_.ball.radius_cm;
     {
+        // In the pocket needs |rx - pocket| <= 1 and |ry| <= half play + 0.5 (robot frame), so a
+        // centre distance between these (with the margin for the rotation's rounding).
+        const double half_play = cfg_.robot.fork_slot_cm / 2 - cfg_.ball.radius_cm;
+        const double near = std::max(0.0, shape_.pocket_x - 1.0 - kBoundMargin_cm);
+        const double far = std::hypot(std::fabs(shape_.pocket_x) + 1.0, std::fabs(half_play) + 0.5) +
+                           kBoundMargin_cm;
+        pocket_near2_ = near * near;
+        pocket_far2_ = far * far;
+    }
+    {
         const double dt = static_cast<double>(cfg_.step_us) * 1e-6;
         const RobotConfig& r = cfg_.robot;
         slip_phi_ = std::exp(-kSlipEvery * dt * 1e6 / static_cast<double>(r.slip_tau_us));
@@ -223,10 +233,19 @@ bool World::fits(const Pose2& p) const {
     for (double py : {G, -G}) {
         double rx, ry, nx, ny, qx, qy;
         to_robot(p, cs, sn, X, py, rx, ry);
-        for (const Rect& r : shape_.rects)
+        // rect_distance is negative only strictly inside the rect, capsule_distance only within
+        // the radius of the segment, so nothing outside their boxes (grown by the radius).
+        for (const Rect& r : shape_.rects) {
+            if (!(rx > r.x0 && rx < r.x1 && ry > r.y0 && ry < r.y1)) continue;
             if (rect_distance(r, rx, ry, nx, ny, qx, qy) < 0) return false;
-        for (const Capsule& cp : shape_.caps)
+        }
+        for (const Capsule& cp : shape_.caps) {
+            const double g = cp.radius + kBoundMargin_cm;
+            if (rx < std::min(cp.x0, cp.x1) - g || rx > std::max(cp.x0, cp.x1) + g ||
+                ry < std::min(cp.y0, cp.y1) - g || ry > std::max(cp.y0, cp.y1) + g)
+                continue;
             if (capsule_distance(cp, rx, ry, nx, ny, qx, qy) < 0) return false;
+        }
     }
     return true;
 }
@@ -542,6 +561,14 @@ bool World::ball_hits_wall(double x, double y, double tol) const {
 void World::ball_walls(double& x, double& y, double& vx, double& vy, double e_wall) const {
     const double r = cfg_.ball.radius_cm;
     if (std::fabs(x) < cfg_.field.length_cm / 2 - r && std::fabs(y) < cfg_.field.width_cm / 2 - r) return;
+    std::uint64_t key[5];
+    const double in[5] = {x, y, vx, vy, e_wall};
+    std::memcpy(key, in, sizeof key);
+    for (const WallMemo& m : wall_memo_)
+        if (m.valid && std::memcmp(m.in, key, sizeof key) == 0) {
+            x = m.out[0], y = m.out[1], vx = m.out[2], vy = m.out[3];
+            return;
+        }
     for (int k = 0; k < kWalls; ++k) {
         const Seg& s = walls_[k];
         // The distance to an axis-parallel segment is at least the offset across it.
@@ -562,6 +589,11 @@ void World::ball_walls(double& x, double& y, double& vx, double& vy, double e_wa
             vy -= (1 + e) * vn * ny;
         }
     }
+    WallMemo& m = wall_memo_[wall_memo_next_];
+    wall_memo_next_ ^= 1;
+    std::memcpy(m.in, key, sizeof key);
+    m.out[0] = x, m.out[1] = y, m.out[2] = vx, m.out[3] = vy;
+    m.valid = true;
 }
 
 bool World::ball_robot(const Pose2& p, double v, double w, double& x, double& y, double& vx,
@@ -574,6 +606,10 @@ bool World::ball_robot(const Pose2& p, double v, double w, double& x, double& y,
     double c, sn;
     cos_sin(p.theta_rad, c, sn);
     bool contact = false;
+    // The ball in the robot frame; a pure function of x, y, so redone only after a contact
+    // moved the ball.
+    double rx, ry;
+    to_robot(p, c, sn, x, y, rx, ry);
     auto resolve = [&](double dist, double nx, double ny, double qx, double qy) {
         if (dist >= r) return;
         contact = true;
@@ -588,16 +624,23 @@ bool World::ball_robot(const Pose2& p, double v, double w, double& x, double& y,
             vx -= (1 + e) * vn * nwx;
             vy -= (1 + e) * vn * nwy;
         }
-    };
-    for (const Rect& rc : s.rects) {
-        double rx, ry, nx, ny, qx, qy;
         to_robot(p, c, sn, x, y, rx, ry);
+    };
+    // A shape whose box, grown by the ball radius, does not hold the ball's centre cannot touch
+    // it: the exact distance is at least the offset outside the box, so resolve() would do nothing.
+    const double grow = r + kBoundMargin_cm;
+    for (const Rect& rc : s.rects) {
+        double nx, ny, qx, qy;
+        if (rx < rc.x0 - grow || rx > rc.x1 + grow || ry < rc.y0 - grow || ry > rc.y1 + grow) continue;
         const double d = rect_distance(rc, rx, ry, nx, ny, qx, qy);
         resolve(d, nx, ny, qx, qy);
     }
     for (const Capsule& cp : s.caps) {
-        double rx, ry, nx, ny, qx, qy;
-        to_robot(p, c, sn, x, y, rx, ry);
+        double nx, ny, qx, qy;
+        const double g = grow + cp.radius;
+        if (rx < std::min(cp.x0, cp.x1) - g || rx > std::max(cp.x0, cp.x1) + g ||
+            ry < std::min(cp.y0, cp.y1) - g || ry > std::max(cp.y0, cp.y1) + g)
+            continue;
         const double d = capsule_distance(cp, rx, ry, nx, ny, qx, qy);
         resolve(d, nx, ny, qx, qy);
     }
@@ -691,6 +734,12 @@ void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& block
         ball_robot(pose, 0, 0, bx_, by_, bvx_, bvy_);
     }
 
+    // Far from (or too near) the centre for the pocket: no rotation needed to say so.
+    const double dx = bx_ - pose.x_cm, dy = by_ - pose.y_cm, dist2 = dx * dx + dy * dy;
+    if (dist2 > pocket_far2_ || dist2 < pocket_near2_) {
+        capture_armed_ = true;
+        return;
+    }
     double rx, ry, pc, ps;
     cos_sin(pose.theta_rad, pc, ps);
     to_robot(pose, pc, ps, bx_, by_, rx, ry);

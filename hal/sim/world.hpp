@@ -142,6 +142,16 @@ private:
     double fit_inner_x_ = 0, fit_inner_y_ = 0;  // centre within these: every corner inside
     double ball_reach_ = 0;       // ball_robot: no contact farther than this from the centre
     double slip_phi_ = 0, slip_k_ = 0;  // slip process per update
+    double pocket_near2_ = 0, pocket_far2_ = 0;  // squared centre distances bracketing the pocket
+    // ball_walls near a wall is a pure function of (x, y, vx, vy, e): a ball at rest against a
+    // wall asks it the same question every step. Inputs and results of the last two calls.
+    struct WallMemo {
+        std::uint64_t in[5];
+        double out[4];
+        bool valid;
+    };
+    mutable WallMemo wall_memo_[2] = {};
+    mutable int wall_memo_next_ = 0;
     mutable std::uint64_t trig_key_[kTrigMemo];
     mutable double trig_c_[kTrigMemo], trig_s_[kTrigMemo];
     mutable int trig_next_ = 0;
