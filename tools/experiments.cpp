@@ -362,8 +362,11 @@ int main(int argc, char** argv) {
             if (got <= 0) { std::fprintf(stderr, "experiments: worker %d died\n", w); return 1; }
             in.got += static_cast<std::size_t>(got);
             if (in.got < sizeof(fw::TrialResult)) continue;
-            const int slot = in.r->spec.index - 1;
-            if (slot < 0 || slot >= n) { std::fprintf(stderr, "experiments: worker %d sent trial %d\n", w, slot + 1); return 1; }
+            // The result's slot: its spec's place in this run (with --only that is not index - 1).
+            int slot = -1;
+            for (int i = 0; i < n && slot < 0; ++i)
+                if (specs[static_cast<std::size_t>(i)].index == in.r->spec.index) slot = i;
+            if (slot < 0) { std::fprintf(stderr, "experiments: worker %d sent trial %d\n", w, in.r->spec.index); return 1; }
             results[static_cast<std::size_t>(slot)] = *in.r;
             in.got = 0;
             ++done;
