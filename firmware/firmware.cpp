@@ -16,6 +16,7 @@ bool Firmware::init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, 
     bb_.base = &base;
     bb_.percept = vision::Percept{};
     bb_.command = behaviors::MotionCommand{};
+    bb_.base_state = hal::BaseState{};  // a re-init must not see the last run's odometry
     bb_.faults = FaultCounts{};
     bb_.telemetry = Telemetry{};
 
