@@ -31,6 +31,19 @@ struct LineFeatures {
     float ic_radius = 0;     // inner_circle radius (not used by the thesis tree)
 };
 
+// Where the wall band is on the floor, column by column: for each sampled image column that the
+// wall-line region(s) cross, the band's centre (middle of its top and bottom pixel in that
+// column) located on the plane at the band's height, as a point in the robot frame (x forward,
+// y left, cm, origin at the centre of rotation). Ordered by column, left to right. A column
+// whose band touches the image's top or bottom border is left out (its middle is not the band's).
+struct WallProfile {
+    static constexpr int kCapacity = 80;  // one sample per work column at the default 80 x 60
+    std::int16_t n = 0;
+    std::int16_t col[kCapacity] = {};     // work-image column of each sample
+    float x_cm[kCapacity] = {};
+    float y_cm[kCapacity] = {};
+};
+
 struct Percept {
     std::int64_t t_us = 0;   // capture time of the frame this was computed from
     ObjectObservation ball;
@@ -38,6 +51,7 @@ struct Percept {
     bool line_seen = false;
     ObjectObservation line;
     LineFeatures line_features;
+    WallProfile wall;
     std::uint32_t run_overflows = 0;     // runs dropped this frame (capacity reached)
     std::uint32_t region_overflows = 0;  // regions dropped this frame (capacity reached)
 };

@@ -1,6 +1,8 @@
 // Pipeline wiring: which classifier, the work buffers, objects and features into the Percept.
 #include "vision/pipeline.hpp"
 
+#include <cmath>
+
 #include "vision/geometry.hpp"
 #include "vision/huv.hpp"
 #include "vision/resize.hpp"
@@ -114,6 +116,38 @@ void Pipeline::segment(std::int64_t t_us, Percept& out) {
     if (line >= 0) {
         observe(line, cfg_.line_height_cm, false, out.line);
         out.line_seen = region_features(regions_, line, scratch_.scratch(), out.line_features);
+        wall_profile(out.wall);
+    }
+}
+
+void Pipeline::wall_profile(WallProfile& w) const {
+    w.n = 0;
+    const int width = map_.width, height = map_.height;
+    const int step = (width + WallProfile::kCapacity - 1) / WallProfile::kCapacity;
+    // Top and bottom line pixel per column, over every line region big enough to count.
+    std::int16_t top[kMaxWorkW], bottom[kMaxWorkW];
+    for (int x = 0; x < width; ++x) top[x] = bottom[x] = -1;
+    const Run* runs = regions_.runs();
+    const Region* regs = regions_.regions();
+    for (int i = 0; i < regions_.num_runs(); ++i) {
+        const Run& r = runs[i];
+        if (r.cls != kLineIndex || r.region < 0 || regs[r.region].area < cfg_.min_area_px[kLineIndex]) continue;
+        for (int x = r.x0; x <= r.x1; ++x) {
+            if (top[x] < 0 || r.y < top[x]) top[x] = r.y;
+            if (r.y > bottom[x]) bottom[x] = r.y;
+        }
+    }
+    const CameraModel& cam = cfg_.camera;
+    for (int x = 0; x < width && w.n < WallProfile::kCapacity; x += step) {
+        if (top[x] <= 0 || bottom[x] >= height - 1) continue;
+        const float v = work_to_capture(0.5f * static_cast<float>(top[x] + bottom[x]), cfg_.resize_factor);
+        const FloorFix fix = locate(cam, work_to_capture(static_cast<float>(x), cfg_.resize_factor), v, cfg_.line_height_cm);
+        if (!fix.hit) continue;
+        const float b = fix.bearing_deg * 0.017453293f;
+        w.col[w.n] = static_cast<std::int16_t>(x);
+        w.x_cm[w.n] = cam.mount_x_cm + fix.distance_cm * std::cos(b);
+        w.y_cm[w.n] = cam.mount_y_cm + fix.distance_cm * std::sin(b);
+        ++w.n;
     }
 }
 

@@ -56,6 +56,7 @@ public:
 private:
     void observe(int region, float plane_z_cm, bool use_bottom, ObjectObservation& o) const;
     void observe_ball(int region, ObjectObservation& o) const;
+    void wall_profile(WallProfile& w) const;
 
     VisionConfig cfg_{};
     LinearClassifier linear_;

@@ -113,3 +113,47 @@ TEST(SimGeometry, GoalDistanceFromItsFloorEdge) {
 }
 
 }  // namespace
+
+// The band profile (Percept::wall): every sampled column's floor point lies on a wall of the
+// rendered field, facing a wall square, at an angle, and into a corner.
+TEST(SimGeometry, WallProfilePointsLieOnTheWalls) {
+    static Sim sim;
+    static vision::Pipeline p;
+    vision::VisionConfig vc;
+    vc.camera = sim.cfg.camera.model;
+    vc.ball_radius_cm = static_cast<float>(sim.cfg.world.ball.radius_cm);
+    ASSERT_TRUE(p.init(vc));
+    const double hx = sim.cfg.world.field.length_cm / 2, hy = sim.cfg.world.field.width_cm / 2;
+    const double goal_half = sim.cfg.world.field.goal_width_cm / 2;
+    struct Case {
+        double x, y, deg;
+    } cases[] = {{-20, 0, 180}, {-40, 10, 180}, {0, 0, 90}, {0, -10, -90}, {-30, 20, 150},
+                 {-40, 20, 135}, {30, -20, -60}, {-10, -10, -135}, {10, 30, 90}};
+    std::int64_t k = 0;
+    double worst = 0;
+    for (const Case& c : cases) {
+        hal::sim::SceneState s;
+        s.robot = hal::sim::Pose2{c.x, c.y, c.deg * M_PI / 180};
+        // The ball behind the robot, out of view.
+        s.ball_x_cm = c.x - 35 * std::cos(s.robot.theta_rad);
+        s.ball_y_cm = c.y - 35 * std::sin(s.robot.theta_rad);
+        sim.cam->render_scene(s, k, k * 33367, sim.frame, nullptr);
+        ++k;
+        vision::Percept out;
+        p.process(vision::view(static_cast<const vision::CaptureImage&>(sim.frame.image)), k, out);
+        EXPECT_GE(out.wall.n, 20) << "pose " << c.x << " " << c.y << " " << c.deg;
+        const double cs = std::cos(s.robot.theta_rad), sn = std::sin(s.robot.theta_rad);
+        for (int i = 0; i < out.wall.n; ++i) {
+            const double fx = c.x + cs * out.wall.x_cm[i] - sn * out.wall.y_cm[i];
+            const double fy = c.y + sn * out.wall.x_cm[i] + cs * out.wall.y_cm[i];
+            double d = std::min({std::fabs(fx + hx), std::fabs(hy - fy), std::fabs(fy + hy)});
+            if (std::fabs(fy) > goal_half) d = std::min(d, std::fabs(hx - fx));
+            const double range = std::hypot(out.wall.x_cm[i], out.wall.y_cm[i]);
+            worst = std::max(worst, d / range);
+            // A work row is ~0.8 deg: about 2.5% of range where the band is seen at a glancing angle.
+            EXPECT_LT(d, 2.0 + 0.05 * range) << "pose " << c.x << " " << c.y << " " << c.deg << " column "
+                                             << out.wall.col[i] << " at " << fx << " " << fy;
+        }
+    }
+    std::printf("wall profile: worst distance off the walls %.3f of range\n", worst);
+}
