@@ -44,6 +44,14 @@ bool Controller::init(const BehaviorConfig& cfg, const J48Tree& avoid_tree, std:
     cfg_ = cfg;
     tree_ = &avoid_tree;
     collision_class_ = c;
+    const float fx[Footprint::kPoints] = {cfg.body_front_cm, cfg.body_front_cm, cfg.fork_tip_cm,
+                                          cfg.fork_tip_cm, -cfg.body_rear_cm, -cfg.body_rear_cm};
+    const float fy[Footprint::kPoints] = {cfg.body_half_width_cm, -cfg.body_half_width_cm, cfg.fork_tip_half_cm,
+                                          -cfg.fork_tip_half_cm, cfg.body_half_width_cm, -cfg.body_half_width_cm};
+    for (int k = 0; k < Footprint::kPoints; ++k) {
+        footprint_.x_cm[k] = fx[k];
+        footprint_.y_cm[k] = fy[k];
+    }
     reset();
     return true;
 }
@@ -54,6 +62,7 @@ void Controller::reset() {
     report_ = ArbiterReport{};
     stats_ = ControllerStats{};
     search_drawn_ = Side::unknown;
+    search_forced_ = Side::unknown;
     search_source_ = -1;
     search_since_us_ = wander_until_us_ = first_step_us_ = -1;
     shot_start_us_ = shot_kick_end_us_ = shot_end_us_ = -1;
@@ -73,6 +82,16 @@ void Controller::reset() {
     avoid_trans_sign_ = -1;
     avoid_flips_ = 0;
     avoid_keep_rot_ = false;
+    wall_map_.reset();
+    odo_ = odo_prev_ = Odometry{};
+    odo_v_cm_s_ = odo_w_rad_s_ = 0;
+    guard_until_us_ = -1;
+    guard_trans_mm_s_ = guard_rot_deg_s_ = 0;
+    via_active_ = false;
+    via_phase_ = 0;
+    via_since_us_ = via_done_us_ = -1;
+    guard_commit_until_us_ = -1;
+    guard_commit_left_ = false;
 }
 
 // Search module: turn on the spot toward its input side. A centred last sighting means "it was
@@ -84,6 +103,7 @@ void Controller::command_search(Side side, Side lateral, float rot_deg_s, bool g
     if (source != search_source_) {
         search_source_ = source;
         search_drawn_ = Side::unknown;
+        search_forced_ = Side::unknown;
     }
     // Out of sight for a whole circle of turning (avoid manoeuvres included): a straight leg,
     // then at least another circle of turning before the next.
@@ -103,6 +123,7 @@ void Controller::command_search(Side side, Side lateral, float rot_deg_s, bool g
         }
     }
     Side s = side == Side::centre ? lateral : side;
+    if (search_forced_ != Side::unknown) s = search_forced_;
     if (s == Side::unknown || s == Side::centre) {
         if (search_drawn_ == Side::unknown && cfg_.search_away_from_wall && memory_.wall.seen_now &&
             memory_.wall.bearing_known && std::fabs(memory_.wall.bearing_deg) > cfg_.avoid_line_side_deg)
@@ -198,9 +219,265 @@ void Controller::start_manoeuvre(std::int64_t now_us, Side turn_to, bool escape)
     if (shot_running(now_us)) shot_end_us_ = shot_kick_end_us_ = now_us;
 }
 
+Pose2f Controller::pose_at(std::int64_t t_us) const {
+    float dt = static_cast<float>(t_us - odo_.t_us) * 1e-6f;
+    dt = dt > 0.3f ? 0.3f : (dt < -0.3f ? -0.3f : dt);  // a stale report is not played far
+    Pose2f q{odo_.x_cm, odo_.y_cm, odo_.th_rad};
+    const float mid = q.th_rad + 0.5f * odo_w_rad_s_ * dt;
+    q.x_cm += odo_v_cm_s_ * dt * std::cos(mid);
+    q.y_cm += odo_v_cm_s_ * dt * std::sin(mid);
+    q.th_rad += odo_w_rad_s_ * dt;
+    return q;
+}
+
+namespace {
+// Footprint points the guard checks: all, or without the fork tips (a ball about to be taken).
+constexpr unsigned kAllPoints = 0x3fu, kNoTips = 0x33u;
+
+float approach(float v, float target, float up, float down, float dt) {
+    const bool speeding_up = (target >= 0) == (v >= 0) && std::fabs(target) > std::fabs(v);
+    const float step = (speeding_up ? up : down) * dt;
+    if (target > v) return v + step < target ? v + step : target;
+    return v - step > target ? v - step : target;
+}
+}  // namespace
+
+float Controller::command_clearance(std::int32_t trans_mm_s, std::int32_t rot_deg_s, std::int64_t now_us,
+                                    bool tips) const {
+    const unsigned mask = tips ? kAllPoints : kNoTips;
+    Pose2f q = pose_at(now_us);
+    float v = odo_v_cm_s_, w = odo_w_rad_s_;
+    const float vt = 0.1f * static_cast<float>(trans_mm_s), wt = static_cast<float>(rot_deg_s) * 0.017453293f;
+    const float rot_acc = cfg_.base_rot_accel_deg_s2 * 0.017453293f;
+    constexpr float dt = 0.05f;
+    const int steps = static_cast<int>(static_cast<float>(cfg_.guard_horizon_us) * 1e-6f / dt + 0.5f);
+    float best = wall_map_.clearance(q, footprint_, mask);
+    for (int k = 0; k < steps; ++k) {
+        v = approach(v, vt, cfg_.base_trans_accel_cm_s2, cfg_.base_trans_decel_cm_s2, dt);
+        w = approach(w, wt, rot_acc, rot_acc, dt);
+        const float mid = q.th_rad + 0.5f * w * dt;
+        q.x_cm += v * dt * std::cos(mid);
+        q.y_cm += v * dt * std::sin(mid);
+        q.th_rad += w * dt;
+        const float c = wall_map_.clearance(q, footprint_, mask);
+        if (c < best) best = c;
+    }
+    return best;
+}
+
+bool Controller::command_unsafe(std::int32_t trans_mm_s, std::int32_t rot_deg_s, std::int64_t now_us, float clear_now,
+                                bool tips) const {
+    const float c = command_clearance(trans_mm_s, rot_deg_s, now_us, tips);
+    return c < cfg_.guard_margin_cm && c < clear_now - 0.3f;
+}
+
+void Controller::guard(const vision::Percept& p, std::int64_t now_us, Behaviour& winner, MotionCommand& out) {
+    // A ball about to be taken: the fork tips may reach the wall (a ball against it, or in a corner).
+    const bool tips = !(p.ball.seen && !memory_.ball_held && p.ball.distance_cm < cfg_.guard_ball_cm &&
+                        std::fabs(p.ball.bearing_deg) <= cfg_.guard_ball_deg);
+    const float clear_now = wall_map_.clearance(pose_at(now_us), footprint_, tips ? kAllPoints : kNoTips);
+    report_clear_cm_ = clear_now;
+    // A flip holds for guard_hold_us while it stays clear (no dithering at the edge of the margin).
+    if (now_us < guard_until_us_) {
+        if (!command_unsafe(guard_trans_mm_s_, guard_rot_deg_s_, now_us, clear_now, tips)) {
+            out.trans_mm_s = guard_trans_mm_s_;
+            out.rot_deg_s = guard_rot_deg_s_;
+            winner = Behaviour::avoiding;
+            guarded_ = true;
+            return;
+        }
+        guard_until_us_ = -1;
+    }
+    // Only turns (on the spot, creeping, or while backing off) are checked, and only turned the
+    // other way: the other replacements tried (a turn the clearer way, a straight back-off, a
+    // stop) cost goals and avoided no more walls (docs/experiments.md).
+    if (out.rot_deg_s == 0 || out.trans_mm_s > cfg_.guard_forward_mm_s) return;
+    // Searches and avoid manoeuvres only: an approach turns toward what it sees.
+    const bool search = winner == Behaviour::finding_ball || winner == Behaviour::finding_goal;
+    // Near a ball just seen (at a wall, in a corner) the fork has to go where the ball is.
+    if (cfg_.guard_skip_ball_cm > 0 && !memory_.ball_held && memory_.ball.last_seen_us >= 0 &&
+        now_us - memory_.ball.last_seen_us <= cfg_.guard_skip_ball_us && memory_.ball.distance_cm < cfg_.guard_skip_ball_cm)
+        return;
+    if (search) {
+        const Sighting& target = winner == Behaviour::finding_goal ? memory_.goal : memory_.ball;
+        if (cfg_.guard_searches == 0) return;
+        if (cfg_.guard_searches == 1 && target.lateral != Side::unknown && search_forced_ == Side::unknown) return;
+    } else if (winner != Behaviour::avoiding || !cfg_.guard_manoeuvres) {
+        return;
+    }
+    if (!command_unsafe(out.trans_mm_s, out.rot_deg_s, now_us, clear_now, tips)) return;
+    const std::int32_t flipped = -out.rot_deg_s;
+    // A turn the guard chose is not turned back for guard_commit_us: two unsafe ways flipped in
+    // turn dither (a back-off then never stops turning back and forth).
+    if (now_us < guard_commit_until_us_ && (out.rot_deg_s > 0) == guard_commit_left_) return;
+    // The other way must keep clear, or at least keep clearer; with the ball held only keep
+    // clear (flipping between two unsafe ways with the ball held dithered, backing far).
+    if (command_unsafe(out.trans_mm_s, flipped, now_us, clear_now, tips) &&
+        (memory_.ball_held || command_clearance(out.trans_mm_s, flipped, now_us, tips) <=
+                                  command_clearance(out.trans_mm_s, out.rot_deg_s, now_us, tips)))
+        return;  // the other way is no better: leave it to the tree and the stall rules
+    guard_commit_until_us_ = now_us + cfg_.guard_commit_us;
+    guard_commit_left_ = flipped > 0;
+    // A search carries on the way it was turned until it finds its target (the long way round:
+    // back the short way it would meet the wall again); so does a back-off that keeps turning.
+    // (A back-off that keeps a search's turn hands the search back afterwards: it too goes on
+    // the flipped way.)
+    search_forced_ = flipped > 0 ? Side::left : Side::right;
+    if (avoid_running(now_us) && avoid_keep_rot_) avoid_rot_deg_s_ = static_cast<float>(flipped);
+    out.rot_deg_s = flipped;
+    winner = Behaviour::avoiding;
+    guarded_ = true;
+    guard_until_us_ = now_us + cfg_.guard_hold_us;
+    guard_trans_mm_s_ = out.trans_mm_s;
+    guard_rot_deg_s_ = out.rot_deg_s;
+    ++stats_.guard_vetoes;
+}
+
+void Controller::update_via(const vision::Percept& p, std::int64_t now_us) {
+    if (cfg_.via_out_cm <= 0 || !cfg_.wall_guard || !odo_.valid || memory_.ball_held) {
+        via_active_ = false;
+        return;
+    }
+    const Pose2f q = pose_at(now_us);
+    const float cs = std::cos(q.th_rad), sn = std::sin(q.th_rad);
+    // The ball in the odometry frame, from this percept.
+    float bx = 0, by = 0;
+    const bool ball = p.ball.seen && p.ball.range_ok;
+    if (ball) {
+        const Pose2f f = pose_at(p.t_us);
+        const float b = p.ball.bearing_deg * 0.017453293f;
+        const float rx = cfg_.camera_x_cm + p.ball.distance_cm * std::cos(b), ry = p.ball.distance_cm * std::sin(b);
+        bx = f.x_cm + std::cos(f.th_rad) * rx - std::sin(f.th_rad) * ry;
+        by = f.y_cm + std::sin(f.th_rad) * rx + std::cos(f.th_rad) * ry;
+    }
+    if (via_active_) {
+        if (now_us - via_since_us_ > cfg_.via_timeout_us ||
+            (ball && std::hypot(bx - via_ball_x_, by - via_ball_y_) > 20.0f)) {
+            via_active_ = false;
+            via_done_us_ = now_us;  // given up: not again for this ball for a while
+        }
+    }
+    // Once handed over, not again for the same ball for a while: the approach from the point
+    // must not be called back out to it when it drifts a little off the way in.
+    const bool recent = via_done_us_ >= 0 && now_us - via_done_us_ < cfg_.via_timeout_us &&
+                        std::hypot(bx - via_ball_x_, by - via_ball_y_) < 20.0f;
+    if (!via_active_ && ball && !recent) {
+        const float r = std::hypot(bx - q.x_cm, by - q.y_cm);
+        int wall = -1;
+        float dmin = 1e9f;
+        for (int i = 0; i < wall_map_.size(); ++i) {
+            const WallLine& L = wall_map_.line(i);
+            const float d = L.nx * bx + L.ny * by - L.c;
+            if (d < dmin) {
+                dmin = d;
+                wall = i;
+            }
+        }
+        if (wall >= 0 && dmin < cfg_.via_wall_cm && r > cfg_.via_min_cm && r < cfg_.via_max_cm) {
+            const WallLine& L = wall_map_.line(wall);
+            // The way in: square to the wall; in a corner (a second wall near the ball), along
+            // the corner's bisector, where a ball 15 cm from both walls leaves the fork tips
+            // ~5 cm and the bumper ~9 cm of room.
+            float nx = L.nx, ny = L.ny;
+            bool corner = false;
+            for (int i = 0; i < wall_map_.size(); ++i) {
+                const WallLine& o = wall_map_.line(i);
+                if (i != wall && o.nx * L.nx + o.ny * L.ny < 0.7f && o.nx * bx + o.ny * by - o.c < cfg_.via_wall_cm + 20.0f) {
+                    corner = true;
+                    const float mx = L.nx + o.nx, my = L.ny + o.ny, mn = std::hypot(mx, my);
+                    if (mn > 1e-3f) {
+                        nx = mx / mn;
+                        ny = my / mn;
+                    }
+                }
+            }
+            const float facing = -(cs * nx + sn * ny);  // cos of the angle to the way in
+            const float angle_deg = std::acos(facing > 1 ? 1.0f : (facing < -1 ? -1.0f : facing)) * 57.29578f;
+            const float vx = bx + nx * cfg_.via_out_cm, vy = by + ny * cfg_.via_out_cm;
+            bool room = true;
+            for (int i = 0; i < wall_map_.size(); ++i) {
+                const WallLine& o = wall_map_.line(i);
+                if (o.nx * vx + o.ny * vy - o.c < cfg_.via_clear_cm) room = false;
+            }
+            const float limit_deg = corner ? cfg_.via_corner_angle_deg : cfg_.via_angle_deg;
+            if (room && limit_deg > 0 && angle_deg > limit_deg) {
+                via_active_ = true;
+                via_phase_ = 0;
+                via_since_us_ = now_us;
+                via_x_ = vx;
+                via_y_ = vy;
+                via_ball_x_ = bx;
+                via_ball_y_ = by;
+            }
+        }
+    }
+    if (!via_active_) return;
+    // The point is reached, or the avoid layer had to step in on the way (a wall ahead): face
+    // the ball from here.
+    if (via_phase_ == 0 && (std::hypot(via_x_ - q.x_cm, via_y_ - q.y_cm) < cfg_.via_reach_cm || avoid_running(now_us)))
+        via_phase_ = 1;
+    if (via_phase_ == 1) {
+        const float dx = via_ball_x_ - q.x_cm, dy = via_ball_y_ - q.y_cm;
+        const float bearing = std::atan2(-sn * dx + cs * dy, cs * dx + sn * dy) * 57.29578f;
+        if (std::fabs(bearing) < 10.0f && p.ball.seen) {  // the normal approach takes over
+            via_active_ = false;
+            via_done_us_ = now_us;
+        }
+    }
+}
+
+void Controller::command_via(std::int64_t now_us, MotionCommand& out) const {
+    const Pose2f q = pose_at(now_us);
+    const float cs = std::cos(q.th_rad), sn = std::sin(q.th_rad);
+    const float tx = via_phase_ == 0 ? via_x_ : via_ball_x_, ty = via_phase_ == 0 ? via_y_ : via_ball_y_;
+    const float dx = tx - q.x_cm, dy = ty - q.y_cm;
+    const float bearing = std::atan2(-sn * dx + cs * dy, cs * dx + sn * dy) * 57.29578f;
+    const float dist = std::hypot(dx, dy);
+    const float rot = clampf(cfg_.approach_gain_deg_s_per_deg * bearing, cfg_.approach_max_rot_deg_s);
+    float speed = 0;
+    if (via_phase_ == 0 && std::fabs(bearing) <= cfg_.approach_turn_only_deg) {
+        speed = 100.0f + 3.0f * dist * 10.0f / 10.0f;
+        if (speed > cfg_.via_speed_mm_s) speed = cfg_.via_speed_mm_s;
+    }
+    out.trans_mm_s = static_cast<std::int32_t>(std::lround(speed));
+    out.rot_deg_s = static_cast<std::int32_t>(std::lround(rot));
+}
+
 MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bool base_stalled) {
+    return step_impl(p, now_us, base_stalled, nullptr);
+}
+
+MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bool base_stalled, const Odometry& odo) {
+    return step_impl(p, now_us, base_stalled, &odo);
+}
+
+MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_us, bool base_stalled,
+                                    const Odometry* odo) {
     if (first_step_us_ < 0) first_step_us_ = now_us;
     memory_.update(p, now_us, cfg_);
+    // ---- odometry: the velocity from the last two reports; the walls seen into the map ----
+    if (odo && odo->valid) {
+        if (odo_.valid && odo->t_us > odo_.t_us) {
+            const float dt = static_cast<float>(odo->t_us - odo_.t_us) * 1e-6f;
+            const float dx = odo->x_cm - odo_.x_cm, dy = odo->y_cm - odo_.y_cm;
+            float dth = odo->th_rad - odo_.th_rad;
+            dth = std::remainder(dth, 6.2831853f);
+            odo_v_cm_s_ = (dx * std::cos(odo_.th_rad) + dy * std::sin(odo_.th_rad)) / dt;
+            odo_w_rad_s_ = dth / dt;
+            odo_prev_ = odo_;
+            odo_ = *odo;
+        } else if (!odo_.valid || odo->t_us < odo_.t_us) {
+            // The first report, or one from before the last (a restarted base): start over.
+            odo_ = *odo;
+            odo_v_cm_s_ = odo_w_rad_s_ = 0;
+            wall_map_.reset();
+        }
+    }
+    const bool guarding = cfg_.wall_guard && odo_.valid;
+    if (guarding) wall_map_.update(p.wall, pose_at(p.t_us), now_us, cfg_.wall_map);
+    update_via(p, now_us);
+    guarded_ = false;
+    report_clear_cm_ = 1e9f;
     ArbiterReport r;
     r.t_us = p.t_us;
     r.shot_long = report_.shot_long;
@@ -331,7 +608,7 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
         shot_end_us_ = now_us + cfg_.shot_brake_us;
     }
     std::uint8_t active = bit(Behaviour::finding_ball);  // the bottom level always has an output
-    if (memory_.ball.seen_now && !memory_.ball_held) active |= bit(Behaviour::approaching_ball);
+    if ((memory_.ball.seen_now || via_active_) && !memory_.ball_held) active |= bit(Behaviour::approaching_ball);
     if (memory_.ball_held && !goal_seen) active |= bit(Behaviour::finding_goal);
     if (memory_.ball_held && goal_seen && !goal_centred) active |= bit(Behaviour::approaching_goal);
     if (shot_running(now_us)) active |= bit(Behaviour::shooting);
@@ -366,7 +643,33 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
             case Behaviour::finding_goal:  // runs the search module on its suppressing input
                 command_search(memory_.goal.side, memory_.goal.lateral, cfg_.goal_search_rot_deg_s, true, now_us, out);
                 break;
-            case Behaviour::approaching_ball: command_servo(false, out); break;
+            case Behaviour::approaching_ball:
+                if (via_active_) {
+                    command_via(now_us, out);
+                    // A way round that would itself bring the outline to a wall (turning on the
+                    // spot right beside one) is given up: the plain approach is no worse.
+                    const bool tips = !(p.ball.seen && p.ball.distance_cm < cfg_.guard_ball_cm);
+                    const float clear_now = wall_map_.clearance(pose_at(now_us), footprint_, tips ? 0x3fu : 0x33u);
+                    const auto back = static_cast<std::int32_t>(-std::lround(cfg_.avoid_back_mm_s));
+                    if (command_unsafe(out.trans_mm_s, out.rot_deg_s, now_us, clear_now, tips) && cfg_.via_back_off &&
+                        !command_unsafe(back, 0, now_us, clear_now, tips)) {
+                        // No room to turn here: back straight off (along the wall) until there is.
+                        out.trans_mm_s = back;
+                        out.rot_deg_s = 0;
+                    } else if (command_unsafe(out.trans_mm_s, out.rot_deg_s, now_us, clear_now, tips)) {
+                        via_active_ = false;
+                        via_done_us_ = now_us;
+                        if (memory_.ball.seen_now) {
+                            command_servo(false, out);
+                        } else {
+                            out.trans_mm_s = 0;  // the ball is not in view: stop this cycle, the search takes over
+                            out.rot_deg_s = 0;
+                        }
+                    }
+                } else {
+                    command_servo(false, out);
+                }
+                break;
             case Behaviour::approaching_goal: command_servo(true, out); break;  // on its suppressing input
             case Behaviour::shooting:
                 out.trans_mm_s = static_cast<std::int32_t>(
@@ -417,6 +720,7 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
         if (avoid_rot_deg_s_ != 0) search_drawn_ = avoid_rot_deg_s_ > 0 ? Side::left : Side::right;
     } else if (winner != Behaviour::finding_ball && winner != Behaviour::finding_goal) {
         search_source_ = -1;
+        search_forced_ = Side::unknown;
     }
     out.trans_mm_s = static_cast<std::int32_t>(clampf(static_cast<float>(out.trans_mm_s), cfg_.max_trans_mm_s));
     out.rot_deg_s = static_cast<std::int32_t>(clampf(static_cast<float>(out.rot_deg_s), cfg_.max_rot_deg_s));
@@ -431,12 +735,20 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
             std::ceil(last_trans_mm_s_ - cfg_.hold_decel_mm_s2 * dt_s));
         if (out.trans_mm_s < floor_mm_s) out.trans_mm_s = floor_mm_s;
     }
+    // ---- the wall guard: the final command against the walls seen so far ----
+    if (guarding && winner != Behaviour::shooting) {
+        guard(p, now_us, winner, out);
+        if (guarded_) active |= bit(Behaviour::avoiding);
+    }
     last_step_us_ = now_us;
     last_trans_mm_s_ = out.trans_mm_s;
     last_rot_deg_s_ = out.rot_deg_s;
     out.active = winner;
 
     r.stall_escape = avoiding && escape_;
+    r.guarded = guarded_;
+    r.via = static_cast<std::int8_t>(via_active_ ? via_phase_ : -1);
+    r.clearance_cm = report_clear_cm_;
     r.winner = winner;
     r.active = active;
     r.suppressed = suppressed;

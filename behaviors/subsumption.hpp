@@ -62,6 +62,17 @@ struct ArbiterReport {
     std::int8_t tree_class = -1;  // avoid tree's answer on this percept; -1: not asked or missing
     bool shot_long = false;       // the running (or last) shot is a long one
     bool stall_escape = false;    // the running avoid manoeuvre was started by a wheel stall
+    bool guarded = false;         // the wall guard replaced the winner's command this cycle
+    std::int8_t via = -1;         // approach of a ball at a wall through a point off it: -1 off,
+                                  // 0 driving to that point, 1 turning to face the ball
+    float clearance_cm = 1e9f;    // footprint's clearance to the known walls now (1e9: none known)
+};
+
+// The base's odometry as the behaviours need it (the caller converts from its HAL type).
+struct Odometry {
+    bool valid = false;
+    std::int64_t t_us = 0;   // time of the report
+    float x_cm = 0, y_cm = 0, th_rad = 0;
 };
 
 struct ControllerStats {
@@ -72,6 +83,7 @@ struct ControllerStats {
     std::uint64_t visual_stalls = 0;    // ... of them by an image that stopped moving
     std::uint64_t tree_queries = 0;
     std::uint64_t tree_missing = 0;     // line features the tree could not route (NaN)
+    std::uint64_t guard_vetoes = 0;     // commands the wall guard replaced (first cycle of each hold)
     std::uint64_t short_shots = 0;
     std::uint64_t long_shots = 0;
 };
@@ -97,6 +109,9 @@ public:
     // One cycle: memory, behaviours, arbitration. now_us is the cycle time; base_stalled is the
     // base's newest stall report (either wheel), false when the caller has none.
     MotionCommand step(const vision::Percept& p, std::int64_t now_us, bool base_stalled = false);
+    // The same with the base's odometry: with cfg.wall_guard the wall map is kept and the guard runs.
+    MotionCommand step(const vision::Percept& p, std::int64_t now_us, bool base_stalled, const Odometry& odo);
+    const WallMap& wall_map() const { return wall_map_; }
 
     const ArbiterReport& report() const { return report_; }
     const Memory& memory() const { return memory_; }
@@ -104,6 +119,31 @@ public:
     const BehaviorConfig& config() const { return cfg_; }
 
 private:
+    MotionCommand step_impl(const vision::Percept& p, std::int64_t now_us, bool base_stalled, const Odometry* odo);
+    // Odometry pose played forward to t_us with the velocity odometry shows.
+    Pose2f pose_at(std::int64_t t_us) const;
+    // Smallest clearance over the command played forward from now; the footprint at each step.
+    float command_clearance(std::int32_t trans_mm_s, std::int32_t rot_deg_s, std::int64_t now_us, bool tips) const;
+    bool command_unsafe(std::int32_t trans_mm_s, std::int32_t rot_deg_s, std::int64_t now_us, float clear_now,
+                        bool tips) const;
+    void guard(const vision::Percept& p, std::int64_t now_us, Behaviour& winner, MotionCommand& out);
+    void update_via(const vision::Percept& p, std::int64_t now_us);
+    void command_via(std::int64_t now_us, MotionCommand& out) const;
+    bool via_active_ = false;
+    int via_phase_ = 0;
+    std::int64_t via_since_us_ = -1;
+    std::int64_t via_done_us_ = -1;  // last hand-over to the normal approach
+    float via_x_ = 0, via_y_ = 0, via_ball_x_ = 0, via_ball_y_ = 0;  // odometry frame, cm
+    WallMap wall_map_;
+    Footprint footprint_;
+    Odometry odo_, odo_prev_;
+    float odo_v_cm_s_ = 0, odo_w_rad_s_ = 0;  // velocity from the last two reports
+    std::int64_t guard_until_us_ = -1;
+    bool guarded_ = false;          // this cycle's command came from the guard
+    std::int64_t guard_commit_until_us_ = -1;  // the guard's last flip is not flipped back until then
+    bool guard_commit_left_ = false;
+    float report_clear_cm_ = 1e9f;
+    std::int32_t guard_trans_mm_s_ = 0, guard_rot_deg_s_ = 0;
     void command_search(Side side, Side lateral, float rot_deg_s, bool goal_input, std::int64_t now_us,
                         MotionCommand& out);
     void command_servo(bool goal_input, MotionCommand& out);
@@ -123,6 +163,7 @@ private:
 
     // search module: the random side drawn for the current search, kept until it ends
     Side search_drawn_ = Side::unknown;
+    Side search_forced_ = Side::unknown;  // the wall guard turned this search: it keeps that side
     int search_source_ = -1;  // 0 ball, 1 goal: a new source draws a new side
     std::int64_t search_since_us_ = -1;  // start of the current turn of the search
     std::int64_t wander_until_us_ = -1;  // straight leg of the search until then

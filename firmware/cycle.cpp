@@ -24,8 +24,15 @@ StageResult stage_segment(Blackboard& bb) {
 }
 
 StageResult stage_arbitrate(Blackboard& bb) {
-    const bool stalled = bb.base_state.left_stall || bb.base_state.right_stall;
-    bb.command = bb.controller.step(bb.percept, bb.clock->now_us(), stalled);
+    const hal::BaseState& b = bb.base_state;
+    const bool stalled = b.left_stall || b.right_stall;
+    behaviors::Odometry odo;
+    odo.valid = b.link_ok && b.t_us > 0;
+    odo.t_us = b.t_us;
+    odo.x_cm = static_cast<float>(b.x_mm * 0.1);
+    odo.y_cm = static_cast<float>(b.y_mm * 0.1);
+    odo.th_rad = static_cast<float>(b.theta_rad);
+    bb.command = bb.controller.step(bb.percept, bb.clock->now_us(), stalled, odo);
     return StageResult::ok;
 }
 

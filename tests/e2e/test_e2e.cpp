@@ -3,6 +3,8 @@
 // experiment trial through fw::run_trial, the harness of `make run`. Run from the repository root.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <memory>
 #include <string>
@@ -47,33 +49,36 @@ TEST(E2E, ScoresFromAnEasyConfiguration) {
     }
 }
 
-// Ball cells 1 and 4 are the corners at the goal end (15 cm from both walls); the robot starts
-// mid-field. The corner must be regained (ball in the fork) before the goal. Six seeded plays
-// (two corners x three seeds); at least five must regain the ball and score within 60 s: the
-// regain rate over --random 1000 is ~96% (docs/experiments.md), so requiring all six would make
-// this test about one seed, not about the behaviour. Every play must at least be a corner trial
-// that ends without a fault.
+// Ball cells 1 and 4 are the corners at the goal end (15 cm from both walls). The corner must be
+// regained (ball in the fork) before the goal. The robot starts in each of the nine robot cells
+// facing the goal, two seeds: 36 plays, at least 31 must regain the ball and score within 60 s
+// (measured: 32, with the wall guard and without). The regain rate over --random 1000 x 3 seeds
+// is ~96% (docs/experiments.md) but not the same from every cell (robot cell 2, next to the
+// corner, ~75%), so a handful of fixed plays would test a seed, not the behaviour. Every play
+// must be a corner trial without a fault.
 TEST(E2E, RegainsABallFromACornerAndScores) {
     const fw::Config cfg = soccer_config();
-    const hal::sim::Triplet cases[] = {{1, 2, 1}, {4, 5, 1}};
     int plays = 0, scored = 0;
     std::string lost;
-    for (const hal::sim::Triplet& t : cases) {
-        ASSERT_TRUE(fw::is_corner_cell(t.ball_cell));
-        for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-            auto r = play(cfg, t.ball_cell, t.robot_cell, t.orientation, seed);
-            const std::string what = "(" + std::to_string(t.ball_cell) + "," + std::to_string(t.robot_cell) + "," +
-                                     std::to_string(t.orientation) + ") seed " + std::to_string(seed);
-            EXPECT_TRUE(r->corner) << what;
-            EXPECT_EQ(r->safe_states, 0u) << what;
-            ++plays;
-            if (r->regained && r->outcome == fw::Outcome::goal && r->duration_s < 60.0)
-                ++scored;
-            else
-                lost += what + ": " + fw::outcome_name(r->outcome) + (r->regained ? "" : ", not regained") + "; ";
+    for (int ball_cell : {1, 4}) {
+        ASSERT_TRUE(fw::is_corner_cell(ball_cell));
+        for (int robot_cell = 1; robot_cell <= 9; ++robot_cell) {
+            for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+                auto r = play(cfg, ball_cell, robot_cell, 1, seed);
+                const std::string what = "(" + std::to_string(ball_cell) + "," + std::to_string(robot_cell) + ",1) seed " +
+                                         std::to_string(seed);
+                EXPECT_TRUE(r->corner) << what;
+                EXPECT_EQ(r->safe_states, 0u) << what;
+                ++plays;
+                if (r->regained && r->outcome == fw::Outcome::goal && r->duration_s < 60.0)
+                    ++scored;
+                else
+                    lost += what + ": " + fw::outcome_name(r->outcome) + (r->regained ? "" : ", not regained") + "; ";
+            }
         }
     }
-    EXPECT_GE(scored, plays - 1) << "regained and scored " << scored << " of " << plays << "; lost: " << lost;
+    std::printf("corner plays: %d of %d regained and scored; lost: %s\n", scored, plays, lost.c_str());
+    EXPECT_GE(scored, 31) << "regained and scored " << scored << " of " << plays << "; lost: " << lost;
 }
 
 // The harness's stop rule: a robot that cannot move at all is stuck once it has stayed put for

@@ -1,0 +1,70 @@
+// Walls the robot has seen, kept in the odometry frame so they stay known once they leave the
+// camera's narrow view (beside and behind the robot), and the clearance of the robot's footprint
+// to them: what the avoid layer checks a motion command against before it goes out.
+// Fixed capacity, no allocation; straight walls only (the field is a rectangle, so each wall is
+// a half-plane the robot must stay inside).
+#pragma once
+#include <cstdint>
+
+#include "vision/percept.hpp"
+
+namespace behaviors {
+
+// A pose in the odometry frame: cm and radians, counter-clockwise.
+struct Pose2f {
+    float x_cm = 0, y_cm = 0, th_rad = 0;
+};
+
+// n . p = c on the wall; n (unit) points to the side the robot was on when it saw the wall, so
+// n . p - c is a point's clearance (cm), negative beyond the wall.
+struct WallLine {
+    float nx = 0, ny = 0, c = 0;
+    float length_cm = 0;          // longest stretch seen of it
+    std::int64_t seen_us = -1;    // last time a fit matched it
+};
+
+// The robot's outline points the clearance is taken at (robot frame, cm): 0/1 the left/right
+// bumper corner, 2/3 the left/right fork tip, 4/5 the left/right rear corner.
+struct Footprint {
+    static constexpr int kPoints = 6;
+    float x_cm[kPoints] = {};
+    float y_cm[kPoints] = {};
+};
+
+struct WallMapConfig {
+    float max_range_cm = 160.0f;    // profile points farther than this are left out (too coarse)
+    float split_tol_cm = 3.0f;      // a stretch deviating more than this from its chord is split
+    int min_points = 6;             // a stretch needs this many profile points...
+    float min_length_cm = 15.0f;    // ...and this length to become a wall
+    float max_rms_cm = 2.0f;        // ...and fit its line this well
+    float merge_deg = 15.0f;        // a fit within this angle...
+    float merge_cm = 12.0f;         // ...and this offset of a known wall replaces it (newer is better)
+    std::int64_t forget_us = 60000000;  // a wall not seen again for this long is dropped
+};
+
+class WallMap {
+public:
+    static constexpr int kCapacity = 6;
+    static constexpr int kMaxFits = 8;  // lines fitted from one profile at most
+
+    void reset();
+    // Fits straight stretches to the profile (robot frame at pose, the pose the frame was taken
+    // at) and merges them into the map; drops walls not seen for cfg.forget_us.
+    void update(const vision::WallProfile& w, const Pose2f& pose, std::int64_t now_us, const WallMapConfig& cfg);
+    // Smallest clearance (cm) of the footprint's points (those in mask: bit k = point k) to the
+    // known walls at pose; 1e9 when the map is empty.
+    float clearance(const Pose2f& pose, const Footprint& fp, unsigned mask = 0x3fu) const;
+
+    int size() const { return n_; }
+    const WallLine& line(int i) const { return lines_[i]; }
+    std::uint64_t overflows() const { return overflows_; }  // walls dropped to make room (the oldest)
+    int last_fits() const { return last_fits_; }            // lines fitted from the last profile
+
+private:
+    WallLine lines_[kCapacity];
+    int n_ = 0;
+    int last_fits_ = 0;
+    std::uint64_t overflows_ = 0;
+};
+
+}  // namespace behaviors
