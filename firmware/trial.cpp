@@ -47,8 +47,9 @@ double wall_distance(const hal::sim::FieldConfig& f, double x, double y) {
     return d;
 }
 
-// Nearest approach of the robot's front (bumper corners, fork tips) to a wall.
-double front_wall_distance(const hal::sim::WorldConfig& w, const hal::sim::Pose2& p) {
+// Nearest approach of the robot's front (bumper corners, fork tips) to a wall; *part (if given)
+// gets which point: 0/1 left/right bumper corner, 2/3 left/right fork tip.
+double front_wall_distance(const hal::sim::WorldConfig& w, const hal::sim::Pose2& p, int* part = nullptr) {
     const hal::sim::RobotConfig& r = w.robot;
     const double bumper = r.body_offset_cm + r.body_length_cm / 2;
     const double tip = bumper + r.fork_pad_cm + r.fork_length_cm;
@@ -56,7 +57,13 @@ double front_wall_distance(const hal::sim::WorldConfig& w, const hal::sim::Pose2
     const double pts[4][2] = {{bumper, r.body_width_cm / 2}, {bumper, -r.body_width_cm / 2}, {tip, tip_y}, {tip, -tip_y}};
     const double c = std::cos(p.theta_rad), s = std::sin(p.theta_rad);
     double d = 1e9;
-    for (const auto& q : pts) d = std::min(d, wall_distance(w.field, p.x_cm + c * q[0] - s * q[1], p.y_cm + s * q[0] + c * q[1]));
+    for (int i = 0; i < 4; ++i) {
+        const double di = wall_distance(w.field, p.x_cm + c * pts[i][0] - s * pts[i][1], p.y_cm + s * pts[i][0] + c * pts[i][1]);
+        if (di < d) {
+            d = di;
+            if (part) *part = i;
+        }
+    }
     return d;
 }
 
@@ -105,6 +112,7 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
     const std::uint64_t max_cycles = static_cast<std::uint64_t>(spec.timeout_us / cfg.loop.period_us);
     bool in_situation = false, touched = false;
     int situation_kind = 0;  // 0 the wall alone, 1 the ball at the fork, 2 placed there
+    double opened_s = 0;
     const double pocket_cm = hal::sim::World::pocket_x_cm(cfg.sim.world);
     // The pinned test: where the robot last left the kPinnedCm / kPinnedDeg neighbourhood.
     hal::sim::Pose2 anchor = poses.robot;
@@ -124,12 +132,14 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
             out.max_turn_deg = std::max(out.max_turn_deg, turned * 180 / M_PI);
         }
 
-        const double d = front_wall_distance(cfg.sim.world, t.robot);
+        int part = 0;
+        const double d = front_wall_distance(cfg.sim.world, t.robot, &part);
         const bool shooting = active == behaviors::Behaviour::shooting;
         if (!in_situation && d < kSituationCm && !shooting) {
             in_situation = true;
             touched = false;
             situation_kind = 0;
+            opened_s = static_cast<double>(t.t_us) * 1e-6;
             if (c == 0) {
                 situation_kind = 2;
                 out.placed_against_wall = true;
@@ -142,7 +152,28 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
             if (situation_kind == 1) ++out.ball_situations;
         }
         if (in_situation) {
-            if (d < kTouchCm) touched = true;
+            if (d < kTouchCm && !touched) {
+                touched = true;
+                if (situation_kind != 2 && out.touch_n < TrialResult::kMaxTouches) {
+                    const behaviors::MotionCommand& m = firmware.blackboard().command;
+                    Touch& k = out.touches[out.touch_n++];
+                    k.t_s = static_cast<float>(static_cast<double>(t.t_us) * 1e-6);
+                    k.opened_s = static_cast<float>(opened_s);
+                    k.part = static_cast<std::int8_t>(part);
+                    k.kind = static_cast<std::int8_t>(situation_kind);
+                    k.escape = firmware.blackboard().controller.report().stall_escape;
+                    k.active = active;
+                    k.trans_mm_s = static_cast<std::int16_t>(m.trans_mm_s);
+                    k.rot_deg_s = static_cast<std::int16_t>(m.rot_deg_s);
+                    k.robot_x_cm = static_cast<float>(t.robot.x_cm);
+                    k.robot_y_cm = static_cast<float>(t.robot.y_cm);
+                    k.robot_theta_rad = static_cast<float>(t.robot.theta_rad);
+                    k.ball_x_cm = static_cast<float>(t.ball_x_cm);
+                    k.ball_y_cm = static_cast<float>(t.ball_y_cm);
+                } else if (situation_kind != 2) {
+                    ++out.touches_dropped;
+                }
+            }
             if (d > kClearCm) {
                 in_situation = false;
                 if (!touched && situation_kind == 0) ++out.avoided;
@@ -155,12 +186,15 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
             const behaviors::ArbiterReport& ar = firmware.blackboard().controller.report();
             std::fprintf(stderr,
                          "t=%6.2f robot %6.1f %6.1f %6.1f ball %6.1f %6.1f held=%d blk=%d front=%5.1f | %-16s v=%4d w=%4d"
-                         " | ball %c %5.1f %5.1f a=%4d y0=%2d goal %c %5.1f %5.1f line %c row=%4.1f tree=%d esc=%d\n",
+                         " | ball %c %5.1f %5.1f a=%4d y0=%2d goal %c %5.1f %5.1f line %c row=%4.1f tree=%d esc=%d"
+                         " | walls %d clear %5.1f%s via %d\n",
                          static_cast<double>(t.t_us) * 1e-6, t.robot.x_cm, t.robot.y_cm, t.robot.theta_rad * 180 / M_PI,
                          t.ball_x_cm, t.ball_y_cm, t.ball_held, t.blocked, d, behaviors::behaviour_name(active),
                          m.trans_mm_s, m.rot_deg_s, pc.ball.seen ? '+' : '-', pc.ball.bearing_deg, pc.ball.distance_cm,
                          pc.ball.area_px, pc.ball.y0, pc.goal.seen ? '+' : '-', pc.goal.bearing_deg, pc.goal.distance_cm,
-                         pc.line_seen ? '+' : '-', pc.line_features.ic_row, ar.tree_class, ar.stall_escape);
+                         pc.line_seen ? '+' : '-', pc.line_features.ic_row, ar.tree_class, ar.stall_escape,
+                         firmware.blackboard().controller.wall_map().size(),
+                         static_cast<double>(ar.clearance_cm < 1e8f ? ar.clearance_cm : -99.0f), ar.guarded ? " GUARD" : "", ar.via);
         }
         if (c % 3 == 0 && out.path_n < TrialResult::kMaxPath) {
             PathPoint& p = out.path[out.path_n++];

@@ -32,8 +32,23 @@ struct PathPoint {
     behaviors::Behaviour active;
 };
 
+// Where an avoiding situation was lost: the first touch (front within 0.75 cm of a wall) of a
+// situation, with what the robot was doing then.
+struct Touch {
+    float t_s;             // trial time of the touch
+    float opened_s;        // ...and of the situation's start (front within 10 cm)
+    std::int8_t part;      // 0 left bumper corner, 1 right bumper corner, 2 left fork tip, 3 right fork tip
+    std::int8_t kind;      // 0 the wall alone, 1 the ball at the fork (TrialResult's split)
+    bool escape;           // an avoid manoeuvre started by the stall rules was running
+    behaviors::Behaviour active;  // the winner of that cycle
+    std::int16_t trans_mm_s, rot_deg_s;  // its command
+    float robot_x_cm, robot_y_cm, robot_theta_rad;
+    float ball_x_cm, ball_y_cm;
+};
+
 struct TrialResult {
     static constexpr int kMaxPath = 2600;  // one point every 3 cycles over 120 s at 17 Hz
+    static constexpr int kMaxTouches = 16;
 
     TrialSpec spec;
     Outcome outcome = Outcome::setup_error;
@@ -60,6 +75,9 @@ struct TrialResult {
     std::uint64_t safe_states = 0;
     double start_robot_x_cm = 0, start_robot_y_cm = 0, start_robot_theta_rad = 0;
     double start_ball_x_cm = 0, start_ball_y_cm = 0;
+    int touch_n = 0;                  // touches recorded (at most kMaxTouches) ...
+    int touches_dropped = 0;          // ... and those beyond the capacity, counted
+    Touch touches[kMaxTouches];
     int path_n = 0;
     PathPoint path[kMaxPath];
     char error[160] = {};

@@ -44,13 +44,14 @@ struct Options {
     int render_scale = 0;  // 0: the config's (1: a ray per capture pixel)
     int only = 0;        // run just this trial of the set (1-based)
     bool trace = false;
+    bool touches = false;  // list every lost avoiding situation (where and doing what)
 };
 
 void usage(std::FILE* f) {
     std::fprintf(f,
                  "usage: experiments [--thesis | --random N] [--seed S] [--gain LO:HI] [--noise SIGMA]\n"
                  "                   [--latency-ms L] [-j JOBS] [--config FILE] [--out DIR] [--no-pictures]\n"
-                 "                   [--no-progress] [--only K] [--trace] [--render-scale S]\n"
+                 "                   [--no-progress] [--only K] [--trace] [--touches] [--render-scale S]\n"
                  "  --thesis        the thesis's 20 configurations (default)\n"
                  "  --random N      N random (ball cell, robot cell, orientation) configurations\n"
                  "  --gain LO:HI    lighting gain drawn uniformly per trial (default 1:1)\n"
@@ -59,7 +60,9 @@ void usage(std::FILE* f) {
                  "  -j JOBS         parallel processes (default 2)\n"
                  "  --render-scale S  1: a ray per capture pixel (default); 2: a ray per 2x2 block, ~4x cheaper\n"
                  "  --only K        run only trial K of the set (same seed as in the whole set)\n"
-                 "  --trace         one line per cycle on stderr: truth, percept, command (use with --only)\n");
+                 "  --trace         one line per cycle on stderr: truth, percept, command (use with --only)\n"
+                 "  --touches       list every avoiding situation lost: time, the part that touched, the\n"
+                 "                  winning behaviour and its command, the robot's pose\n");
 }
 
 // splitmix64: a small, well-mixed deterministic source for the random configurations.
@@ -215,7 +218,7 @@ int main(int argc, char** argv) {
                            {"jobs", required_argument, nullptr, 'j'},  {"config", required_argument, nullptr, 'c'},
                            {"out", required_argument, nullptr, 'o'},   {"no-pictures", no_argument, nullptr, 'P'},
                            {"no-progress", no_argument, nullptr, 'Q'},
-                           {"only", required_argument, nullptr, 'O'},  {"render-scale", required_argument, nullptr, 'R'},  {"trace", no_argument, nullptr, 'T'}, {"help", no_argument, nullptr, 'h'},
+                           {"only", required_argument, nullptr, 'O'},  {"render-scale", required_argument, nullptr, 'R'},  {"trace", no_argument, nullptr, 'T'}, {"touches", no_argument, nullptr, 'W'}, {"help", no_argument, nullptr, 'h'},
                            {nullptr, 0, nullptr, 0}};
     int c;
     while ((c = getopt_long(argc, argv, "j:h", opts, nullptr)) != -1) {
@@ -254,6 +257,7 @@ int main(int argc, char** argv) {
                 if (*end || o.only < 1) { std::fprintf(stderr, "experiments: --only \"%s\": need K >= 1\n", optarg); return 2; }
                 break;
             case 'T': o.trace = true; break;
+            case 'W': o.touches = true; break;
             case 'R':
                 o.render_scale = static_cast<int>(std::strtol(optarg, &end, 10));
                 if (*end || (o.render_scale != 1 && o.render_scale != 2)) { std::fprintf(stderr, "experiments: --render-scale \"%s\": need 1 or 2\n", optarg); return 2; }
@@ -443,6 +447,25 @@ int main(int argc, char** argv) {
     std::printf("lost trials in which the robot never turned 10 deg from its start heading: %d\n", never_turned);
     std::printf("avoid manoeuvres: %llu started by the tree, %llu by the stall rules\n",
                 static_cast<unsigned long long>(tree_manoeuvres), static_cast<unsigned long long>(stall_manoeuvres));
+    if (o.touches) {
+        static const char* kPart[4] = {"left bumper", "right bumper", "left tip", "right tip"};
+        std::printf("\ntouches (lost avoiding situations): trial config t_s opened_s part kind winner trans rot escape robot(x y deg) ball(x y)\n");
+        int dropped = 0;
+        for (const fw::TrialResult& r : results) {
+            dropped += r.touches_dropped;
+            for (int i = 0; i < r.touch_n; ++i) {
+                const fw::Touch& k = r.touches[i];
+                std::printf("touch %4d (%d,%d,%d) %6.1f %6.1f %-12s %-4s %-16s %5d %4d %d  %6.1f %6.1f %6.1f  %6.1f %6.1f\n",
+                            r.spec.index, r.spec.triplet.ball_cell, r.spec.triplet.robot_cell, r.spec.triplet.orientation,
+                            static_cast<double>(k.t_s), static_cast<double>(k.opened_s), kPart[k.part & 3],
+                            k.kind ? "ball" : "wall", behaviors::behaviour_name(k.active), k.trans_mm_s, k.rot_deg_s,
+                            k.escape ? 1 : 0, static_cast<double>(k.robot_x_cm), static_cast<double>(k.robot_y_cm),
+                            static_cast<double>(k.robot_theta_rad) * 180 / M_PI, static_cast<double>(k.ball_x_cm),
+                            static_cast<double>(k.ball_y_cm));
+            }
+        }
+        if (dropped) std::printf("touches beyond the per-trial capacity (%d), not listed: %d\n", fw::TrialResult::kMaxTouches, dropped);
+    }
     if (o.pictures) std::printf("pictures: %s/trial_NNN.png, %s/summary.png\n", o.out_dir.c_str(), o.out_dir.c_str());
     if (o.pictures) summary_png(results, o.out_dir + "/summary.png");
     std::printf("simulated %.1f s in %.2f s wall clock with %d processes\n", total_s, wall_s, jobs);
