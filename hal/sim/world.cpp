@@ -160,7 +160,6 @@ World::World(const WorldConfig& cfg) : cfg_(cfg) {
                                   {b.x1, b.y1}, {shape_.tip_x, shape_.tip_y}, {shape_.tip_x, -shape_.tip_y}};
         double reach2 = 0;
         for (const auto& q : pts) reach2 = std::max(reach2, q[0] * q[0] + q[1] * q[1]);
-        fit_reach2_ = reach2;
         const double G = cfg_.field.goal_width_cm / 2;
         fit_post_clear2_ = reach2 + 2 * std::sqrt(reach2) * G + G * G;
         // A corner is at most sqrt(reach2) from the centre (|c|, |s| <= 1 and c^2 + s^2 = 1 up

@@ -137,7 +137,6 @@ private:
     world_geometry::RobotShape shape_;
     world_geometry::Seg walls_[kWalls];
     bool wall_along_x_[kWalls], wall_along_y_[kWalls];  // axis-parallel segments
-    double fit_reach2_ = 0;       // robot_fits: squared reach of body corners and fork tips
     double fit_post_clear2_ = 0;  // robot_fits: beyond this squared x distance no goal post reaches
     double fit_inner_x_ = 0, fit_inner_y_ = 0;  // centre within these: every corner inside
     double ball_reach_ = 0;       // ball_robot: no contact farther than this from the centre
