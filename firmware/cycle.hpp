@@ -39,7 +39,7 @@ struct Blackboard {
     behaviors::J48Tree avoid_tree;
     behaviors::Controller controller;
     behaviors::MotionCommand command;   // arbitrate -> actuate
-    hal::BaseState base_state;          // actuate (poll) -> telemetry
+    hal::BaseState base_state;          // actuate (poll) -> arbitrate (stall bits, odometry), telemetry
     hal::BaseCommand sent;              // what actuate last commanded
     FaultCounts faults;
     Telemetry telemetry;
@@ -63,7 +63,7 @@ inline constexpr Stage<Blackboard> kCycle[] = {
     {"capture",   stage_capture,     5000,   1,     true,     "camera",                   "frame"},
     {"classify",  stage_classify,    500,    1,     true,     "frame",                    "class map"},
     {"segment",   stage_segment,     500,    1,     true,     "class map",                "percept"},
-    {"arbitrate", stage_arbitrate,   100,    1,     true,     "percept, stall bits",      "motion command"},
+    {"arbitrate", stage_arbitrate,   100,    1,     true,     "percept, base state",      "motion command"},
     {"actuate",   stage_actuate,     1000,   1,     true,     "motion command",           "base command, base state"},
     {"telemetry", stage_telemetry,   500,    17,    false,    "percept, command, state",  "status line"},
 };
