@@ -234,6 +234,12 @@ namespace {
 // Footprint points the guard checks: all, or without the fork tips (a ball about to be taken).
 constexpr unsigned kAllPoints = 0x3fu, kNoTips = 0x33u;
 
+// Bearing (deg, + = left) of the odometry-frame point (x, y) seen from pose q.
+float bearing_deg_to(const Pose2f& q, float x, float y) {
+    const float cs = std::cos(q.th_rad), sn = std::sin(q.th_rad), dx = x - q.x_cm, dy = y - q.y_cm;
+    return std::atan2(-sn * dx + cs * dy, cs * dx + sn * dy) * 57.29578f;
+}
+
 float approach(float v, float target, float up, float down, float dt) {
     const bool speeding_up = (target >= 0) == (v >= 0) && std::fabs(target) > std::fabs(v);
     const float step = (speeding_up ? up : down) * dt;
@@ -265,6 +271,10 @@ float Controller::command_clearance(std::int32_t trans_mm_s, std::int32_t rot_de
     return best;
 }
 
+float Controller::clearance_now(std::int64_t now_us, bool tips) const {
+    return wall_map_.clearance(pose_at(now_us), footprint_, tips ? kAllPoints : kNoTips);
+}
+
 bool Controller::command_unsafe(std::int32_t trans_mm_s, std::int32_t rot_deg_s, std::int64_t now_us, float clear_now,
                                 bool tips) const {
     const float c = command_clearance(trans_mm_s, rot_deg_s, now_us, tips);
@@ -275,7 +285,7 @@ void Controller::guard(const vision::Percept& p, std::int64_t now_us, Behaviour&
     // A ball about to be taken: the fork tips may reach the wall (a ball against it, or in a corner).
     const bool tips = !(p.ball.seen && !memory_.ball_held && p.ball.distance_cm < cfg_.guard_ball_cm &&
                         std::fabs(p.ball.bearing_deg) <= cfg_.guard_ball_deg);
-    const float clear_now = wall_map_.clearance(pose_at(now_us), footprint_, tips ? kAllPoints : kNoTips);
+    const float clear_now = clearance_now(now_us, tips);
     report_clear_cm_ = clear_now;
     // A flip holds for guard_hold_us while it stays clear (no dithering at the edge of the margin).
     if (now_us < guard_until_us_) {
@@ -417,9 +427,7 @@ void Controller::update_via(const vision::Percept& p, std::int64_t now_us) {
     if (via_phase_ == 0 && (std::hypot(via_x_ - q.x_cm, via_y_ - q.y_cm) < cfg_.via_reach_cm || avoid_running(now_us)))
         via_phase_ = 1;
     if (via_phase_ == 1) {
-        const float dx = via_ball_x_ - q.x_cm, dy = via_ball_y_ - q.y_cm;
-        const float bearing = std::atan2(-sn * dx + cs * dy, cs * dx + sn * dy) * 57.29578f;
-        if (std::fabs(bearing) < 10.0f && p.ball.seen) {  // the normal approach takes over
+        if (std::fabs(bearing_deg_to(q, via_ball_x_, via_ball_y_)) < 10.0f && p.ball.seen) {  // the normal approach takes over
             via_active_ = false;
             via_done_us_ = now_us;
         }
@@ -428,15 +436,13 @@ void Controller::update_via(const vision::Percept& p, std::int64_t now_us) {
 
 void Controller::command_via(std::int64_t now_us, MotionCommand& out) const {
     const Pose2f q = pose_at(now_us);
-    const float cs = std::cos(q.th_rad), sn = std::sin(q.th_rad);
     const float tx = via_phase_ == 0 ? via_x_ : via_ball_x_, ty = via_phase_ == 0 ? via_y_ : via_ball_y_;
-    const float dx = tx - q.x_cm, dy = ty - q.y_cm;
-    const float bearing = std::atan2(-sn * dx + cs * dy, cs * dx + sn * dy) * 57.29578f;
-    const float dist = std::hypot(dx, dy);
+    const float bearing = bearing_deg_to(q, tx, ty);
+    const float dist = std::hypot(tx - q.x_cm, ty - q.y_cm);
     const float rot = clampf(cfg_.approach_gain_deg_s_per_deg * bearing, cfg_.approach_max_rot_deg_s);
     float speed = 0;
     if (via_phase_ == 0 && std::fabs(bearing) <= cfg_.approach_turn_only_deg) {
-        speed = 100.0f + 3.0f * dist * 10.0f / 10.0f;
+        speed = 100.0f + 3.0f * dist;
         if (speed > cfg_.via_speed_mm_s) speed = cfg_.via_speed_mm_s;
     }
     out.trans_mm_s = static_cast<std::int32_t>(std::lround(speed));
@@ -649,7 +655,7 @@ MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_u
                     // A way round that would itself bring the outline to a wall (turning on the
                     // spot right beside one) is given up: the plain approach is no worse.
                     const bool tips = !(p.ball.seen && p.ball.distance_cm < cfg_.guard_ball_cm);
-                    const float clear_now = wall_map_.clearance(pose_at(now_us), footprint_, tips ? 0x3fu : 0x33u);
+                    const float clear_now = clearance_now(now_us, tips);
                     const auto back = static_cast<std::int32_t>(-std::lround(cfg_.avoid_back_mm_s));
                     if (command_unsafe(out.trans_mm_s, out.rot_deg_s, now_us, clear_now, tips) && cfg_.via_back_off &&
                         !command_unsafe(back, 0, now_us, clear_now, tips)) {

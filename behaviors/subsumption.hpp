@@ -124,6 +124,8 @@ private:
     Pose2f pose_at(std::int64_t t_us) const;
     // Smallest clearance over the command played forward from now; the footprint at each step.
     float command_clearance(std::int32_t trans_mm_s, std::int32_t rot_deg_s, std::int64_t now_us, bool tips) const;
+    // The outline's clearance to the known walls now (tips: the fork tips count).
+    float clearance_now(std::int64_t now_us, bool tips) const;
     bool command_unsafe(std::int32_t trans_mm_s, std::int32_t rot_deg_s, std::int64_t now_us, float clear_now,
                         bool tips) const;
     void guard(const vision::Percept& p, std::int64_t now_us, Behaviour& winner, MotionCommand& out);

@@ -12,6 +12,7 @@
 #include "behaviors/line_schema.hpp"
 #include "behaviors/memory.hpp"
 #include "behaviors/subsumption.hpp"
+#include "tests/behaviors/thesis_tree.hpp"
 
 using namespace behaviors;
 
@@ -19,16 +20,6 @@ namespace {
 
 constexpr std::int64_t kPeriodUs = 58824;  // 17 Hz
 
-const J48Tree& avoid_tree() {
-    static J48Tree tree;
-    static bool loaded = false;
-    if (!loaded) {
-        std::string err;
-        EXPECT_TRUE(tree.load("models/avoid-thesis.j48", line_feature_schema(), err)) << err;
-        loaded = true;
-    }
-    return tree;
-}
 
 vision::ObjectObservation object(float bearing_deg, float distance_cm) {
     vision::ObjectObservation o;
@@ -94,7 +85,7 @@ struct Rig {
     std::int64_t now_us = 0;
     explicit Rig(const BehaviorConfig& cfg = scripted()) {
         std::string err;
-        EXPECT_TRUE(c.init(cfg, avoid_tree(), err)) << err;
+        EXPECT_TRUE(c.init(cfg, thesis_tree(), err)) << err;
     }
     MotionCommand step(vision::Percept p) {
         p.t_us = now_us;
@@ -369,7 +360,7 @@ TEST(Avoiding, CollisionOverridesEveryOtherBehaviourForItsManoeuvre) {
         Rig r(cfg);
         MotionCommand m = r.step(with_line(s, collision_line()));
         ASSERT_EQ(m.active, Behaviour::avoiding);
-        EXPECT_EQ(r.c.report().tree_class, avoid_tree().class_index("1"));
+        EXPECT_EQ(r.c.report().tree_class, thesis_tree().class_index("1"));
         EXPECT_EQ(m.trans_mm_s, -static_cast<int>(cfg.avoid_back_mm_s));
         EXPECT_EQ(m.rot_deg_s, 0);
         const std::uint8_t others = r.c.report().active & ~bit(Behaviour::avoiding);
@@ -402,7 +393,7 @@ TEST(Avoiding, NoCollisionLeavesTheOthersInCharge) {
     Rig r;
     const MotionCommand m = r.step(with_line(ball_at(5, 100), clear_line()));
     EXPECT_EQ(m.active, Behaviour::approaching_ball);
-    EXPECT_EQ(r.c.report().tree_class, avoid_tree().class_index("0"));
+    EXPECT_EQ(r.c.report().tree_class, thesis_tree().class_index("0"));
 }
 
 TEST(Avoiding, InterruptsAShotForGood) {
@@ -523,7 +514,7 @@ TEST(Controller, InitRefusesAMissingTreeOrCollisionClass) {
     EXPECT_NE(err.find("not loaded"), std::string::npos);
     BehaviorConfig cfg = scripted();
     cfg.avoid_collision_label = "crash";
-    EXPECT_FALSE(c.init(cfg, avoid_tree(), err));
+    EXPECT_FALSE(c.init(cfg, thesis_tree(), err));
     EXPECT_NE(err.find("no class 'crash'"), std::string::npos) << err;
 }
 

@@ -11,6 +11,7 @@
 #include "behaviors/line_schema.hpp"
 #include "behaviors/subsumption.hpp"
 #include "behaviors/wall_map.hpp"
+#include "tests/behaviors/thesis_tree.hpp"
 
 using namespace behaviors;
 
@@ -163,17 +164,6 @@ TEST(WallMap, ClearanceIsTheNearestSelectedPoint) {
 
 namespace {
 
-const J48Tree& thesis_tree() {
-    static J48Tree tree;
-    static bool loaded = false;
-    if (!loaded) {
-        std::string err;
-        EXPECT_TRUE(tree.load("models/avoid-thesis.j48", line_feature_schema(), err)) << err;
-        loaded = true;
-    }
-    return tree;
-}
-
 // A search that must turn left (the ball was last seen on the left), next to a wall on the
 // robot's left that it saw ahead earlier: the wall at y = wall_y_cm in the odometry frame. The
 // robot turns as commanded (odometry follows the command at once); returns the largest heading
@@ -315,12 +305,12 @@ WallBallRun wall_ball_loop(const BehaviorConfig& cfg, float start_x, float start
         const float cs = std::cos(th), sn = std::sin(th);
         vision::Percept p;
         p.t_us = t;
+        const float camx = x + cfg.camera_x_cm * cs, camy = y + cfg.camera_x_cm * sn;
         // The wall band, column by column (bearings across the view), where the ray meets y = 60.
         for (int i = 0; i < 40; ++i) {
             const float b = (kHalfFov - 1.2f * static_cast<float>(i)) * 0.017453293f;
             const float dy = std::sin(th + b);
             if (dy <= 1e-3f) continue;
-            const float camx = x + cfg.camera_x_cm * cs, camy = y + cfg.camera_x_cm * sn;
             const float r = (kWallY - camy) / dy;
             if (r > 150.0f) continue;
             const float rx = cfg.camera_x_cm + r * std::cos(b), ry = r * std::sin(b);
@@ -330,7 +320,6 @@ WallBallRun wall_ball_loop(const BehaviorConfig& cfg, float start_x, float start
             ++p.wall.n;
         }
         // The ball, if in view.
-        const float camx = x + cfg.camera_x_cm * cs, camy = y + cfg.camera_x_cm * sn;
         const float ddx = bx - camx, ddy = by - camy;
         const float rel_deg = std::remainder(std::atan2(ddy, ddx) - th, 6.2831853f) * 57.29578f;
         if (std::fabs(rel_deg) < kHalfFov) {

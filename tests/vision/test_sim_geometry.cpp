@@ -25,12 +25,18 @@ struct Sim {
     }
 };
 
-TEST(SimGeometry, BallDistanceAndBearingFromNearToFar) {
-    static Sim sim;
-    static vision::Pipeline p;
+// Vision set up for the simulated camera: its model and the simulated ball's size.
+vision::VisionConfig vision_config(const Sim& sim) {
     vision::VisionConfig vc;
     vc.camera = sim.cfg.camera.model;
     vc.ball_radius_cm = static_cast<float>(sim.cfg.world.ball.radius_cm);
+    return vc;
+}
+
+TEST(SimGeometry, BallDistanceAndBearingFromNearToFar) {
+    static Sim sim;
+    static vision::Pipeline p;
+    const vision::VisionConfig vc = vision_config(sim);
     ASSERT_TRUE(p.init(vc));
     const vision::CameraModel& m = vc.camera;
     int cut_top = 0, cut_bottom = 0, tested = 0;
@@ -119,9 +125,7 @@ TEST(SimGeometry, GoalDistanceFromItsFloorEdge) {
 TEST(SimGeometry, WallProfilePointsLieOnTheWalls) {
     static Sim sim;
     static vision::Pipeline p;
-    vision::VisionConfig vc;
-    vc.camera = sim.cfg.camera.model;
-    vc.ball_radius_cm = static_cast<float>(sim.cfg.world.ball.radius_cm);
+    const vision::VisionConfig vc = vision_config(sim);
     ASSERT_TRUE(p.init(vc));
     const double hx = sim.cfg.world.field.length_cm / 2, hy = sim.cfg.world.field.width_cm / 2;
     const double goal_half = sim.cfg.world.field.goal_width_cm / 2;
