@@ -12,6 +12,7 @@
 
 #include "hal/sim/sim_camera.hpp"
 #include "hal/sim/world.hpp"
+#include "tests/sim/fnv.hpp"
 
 using hal::CameraFrame;
 using hal::sim::CameraSimConfig;
@@ -23,14 +24,6 @@ using hal::sim::World;
 using hal::sim::WorldConfig;
 
 namespace {
-
-struct Fnv {
-    std::uint64_t h = 1469598103934665603ull;
-    void add(const void* p, std::size_t n) {
-        const auto* b = static_cast<const std::uint8_t*>(p);
-        for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-    }
-};
 
 CameraSimConfig config(int which, std::uint64_t seed) {
     CameraSimConfig c;

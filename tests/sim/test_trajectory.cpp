@@ -10,6 +10,7 @@
 
 #include "hal/sim/rng.hpp"
 #include "hal/sim/world.hpp"
+#include "tests/sim/fnv.hpp"
 
 using hal::Micros;
 using hal::sim::Pose2;
@@ -20,16 +21,6 @@ using hal::sim::WorldConfig;
 using hal::sim::WorldSample;
 
 namespace {
-
-struct Fnv {
-    std::uint64_t h = 1469598103934665603ull;
-    void add(const void* p, std::size_t n) {
-        const auto* b = static_cast<const std::uint8_t*>(p);
-        for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-    }
-    void d(double v) { add(&v, sizeof v); }
-    void i(std::int64_t v) { add(&v, sizeof v); }
-};
 
 // What the runs went through, so a scenario that stopped exercising a path is noticed.
 struct Coverage {
