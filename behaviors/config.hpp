@@ -149,15 +149,17 @@ struct BehaviorConfig {
     // An escape that drives forward curves toward its turn side at this rate (a radius of about
     // 1.4 m at avoid_back_mm_s): the rear corner of a robot alongside a wall then clears it.
     float avoid_arc_deg_s = 8.0f;
-    // ---- wall guard (an option; off by default): the walls seen so far (WallMap, kept in the
-    // odometry frame) checked against turns before they go out. A camera-only robot cannot see
-    // the walls beside it, but it saw most of them on the way there. A command that turns (and
-    // drives forward no faster than guard_forward_mm_s) is played forward over guard_horizon_us
-    // with the base's acceleration limits from the velocity odometry shows; if a bumper corner,
-    // fork tip or rear corner would come within guard_margin_cm of a known wall, closer than now,
-    // and turning the other way keeps clearer, the avoid layer turns it the other way for
-    // guard_hold_us. Needs odometry (step()'s Odometry argument). Measured (--random 300, seed 7):
-    // not better than without (docs/experiments.md), so false = off. ----
+    // ---- wall guard (on; false = the tree and stall rules alone): the walls seen so far
+    // (WallMap, kept in the odometry frame) checked against turns before they go out. A
+    // camera-only robot cannot see the walls beside it, but it saw most of them on the way there.
+    // A search's or avoid manoeuvre's turn (driving forward no faster than guard_forward_mm_s) is
+    // played forward over guard_horizon_us with the base's acceleration limits from the velocity
+    // odometry shows; if a bumper corner, fork tip or rear corner would come within
+    // guard_margin_cm of a known wall, closer than now, and turning the other way keeps clear (or,
+    // ball not held, clearer), it is turned the other way for guard_hold_us. Needs odometry
+    // (step()'s Odometry argument); it also enables the way round (via_*, below). Measured
+    // (--random 1000 x 3 seeds): avoided 72% -> 90.3% of wall situations, goals 97.8 -> 98.2%
+    // (docs/experiments.md). ----
     bool wall_guard = true;
     float guard_margin_cm = 2.0f;
     std::int64_t guard_horizon_us = 1500000;

@@ -83,7 +83,7 @@ void Controller::reset() {
     avoid_flips_ = 0;
     avoid_keep_rot_ = false;
     wall_map_.reset();
-    odo_ = odo_prev_ = Odometry{};
+    odo_ = Odometry{};
     odo_v_cm_s_ = odo_w_rad_s_ = 0;
     guard_until_us_ = -1;
     guard_trans_mm_s_ = guard_rot_deg_s_ = 0;
@@ -470,7 +470,6 @@ MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_u
             dth = std::remainder(dth, 6.2831853f);
             odo_v_cm_s_ = (dx * std::cos(odo_.th_rad) + dy * std::sin(odo_.th_rad)) / dt;
             odo_w_rad_s_ = dth / dt;
-            odo_prev_ = odo_;
             odo_ = *odo;
         } else if (!odo_.valid || odo->t_us < odo_.t_us) {
             // The first report, or one from before the last (a restarted base): start over.

@@ -138,7 +138,7 @@ private:
     float via_x_ = 0, via_y_ = 0, via_ball_x_ = 0, via_ball_y_ = 0;  // odometry frame, cm
     WallMap wall_map_;
     Footprint footprint_;
-    Odometry odo_, odo_prev_;
+    Odometry odo_;  // the newest report
     float odo_v_cm_s_ = 0, odo_w_rad_s_ = 0;  // velocity from the last two reports
     std::int64_t guard_until_us_ = -1;
     bool guarded_ = false;          // this cycle's command came from the guard
