@@ -70,7 +70,20 @@ float chord_deviation(const float* x, const float* y, int i, int j, int& at) {
 
 }  // namespace
 
+void WallMap::set_mouth(float x_cm, float y_cm, float nx, float ny, float half_width_cm, std::int64_t t_us) {
+    mouth_ok_ = true;
+    mouth_x_ = x_cm;
+    mouth_y_ = y_cm;
+    mouth_nx_ = nx;
+    mouth_ny_ = ny;
+    mouth_half_ = half_width_cm;
+    mouth_us_ = t_us;
+}
+
 void WallMap::reset() {
+    nfixed_ = 0;
+    mouth_ok_ = false;
+    mouth_us_ = -1;
     n_ = 0;
     last_fits_ = 0;
     overflows_ = 0;
@@ -110,9 +123,10 @@ void WallMap::update(const vision::WallProfile& w, const Pose2f& pose, std::int6
         int at = s.i;
         if (chord_deviation(x, y, s.i, s.j, at) > cfg.split_tol_cm && at > s.i && at < s.j &&
             top + 2 <= vision::WallProfile::kCapacity) {
-            // Both halves keep the corner point; each is at most one point shorter than its span.
-            stack[top++] = {s.i, at};
-            stack[top++] = {at, s.j};
+            // Neither half keeps the corner point nor the corner_trim points next to it: the
+            // band's middle is off the floor line where the band turns the corner.
+            stack[top++] = {s.i, at - 1 - cfg.corner_trim};
+            stack[top++] = {at + 1 + cfg.corner_trim, s.j};
             continue;
         }
         const Fit f = fit_line(x, y, s.i, s.j);
@@ -139,7 +153,8 @@ void WallMap::update(const vision::WallProfile& w, const Pose2f& pose, std::int6
             if (L.nx * o.nx + L.ny * o.ny >= cos_merge && std::fabs(d_new - d_old) <= cfg.merge_cm) match = i;
         }
         if (match >= 0) {
-            if (lines_[match].length_cm > L.length_cm) L.length_cm = lines_[match].length_cm;
+            const WallLine o = lines_[match];
+            if (o.length_cm > L.length_cm) L.length_cm = o.length_cm;
             lines_[match] = L;
         } else if (n_ < kCapacity) {
             lines_[n_++] = L;
@@ -153,17 +168,151 @@ void WallMap::update(const vision::WallProfile& w, const Pose2f& pose, std::int6
     }
 }
 
+int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const Pose2f& robot) {
+    nfixed_ = 0;
+    for (int i = 0; i < n_; ++i) lines_[i].misfit = false;
+    if (n_ == 0) return 0;
+    const float cos_slot = 0.966f;  // 15 deg
+    const float sin_slot = 0.259f;
+    // The reference: the wall whose square (parallel or perpendicular) walls have been seen
+    // longest in all; walls off square to it are misfits once two walls agree on it.
+    int ref = 0, ref_agree = 0;
+    float ref_score = -1;
+    for (int i = 0; i < n_; ++i) {
+        float score = 0;
+        int agree = 0;
+        for (int j = 0; j < n_; ++j) {
+            const float d = lines_[i].nx * lines_[j].nx + lines_[i].ny * lines_[j].ny;
+            if (std::fabs(d) > cos_slot || std::fabs(d) < sin_slot) {
+                score += lines_[j].length_cm;
+                ++agree;
+            }
+        }
+        if (score > ref_score) {
+            ref_score = score;
+            ref = i;
+            ref_agree = agree;
+        }
+    }
+    const float rx = lines_[ref].nx, ry = lines_[ref].ny;
+    if (ref_agree >= 2) {
+        for (int i = 0; i < n_; ++i) {
+            const float d = rx * lines_[i].nx + ry * lines_[i].ny;
+            lines_[i].misfit = !(std::fabs(d) > cos_slot || std::fabs(d) < sin_slot);
+        }
+    }
+    if (length_cm <= 0 || width_cm <= 0) return 0;
+    // Slots 0/1 face each other along r, slots 2/3 along t = r turned left.
+    const float sx[4] = {rx, -rx, -ry, ry}, sy[4] = {ry, -ry, rx, -rx};
+    int slot[4] = {-1, -1, -1, -1};
+    for (int i = 0; i < n_; ++i) {
+        if (lines_[i].misfit) continue;
+        for (int k = 0; k < 4; ++k) {
+            if (lines_[i].nx * sx[k] + lines_[i].ny * sy[k] < cos_slot) continue;
+            if (slot[k] < 0 || lines_[i].seen_us > lines_[slot[k]].seen_us) slot[k] = i;
+        }
+    }
+    // Which axis is the long one (the end walls at its ends): 0 = along r, 1 = along t, -1
+    // unknown. First from the distance of two opposite walls seen, then the mouth's wall, then
+    // the robot too far from a wall for it to be a side wall.
+    int long_axis = -1;
+    for (int a = 0; a < 2; ++a) {
+        const int i = slot[2 * a], j = slot[2 * a + 1];
+        if (i < 0 || j < 0) continue;
+        const float span = -(lines_[i].c + lines_[j].c);  // n_i . p >= c_i and n_i . p <= -c_j
+        int says = -1;
+        if (std::fabs(span - length_cm) < 15.0f) says = a;
+        else if (std::fabs(span - width_cm) < 15.0f) says = 1 - a;
+        if (says < 0 || (long_axis >= 0 && says != long_axis)) return 0;  // not the field: infer nothing
+        long_axis = says;
+    }
+    bool mouth_fits = false;
+    if (mouth_ok_) {
+        for (int k = 0; k < 4; ++k) {
+            if (mouth_nx_ * sx[k] + mouth_ny_ * sy[k] <= cos_slot) continue;
+            if (long_axis < 0) long_axis = k / 2;
+            mouth_fits = long_axis == k / 2;
+        }
+    }
+    for (int k = 0; k < 4 && long_axis < 0; ++k) {
+        if (slot[k] < 0) continue;
+        const WallLine& L = lines_[slot[k]];
+        if (L.nx * robot.x_cm + L.ny * robot.y_cm - L.c > width_cm - 10.0f) long_axis = k / 2;
+    }
+    if (long_axis < 0) return 0;
+    WallLine out[4];
+    int n = 0;
+    for (int k = 0; k < 4; ++k) {
+        if (slot[k] >= 0) continue;
+        const int opp = k ^ 1;
+        const float span = k / 2 == long_axis ? length_cm : width_cm;
+        WallLine w;
+        if (slot[opp] >= 0) {
+            const WallLine& o = lines_[slot[opp]];
+            w.nx = -o.nx;
+            w.ny = -o.ny;
+            w.c = -(o.c + span) - slack_cm;
+        } else if (k / 2 != long_axis && mouth_fits) {
+            // A side wall: half the width from the mouth, square to its wall.
+            const float m = sx[k] * mouth_x_ + sy[k] * mouth_y_;
+            w.nx = sx[k];
+            w.ny = sy[k];
+            w.c = m - 0.5f * width_cm - slack_cm;
+        } else {
+            continue;
+        }
+        // The robot must be inside it.
+        if (w.nx * robot.x_cm + w.ny * robot.y_cm - w.c < 10.0f) continue;
+        w.length_cm = 0;
+        w.seen_us = -1;
+        out[n++] = w;
+    }
+    set_fixed(out, n);
+    return n;
+}
+
+int WallMap::ray_hit(float ox, float oy, float dx, float dy, float& t_cm) const {
+    int best = -1;
+    for (int i = 0; i < n_; ++i) {
+        const WallLine& L = lines_[i];
+        if (L.misfit) continue;
+        const float nd = L.nx * dx + L.ny * dy;
+        if (nd > -1e-3f) continue;  // parallel, or going away from it
+        const float t = (L.c - L.nx * ox - L.ny * oy) / nd;
+        if (t < 0) continue;
+        if (best < 0 || t < t_cm) {
+            best = i;
+            t_cm = t;
+        }
+    }
+    return best;
+}
+
 float WallMap::clearance(const Pose2f& pose, const Footprint& fp, unsigned mask) const {
     const float cs = std::cos(pose.th_rad), sn = std::sin(pose.th_rad);
     float best = 1e9f;
-    for (int i = 0; i < n_; ++i) {
-        const WallLine& L = lines_[i];
+    for (int i = 0; i < n_ + nfixed_; ++i) {
+        const WallLine& L = i < n_ ? lines_[i] : fixed_[i - n_];
+        // The goal mouth's stretch of this wall, if the mouth is on it.
+        float mouth_lo = 0, mouth_hi = 0;
+        if (mouth_ok_ && L.nx * mouth_nx_ + L.ny * mouth_ny_ > 0.966f &&
+            std::fabs(L.nx * mouth_x_ + L.ny * mouth_y_ - L.c) < 15.0f) {
+            const float along = -L.ny * mouth_x_ + L.nx * mouth_y_;
+            mouth_lo = along - mouth_half_;
+            mouth_hi = along + mouth_half_;
+        }
         for (int k = 0; k < Footprint::kPoints; ++k) {
             if (!(mask >> k & 1u)) continue;
             const float px = pose.x_cm + cs * fp.x_cm[k] - sn * fp.y_cm[k];
             const float py = pose.y_cm + sn * fp.x_cm[k] + cs * fp.y_cm[k];
             const float d = L.nx * px + L.ny * py - L.c;
-            if (d < best) best = d;
+            if (d >= best) continue;
+            if (L.gap_hi_cm > L.gap_lo_cm || mouth_hi > mouth_lo) {
+                const float along = -L.ny * px + L.nx * py;
+                if (along > L.gap_lo_cm && along < L.gap_hi_cm) continue;
+                if (along > mouth_lo && along < mouth_hi) continue;
+            }
+            best = d;
         }
     }
     return best;
