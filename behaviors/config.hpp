@@ -166,6 +166,30 @@ struct BehaviorConfig {
     std::int64_t guard_hold_us = 500000;
     std::int64_t guard_commit_us = 0;  // a flipped turn is not flipped back for this long (0: off)
     float guard_forward_mm_s = 60.0f;
+    // ---- the last word (on with the wall guard): whatever wins, its command is played one
+    // cycle (safety_hold_us) and then braked to a stop with the base's limits; if on that path
+    // the outline (fork tips excepted near a ball about to be taken) would come within
+    // safety_margin_cm of a known wall, and closer than it is now, the command goes out
+    // changed: the nearest of a small set of speeds and turns (safety_back_mm_s backing,
+    // safety_turn_deg_s turning either way) that keeps clear, or the clearest when none does.
+    // So the robot can always still stop short of a wall it knows. ----
+    bool safety_filter = true;
+    // The goal mouth is open: where the goal's bearing meets a known wall, that wall has an
+    // opening of goal_mouth_half_cm each side (the field's 60 cm mouth less 5 cm each side for
+    // the error of the bearing); 0 = every wall is solid.
+    float goal_mouth_half_cm = 25.0f;
+    // The field's size (a rectangle, the goal mouth in the middle of an end wall): the walls not
+    // seen yet follow from those seen (WallMap::infer_field), field_slack_cm farther out than
+    // they follow. 0 = not known: only walls seen count.
+    float field_length_cm = 180.0f;
+    float field_width_cm = 120.0f;
+    float field_slack_cm = 2.0f;
+    float safety_margin_cm = 6.0f;
+    float safety_creep_cm = 0.5f;   // inside the margin: this much closer a cycle is allowed...
+    float safety_floor_cm = 2.5f;   // ...down to this
+    std::int64_t safety_hold_us = 120000;
+    float safety_back_mm_s = 150.0f;
+    float safety_turn_deg_s = 40.0f;
     // What it checks: searches (0 none, 1 only those that never saw their target, 2 all) and the
     // avoid layer's own manoeuvres (back-offs that keep turning, escapes, turns).
     int guard_searches = 2;

@@ -3,6 +3,8 @@
 #include "behaviors/subsumption.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstdlib>
 
 #include "behaviors/line_schema.hpp"
@@ -71,6 +73,7 @@ void Controller::reset() {
     last_step_us_ = -1;
     last_trans_mm_s_ = 0;
     last_rot_deg_s_ = 0;
+    wanted_trans_mm_s_ = wanted_rot_deg_s_ = 0;
     stalled_since_us_ = -1;
     ball_aim_off_deg_ = 0;
     escape_ = false;
@@ -213,6 +216,7 @@ void Controller::start_manoeuvre(std::int64_t now_us, Side turn_to, bool escape)
     avoid_flips_ = 0;
     avoid_keep_rot_ = false;
     escape_ = escape;
+
     ++(escape ? stats_.stall_escapes : stats_.avoid_triggers);
     // A shot that the manoeuvre interrupts is over: resuming it 1.6 s later, from wherever the
     // robot then points, would not be a shot at the goal.
@@ -341,6 +345,98 @@ void Controller::guard(const vision::Percept& p, std::int64_t now_us, Behaviour&
     guard_trans_mm_s_ = out.trans_mm_s;
     guard_rot_deg_s_ = out.rot_deg_s;
     ++stats_.guard_vetoes;
+}
+
+float Controller::braking_clearance(float trans_mm_s, float rot_deg_s, std::int64_t now_us, unsigned mask,
+                                    float stop_below) const {
+    Pose2f q = pose_at(now_us);
+    float v = odo_v_cm_s_, w = odo_w_rad_s_;
+    float vt = 0.1f * trans_mm_s, wt = rot_deg_s * 0.017453293f;
+    const float rot_acc = cfg_.base_rot_accel_deg_s2 * 0.017453293f;
+    constexpr float dt = 0.04f;
+    const float hold_s = static_cast<float>(cfg_.safety_hold_us) * 1e-6f;
+    float best = wall_map_.clearance(q, footprint_, mask);
+    // At most the hold and 2 s of braking (from the base's top speeds well under that).
+    for (int k = 0; k < 60 && best >= stop_below; ++k) {
+        if (static_cast<float>(k) * dt >= hold_s) {
+            if (vt != 0 || wt != 0) vt = wt = 0;
+            else if (v == 0 && w == 0) break;
+        }
+        v = approach(v, vt, cfg_.base_trans_accel_cm_s2, cfg_.base_trans_decel_cm_s2, dt);
+        w = approach(w, wt, rot_acc, rot_acc, dt);
+        const float mid = q.th_rad + 0.5f * w * dt;
+        q.x_cm += v * dt * std::cos(mid);
+        q.y_cm += v * dt * std::sin(mid);
+        q.th_rad += w * dt;
+        const float c = wall_map_.clearance(q, footprint_, mask);
+        if (c < best) best = c;
+    }
+    return best;
+}
+
+void Controller::safety_filter(const vision::Percept& p, std::int64_t now_us, MotionCommand& out) {
+    if (wall_map_.known() == 0) return;
+    const bool tips = !(p.ball.seen && !memory_.ball_held && p.ball.distance_cm < cfg_.guard_ball_cm &&
+                        std::fabs(p.ball.bearing_deg) <= cfg_.guard_ball_deg);
+    const unsigned mask = tips ? kAllPoints : kNoTips;
+    const float now_clear = wall_map_.clearance(pose_at(now_us), footprint_, mask);
+    // What keeps clear: the margin; inside it, no more than safety_creep_cm closer a cycle, and
+    // never below safety_floor_cm (already below it: no closer than now).
+    float need = now_clear < cfg_.safety_margin_cm ? now_clear - cfg_.safety_creep_cm : cfg_.safety_margin_cm - 0.01f;
+    if (need < cfg_.safety_floor_cm) need = now_clear < cfg_.safety_floor_cm ? now_clear - 0.01f : cfg_.safety_floor_cm;
+    const float vd = static_cast<float>(out.trans_mm_s), wd = static_cast<float>(out.rot_deg_s);
+    if (braking_clearance(vd, wd, now_us, mask, need) >= need) return;
+    // The candidates, nearest to what was wanted first; standing still (when motion was
+    // wanted) late: a robot the filter holds still is stuck.
+    const float b = cfg_.safety_back_mm_s, t = cfg_.safety_turn_deg_s;
+    const float vs[7] = {vd, 0.5f * vd, 0.0f, 0.5f * b, b, -0.5f * b, -b};
+    const float ws[6] = {wd, 0.5f * wd, 0.0f, -wd, t, -t};
+    const bool wants_motion = vd != 0 || wd != 0;
+    struct Candidate {
+        float v, w, cost;
+    };
+    Candidate cand[7 * 6];
+    int n = 0;
+    for (float v : vs) {
+        for (float w : ws) {
+            if (v == vd && w == wd) continue;
+            const float cost = std::fabs(v - vd) / 100.0f + std::fabs(w - wd) / 30.0f +
+                               (wants_motion && v == 0 && w == 0 ? 4.0f : 0.0f);
+            int i = n++;  // insertion sort, stable: equal costs keep their order
+            while (i > 0 && cand[i - 1].cost > cost) {
+                cand[i] = cand[i - 1];
+                --i;
+            }
+            cand[i] = {v, w, cost};
+        }
+    }
+    int pick = -1;
+    for (int i = 0; i < n && pick < 0; ++i)
+        if (braking_clearance(cand[i].v, cand[i].w, now_us, mask, need) >= need) pick = i;
+    float bv = 0, bw = 0;
+    if (pick >= 0) {
+        bv = cand[pick].v;
+        bw = cand[pick].w;
+    } else {
+        // None keeps clear: the clearest (the command itself if nothing is clearer).
+        ++stats_.filter_no_safe;
+        float clearest = braking_clearance(vd, wd, now_us, mask);
+        bv = vd;
+        bw = wd;
+        for (int i = 0; i < n; ++i) {
+            const float c = braking_clearance(cand[i].v, cand[i].w, now_us, mask);
+            if (c > clearest) {
+                clearest = c;
+                bv = cand[i].v;
+                bw = cand[i].w;
+            }
+        }
+        if (bv == vd && bw == wd) return;
+    }
+    out.trans_mm_s = static_cast<std::int32_t>(std::lround(bv));
+    out.rot_deg_s = static_cast<std::int32_t>(std::lround(bw));
+    filtered_ = true;
+    ++stats_.filter_changes;
 }
 
 void Controller::update_via(const vision::Percept& p, std::int64_t now_us) {
@@ -479,7 +575,31 @@ MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_u
         }
     }
     const bool guarding = cfg_.wall_guard && odo_.valid;
-    if (guarding) wall_map_.update(p.wall, pose_at(p.t_us), now_us, cfg_.wall_map);
+    if (guarding) {
+        wall_map_.update(p.wall, pose_at(p.t_us), now_us, cfg_.wall_map);
+        if (p.goal.seen && cfg_.goal_mouth_half_cm > 0) {
+            // The goal's bearing from the camera, where it meets a known wall: the mouth.
+            const Pose2f f = pose_at(p.t_us);
+            const float a = f.th_rad + p.goal.bearing_deg * 0.017453293f;
+            const float ox = f.x_cm + cfg_.camera_x_cm * std::cos(f.th_rad), oy = f.y_cm + cfg_.camera_x_cm * std::sin(f.th_rad);
+            float t = 0;
+            const int i = wall_map_.ray_hit(ox, oy, std::cos(a), std::sin(a), t);
+            // Only where the ray meets a wall about as far as vision puts the goal (a ray that
+            // grazes a side wall seen, the goal's own wall not yet seen, meets it far away).
+            // Vision's goal distance is to the bottom of what it sees of the goal, inside the goal
+            // box: 0-25 cm beyond the mouth and more the more obliquely it is seen.
+            const float beyond = p.goal.distance_cm - t;
+            // And not where it grazes the wall (60 deg or more off its normal): small errors of
+            // the wall's angle move that point far along it.
+            const bool steep = i >= 0 && -(wall_map_.known_line(i).nx * std::cos(a) + wall_map_.known_line(i).ny * std::sin(a)) > 0.5f;
+            if (steep && p.goal.range_ok && beyond > -15.0f && beyond < 0.25f * p.goal.distance_cm + 30.0f) {
+                const WallLine& L = wall_map_.known_line(i);
+                wall_map_.set_mouth(ox + t * std::cos(a), oy + t * std::sin(a), L.nx, L.ny, cfg_.goal_mouth_half_cm, now_us);
+            }
+        }
+        if (cfg_.field_length_cm > 0 && cfg_.field_width_cm > 0)
+            wall_map_.infer_field(cfg_.field_length_cm, cfg_.field_width_cm, cfg_.field_slack_cm, pose_at(now_us));
+    }
     update_via(p, now_us);
     guarded_ = false;
     report_clear_cm_ = 1e9f;
@@ -496,7 +616,7 @@ MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_u
     }
     bool stall_due = stalled_since_us_ >= 0 && now_us - stalled_since_us_ >= cfg_.stall_escape_after_us;
     // The camera's view of it: commanded to move, and nothing in view moves.
-    const bool commanded = std::abs(last_rot_deg_s_) >= 5 || std::abs(last_trans_mm_s_) >= 30;
+    const bool commanded = std::abs(wanted_rot_deg_s_) >= 5 || std::abs(wanted_trans_mm_s_) >= 30;
     if (cfg_.visual_stall_us > 0 && commanded && image_static(p)) {
         if (static_since_us_ < 0) static_since_us_ = last_step_us_;  // unchanged since then
         if (now_us - static_since_us_ >= cfg_.visual_stall_us) {
@@ -522,7 +642,7 @@ MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_u
         if (!avoid_running(now_us) || avoid_keep_rot_) {
             // Blocked while turning: turn the other way; else toward the current target's side.
             Side turn_to = Side::unknown;
-            if (last_rot_deg_s_ != 0) turn_to = last_rot_deg_s_ > 0 ? Side::right : Side::left;
+            if (wanted_rot_deg_s_ != 0) turn_to = wanted_rot_deg_s_ > 0 ? Side::right : Side::left;
             if (turn_to == Side::unknown) turn_to = (memory_.ball_held ? memory_.goal : memory_.ball).lateral;
             if (turn_to == Side::unknown) turn_to = rng_.next_side();
             start_manoeuvre(now_us, turn_to, true);
@@ -745,6 +865,10 @@ MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_u
         guard(p, now_us, winner, out);
         if (guarded_) active |= bit(Behaviour::avoiding);
     }
+    filtered_ = false;
+    wanted_trans_mm_s_ = out.trans_mm_s;
+    wanted_rot_deg_s_ = out.rot_deg_s;
+    if (guarding && cfg_.safety_filter && winner != Behaviour::shooting) safety_filter(p, now_us, out);
     last_step_us_ = now_us;
     last_trans_mm_s_ = out.trans_mm_s;
     last_rot_deg_s_ = out.rot_deg_s;
@@ -752,6 +876,7 @@ MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_u
 
     r.stall_escape = avoiding && escape_;
     r.guarded = guarded_;
+    r.filtered = filtered_;
     r.via = static_cast<std::int8_t>(via_active_ ? via_phase_ : -1);
     r.clearance_cm = report_clear_cm_;
     r.winner = winner;

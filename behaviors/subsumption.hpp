@@ -63,6 +63,7 @@ struct ArbiterReport {
     bool shot_long = false;       // the running (or last) shot is a long one
     bool stall_escape = false;    // the running avoid manoeuvre was started by a wheel stall
     bool guarded = false;         // the wall guard replaced the winner's command this cycle
+    bool filtered = false;        // the safety filter changed the final command this cycle
     std::int8_t via = -1;         // approach of a ball at a wall through a point off it: -1 off,
                                   // 0 driving to that point, 1 turning to face the ball
     float clearance_cm = 1e9f;    // footprint's clearance to the known walls now (1e9: none known)
@@ -84,6 +85,8 @@ struct ControllerStats {
     std::uint64_t tree_queries = 0;
     std::uint64_t tree_missing = 0;     // line features the tree could not route (NaN)
     std::uint64_t guard_vetoes = 0;     // commands the wall guard replaced (first cycle of each hold)
+    std::uint64_t filter_changes = 0;   // cycles the safety filter changed the command
+    std::uint64_t filter_no_safe = 0;   // ...of them with no candidate keeping clear (the clearest went out)
     std::uint64_t short_shots = 0;
     std::uint64_t long_shots = 0;
 };
@@ -129,6 +132,13 @@ private:
     bool command_unsafe(std::int32_t trans_mm_s, std::int32_t rot_deg_s, std::int64_t now_us, float clear_now,
                         bool tips) const;
     void guard(const vision::Percept& p, std::int64_t now_us, Behaviour& winner, MotionCommand& out);
+    // Smallest clearance while the command runs for safety_hold_us and the base then brakes to a
+    // stop (given up, the result below it, once it falls below stop_below).
+    float braking_clearance(float trans_mm_s, float rot_deg_s, std::int64_t now_us, unsigned mask,
+                            float stop_below = -1e9f) const;
+    // The last word: the nearest command that can still stop short of the known walls.
+    void safety_filter(const vision::Percept& p, std::int64_t now_us, MotionCommand& out);
+    bool filtered_ = false;
     void update_via(const vision::Percept& p, std::int64_t now_us);
     void command_via(std::int64_t now_us, MotionCommand& out) const;
     bool via_active_ = false;
@@ -178,6 +188,9 @@ private:
     std::int64_t last_step_us_ = -1;
     std::int32_t last_trans_mm_s_ = 0;
     std::int32_t last_rot_deg_s_ = 0;
+    // The last command before the safety filter: what the behaviours wanted (a robot the filter
+    // holds still while they want to move is stalled as far as the escape rules go).
+    std::int32_t wanted_trans_mm_s_ = 0, wanted_rot_deg_s_ = 0;
     std::int64_t stalled_since_us_ = -1;  // start of the current run of stall reports
     bool escape_ = false;                 // the running manoeuvre is a stall escape
     vision::ObjectObservation prev_ball_, prev_goal_, prev_line_;  // last frame's objects

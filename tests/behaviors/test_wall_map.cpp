@@ -369,9 +369,11 @@ TEST(ViaApproach, ABallAlongAWallIsApproachedFromTheFieldSide) {
     EXPECT_TRUE(on.reached);
     EXPECT_GT(on.min_clear_cm, 2.0f) << "no corner came near the wall on the way";
     EXPECT_GT(on.final_heading_deg, 50.0f) << "taken nearly square to the wall (90 deg)";
-    // Off: straight at the ball, and a bumper corner meets the wall on the way.
+    // Off: straight at the ball, and a bumper corner meets the wall on the way (the safety
+    // filter, which would stop it short, off too: this is the way round's own doing).
     BehaviorConfig off = cfg;
     off.via_out_cm = 0;
+    off.safety_filter = false;
     const WallBallRun plain = wall_ball_loop(off, -60, 20, 0, 50, 47);
     EXPECT_FALSE(plain.via_seen);
     EXPECT_LT(plain.min_clear_cm, 0.75f) << "closer than the trials count as touching";
