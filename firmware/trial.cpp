@@ -170,6 +170,12 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
                     k.robot_theta_rad = static_cast<float>(t.robot.theta_rad);
                     k.ball_x_cm = static_cast<float>(t.ball_x_cm);
                     k.ball_y_cm = static_cast<float>(t.ball_y_cm);
+                    const behaviors::ArbiterReport& ar = firmware.blackboard().controller.report();
+                    k.map_clear_cm = ar.clearance_cm;
+                    const behaviors::WallMap& wm = firmware.blackboard().controller.wall_map();
+                    k.walls = static_cast<std::int8_t>(wm.size());
+                    k.inferred = static_cast<std::int8_t>(wm.known() - wm.size());
+                    k.via = ar.via;
                 } else if (situation_kind != 2) {
                     ++out.touches_dropped;
                 }
@@ -187,14 +193,15 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
             std::fprintf(stderr,
                          "t=%6.2f robot %6.1f %6.1f %6.1f ball %6.1f %6.1f held=%d blk=%d front=%5.1f | %-16s v=%4d w=%4d"
                          " | ball %c %5.1f %5.1f a=%4d y0=%2d goal %c %5.1f %5.1f line %c row=%4.1f tree=%d esc=%d"
-                         " | walls %d clear %5.1f%s via %d\n",
+                         " | walls %d+%d clear %5.1f%s via %d%s\n",
                          static_cast<double>(t.t_us) * 1e-6, t.robot.x_cm, t.robot.y_cm, t.robot.theta_rad * 180 / M_PI,
                          t.ball_x_cm, t.ball_y_cm, t.ball_held, t.blocked, d, behaviors::behaviour_name(active),
                          m.trans_mm_s, m.rot_deg_s, pc.ball.seen ? '+' : '-', pc.ball.bearing_deg, pc.ball.distance_cm,
                          pc.ball.area_px, pc.ball.y0, pc.goal.seen ? '+' : '-', pc.goal.bearing_deg, pc.goal.distance_cm,
                          pc.line_seen ? '+' : '-', pc.line_features.ic_row, ar.tree_class, ar.stall_escape,
                          firmware.blackboard().controller.wall_map().size(),
-                         static_cast<double>(ar.clearance_cm < 1e8f ? ar.clearance_cm : -99.0f), ar.guarded ? " GUARD" : "", ar.via);
+                         firmware.blackboard().controller.wall_map().known() - firmware.blackboard().controller.wall_map().size(),
+                         static_cast<double>(ar.clearance_cm < 1e8f ? ar.clearance_cm : -99.0f), ar.guarded ? " GUARD" : "", ar.via, ar.filtered ? " FILT" : "");
         }
         if (c % 3 == 0 && out.path_n < TrialResult::kMaxPath) {
             PathPoint& p = out.path[out.path_n++];

@@ -44,6 +44,10 @@ struct Touch {
     std::int16_t trans_mm_s, rot_deg_s;  // its command
     float robot_x_cm, robot_y_cm, robot_theta_rad;
     float ball_x_cm, ball_y_cm;
+    float map_clear_cm;    // the controller's clearance to the walls it knew (1e9: none known)
+    std::int8_t walls;     // how many walls it had seen...
+    std::int8_t inferred;  // ...and inferred from the field's size
+    std::int8_t via;       // the way round: -1 off, else its phase
 };
 
 struct TrialResult {

@@ -449,19 +449,20 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(tree_manoeuvres), static_cast<unsigned long long>(stall_manoeuvres));
     if (o.touches) {
         static const char* kPart[4] = {"left bumper", "right bumper", "left tip", "right tip"};
-        std::printf("\ntouches (lost avoiding situations): trial config t_s opened_s part kind winner trans rot escape robot(x y deg) ball(x y)\n");
+        std::printf("\ntouches (lost avoiding situations): trial config t_s opened_s part kind winner trans rot escape robot(x y deg) ball(x y) map-clearance walls(seen+inferred) via\n");
         int dropped = 0;
         for (const fw::TrialResult& r : results) {
             dropped += r.touches_dropped;
             for (int i = 0; i < r.touch_n; ++i) {
                 const fw::Touch& k = r.touches[i];
-                std::printf("touch %4d (%d,%d,%d) %6.1f %6.1f %-12s %-4s %-16s %5d %4d %d  %6.1f %6.1f %6.1f  %6.1f %6.1f\n",
+                std::printf("touch %4d (%d,%d,%d) %6.1f %6.1f %-12s %-4s %-16s %5d %4d %d  %6.1f %6.1f %6.1f  %6.1f %6.1f  %6.1f %d+%d %d\n",
                             r.spec.index, r.spec.triplet.ball_cell, r.spec.triplet.robot_cell, r.spec.triplet.orientation,
                             static_cast<double>(k.t_s), static_cast<double>(k.opened_s), kPart[k.part & 3],
                             k.kind ? "ball" : "wall", behaviors::behaviour_name(k.active), k.trans_mm_s, k.rot_deg_s,
                             k.escape ? 1 : 0, static_cast<double>(k.robot_x_cm), static_cast<double>(k.robot_y_cm),
                             static_cast<double>(k.robot_theta_rad) * 180 / M_PI, static_cast<double>(k.ball_x_cm),
-                            static_cast<double>(k.ball_y_cm));
+                            static_cast<double>(k.ball_y_cm),
+                            static_cast<double>(k.map_clear_cm < 1e8f ? k.map_clear_cm : -99.0f), k.walls, k.inferred, k.via);
             }
         }
         if (dropped) std::printf("touches beyond the per-trial capacity (%d), not listed: %d\n", fw::TrialResult::kMaxTouches, dropped);
