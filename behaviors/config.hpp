@@ -166,13 +166,29 @@ struct BehaviorConfig {
     std::int64_t guard_hold_us = 500000;
     std::int64_t guard_commit_us = 0;  // a flipped turn is not flipped back for this long (0: off)
     float guard_forward_mm_s = 60.0f;
-    // ---- the last word (on with the wall guard): whatever wins, its command is played one
-    // cycle (safety_hold_us) and then braked to a stop with the base's limits; if on that path
-    // the outline (fork tips excepted near a ball about to be taken) would come within
-    // safety_margin_cm of a known wall, and closer than it is now, the command goes out
-    // changed: the nearest of a small set of speeds and turns (safety_back_mm_s backing,
-    // safety_turn_deg_s turning either way) that keeps clear, or the clearest when none does.
-    // So the robot can always still stop short of a wall it knows. ----
+    // What it checks: searches (0 none, 1 only those that never saw their target, 2 all) and the
+    // avoid layer's own manoeuvres (back-offs that keep turning, escapes, turns).
+    int guard_searches = 2;
+    bool guard_manoeuvres = true;
+    // Turns within guard_skip_ball_us of seeing the ball closer than guard_skip_ball_cm are not
+    // checked (0 = always checked).
+    float guard_skip_ball_cm = 50.0f;
+    std::int64_t guard_skip_ball_us = 1000000;
+    // A ball this close (vision's distance, from the camera's foot point: 50 cm is ~28 cm from the
+    // fork pocket) and within guard_ball_deg of straight ahead lets the fork tips (not the bumper)
+    // reach the wall: a ball against a wall or in a corner cannot be taken otherwise.
+    float guard_ball_cm = 50.0f;
+    float guard_ball_deg = 20.0f;
+    // ---- the safety filter, the last word (on with the wall guard): whatever wins but a shot,
+    // its command is played safety_hold_us (two cycles) and then braked to a stop with the base's
+    // limits; if on that path the outline (fork tips excepted near a ball about to be taken)
+    // would come within safety_margin_cm of a known wall (seen or inferred), the command goes out
+    // changed: the nearest (|dv|/100 mm/s + |dw|/30 deg/s, standing still late) of 41 speeds and
+    // turns (the wanted ones, half, none, +-safety_back_mm_s and half, reversed, +-safety_turn_deg_s)
+    // that keeps clear, or the clearest when none does. Inside the margin a command may come
+    // safety_creep_cm closer a cycle down to safety_floor_cm, below that none closer than now.
+    // Measured (--random 1000 x 3 seeds, against the guard alone): avoided 90.3% -> 97.8% of wall
+    // situations, goals 98.2 -> 98.8% (docs/experiments.md). ----
     bool safety_filter = true;
     // The goal mouth is open: where the goal's bearing meets a known wall, that wall has an
     // opening of goal_mouth_half_cm each side (the field's 60 cm mouth less 5 cm each side for
@@ -190,19 +206,6 @@ struct BehaviorConfig {
     std::int64_t safety_hold_us = 120000;
     float safety_back_mm_s = 150.0f;
     float safety_turn_deg_s = 40.0f;
-    // What it checks: searches (0 none, 1 only those that never saw their target, 2 all) and the
-    // avoid layer's own manoeuvres (back-offs that keep turning, escapes, turns).
-    int guard_searches = 2;
-    bool guard_manoeuvres = true;
-    // Turns within guard_skip_ball_us of seeing the ball closer than guard_skip_ball_cm are not
-    // checked (0 = always checked).
-    float guard_skip_ball_cm = 50.0f;
-    std::int64_t guard_skip_ball_us = 1000000;
-    // A ball this close (vision's distance, from the camera's foot point: 50 cm is ~28 cm from the
-    // fork pocket) and within guard_ball_deg of straight ahead lets the fork tips (not the bumper)
-    // reach the wall: a ball against a wall or in a corner cannot be taken otherwise.
-    float guard_ball_cm = 50.0f;
-    float guard_ball_deg = 20.0f;
     // A ball near a known wall (its centre within via_wall_cm), seen via_min_cm..via_max_cm away
     // with the robot more than via_angle_deg off square to that wall: the body cannot reach it
     // without a bumper corner meeting the wall (the ball 15 cm from the wall leaves no room beside

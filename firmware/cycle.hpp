@@ -56,14 +56,14 @@ void safe_state(Blackboard& bb);
 
 // The cycle, in order. Budgets are what each stage may take on the onboard computer (a few times
 // what it takes on the x86 dev machine; docs/architecture.md has the measured figures); they add
-// up to 7.6 ms of the 58,824 us period. capture covers a V4L2 dequeue + copy or, in the
+// up to 8.0 ms of the 58,824 us period. capture covers a V4L2 dequeue + copy or, in the
 // simulated field, the physics up to now and the ray-cast render.
 inline constexpr Stage<Blackboard> kCycle[] = {
     // name        function          budget  every  required  inputs                      outputs
     {"capture",   stage_capture,     5000,   1,     true,     "camera",                   "frame"},
     {"classify",  stage_classify,    500,    1,     true,     "frame",                    "class map"},
     {"segment",   stage_segment,     500,    1,     true,     "class map",                "percept"},
-    {"arbitrate", stage_arbitrate,   100,    1,     true,     "percept, base state",      "motion command"},
+    {"arbitrate", stage_arbitrate,   500,    1,     true,     "percept, base state",      "motion command"},
     {"actuate",   stage_actuate,     1000,   1,     true,     "motion command",           "base command, base state"},
     {"telemetry", stage_telemetry,   500,    17,    false,    "percept, command, state",  "status line"},
 };
