@@ -252,23 +252,27 @@ float approach(float v, float target, float up, float down, float dt) {
 }
 }  // namespace
 
+void Controller::advance(Pose2f& q, float& v, float& w, float vt, float wt, float dt) const {
+    const float rot_acc = cfg_.base_rot_accel_deg_s2 * 0.017453293f;
+    v = approach(v, vt, cfg_.base_trans_accel_cm_s2, cfg_.base_trans_decel_cm_s2, dt);
+    w = approach(w, wt, rot_acc, rot_acc, dt);
+    const float mid = q.th_rad + 0.5f * w * dt;
+    q.x_cm += v * dt * std::cos(mid);
+    q.y_cm += v * dt * std::sin(mid);
+    q.th_rad += w * dt;
+}
+
 float Controller::command_clearance(std::int32_t trans_mm_s, std::int32_t rot_deg_s, std::int64_t now_us,
                                     bool tips) const {
     const unsigned mask = tips ? kAllPoints : kNoTips;
     Pose2f q = pose_at(now_us);
     float v = odo_v_cm_s_, w = odo_w_rad_s_;
     const float vt = 0.1f * static_cast<float>(trans_mm_s), wt = static_cast<float>(rot_deg_s) * 0.017453293f;
-    const float rot_acc = cfg_.base_rot_accel_deg_s2 * 0.017453293f;
     constexpr float dt = 0.05f;
     const int steps = static_cast<int>(static_cast<float>(cfg_.guard_horizon_us) * 1e-6f / dt + 0.5f);
     float best = wall_map_.clearance(q, footprint_, mask);
     for (int k = 0; k < steps; ++k) {
-        v = approach(v, vt, cfg_.base_trans_accel_cm_s2, cfg_.base_trans_decel_cm_s2, dt);
-        w = approach(w, wt, rot_acc, rot_acc, dt);
-        const float mid = q.th_rad + 0.5f * w * dt;
-        q.x_cm += v * dt * std::cos(mid);
-        q.y_cm += v * dt * std::sin(mid);
-        q.th_rad += w * dt;
+        advance(q, v, w, vt, wt, dt);
         const float c = wall_map_.clearance(q, footprint_, mask);
         if (c < best) best = c;
     }
@@ -352,7 +356,6 @@ float Controller::braking_clearance(float trans_mm_s, float rot_deg_s, std::int6
     Pose2f q = pose_at(now_us);
     float v = odo_v_cm_s_, w = odo_w_rad_s_;
     float vt = 0.1f * trans_mm_s, wt = rot_deg_s * 0.017453293f;
-    const float rot_acc = cfg_.base_rot_accel_deg_s2 * 0.017453293f;
     constexpr float dt = 0.04f;
     const float hold_s = static_cast<float>(cfg_.safety_hold_us) * 1e-6f;
     float best = wall_map_.clearance(q, footprint_, mask);
@@ -362,12 +365,7 @@ float Controller::braking_clearance(float trans_mm_s, float rot_deg_s, std::int6
             if (vt != 0 || wt != 0) vt = wt = 0;
             else if (v == 0 && w == 0) break;
         }
-        v = approach(v, vt, cfg_.base_trans_accel_cm_s2, cfg_.base_trans_decel_cm_s2, dt);
-        w = approach(w, wt, rot_acc, rot_acc, dt);
-        const float mid = q.th_rad + 0.5f * w * dt;
-        q.x_cm += v * dt * std::cos(mid);
-        q.y_cm += v * dt * std::sin(mid);
-        q.th_rad += w * dt;
+        advance(q, v, w, vt, wt, dt);
         const float c = wall_map_.clearance(q, footprint_, mask);
         if (c < best) best = c;
     }

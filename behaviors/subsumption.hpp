@@ -125,6 +125,9 @@ private:
     MotionCommand step_impl(const vision::Percept& p, std::int64_t now_us, bool base_stalled, const Odometry* odo);
     // Odometry pose played forward to t_us with the velocity odometry shows.
     Pose2f pose_at(std::int64_t t_us) const;
+    // One dt of the base as the guard and the filter play it: the speeds (cm/s, rad/s) toward the
+    // targets within its acceleration limits, then the pose at the midpoint heading.
+    void advance(Pose2f& q, float& v, float& w, float vt, float wt, float dt) const;
     // Smallest clearance over the command played forward from now; the footprint at each step.
     float command_clearance(std::int32_t trans_mm_s, std::int32_t rot_deg_s, std::int64_t now_us, bool tips) const;
     // The outline's clearance to the known walls now (tips: the fork tips count).

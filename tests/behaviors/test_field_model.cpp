@@ -11,33 +11,13 @@
 #include "behaviors/subsumption.hpp"
 #include "behaviors/wall_map.hpp"
 #include "tests/behaviors/thesis_tree.hpp"
+#include "tests/behaviors/wall_profile.hpp"
 
 using namespace behaviors;
 
 namespace {
 
 constexpr float kLength = 180.0f, kWidth = 120.0f, kSlack = 2.0f;
-
-// Profile points along the segment (x0, y0) -> (x1, y1), robot frame, n of them.
-void add_segment(vision::WallProfile& w, float x0, float y0, float x1, float y1, int n) {
-    for (int i = 0; i < n && w.n < vision::WallProfile::kCapacity; ++i) {
-        const float t = n > 1 ? static_cast<float>(i) / static_cast<float>(n - 1) : 0.0f;
-        w.col[w.n] = static_cast<std::int16_t>(w.n);
-        w.x_cm[w.n] = x0 + (x1 - x0) * t;
-        w.y_cm[w.n] = y0 + (y1 - y0) * t;
-        ++w.n;
-    }
-}
-
-// One point as the whole footprint: clearance() then is that point's clearance.
-Footprint point_at(float x, float y) {
-    Footprint f;
-    for (int k = 0; k < Footprint::kPoints; ++k) {
-        f.x_cm[k] = x;
-        f.y_cm[k] = y;
-    }
-    return f;
-}
 
 float clearance_of(const WallMap& m, float x, float y) { return m.clearance(Pose2f{}, point_at(x, y)); }
 

@@ -12,35 +12,16 @@
 #include "behaviors/subsumption.hpp"
 #include "behaviors/wall_map.hpp"
 #include "tests/behaviors/thesis_tree.hpp"
+#include "tests/behaviors/wall_profile.hpp"
 
 using namespace behaviors;
 
 namespace {
 
-// Profile points along the segment (x0, y0) -> (x1, y1), robot frame, n of them.
-void add_segment(vision::WallProfile& w, float x0, float y0, float x1, float y1, int n) {
-    for (int i = 0; i < n && w.n < vision::WallProfile::kCapacity; ++i) {
-        const float t = n > 1 ? static_cast<float>(i) / static_cast<float>(n - 1) : 0.0f;
-        w.col[w.n] = w.n;
-        w.x_cm[w.n] = x0 + (x1 - x0) * t;
-        w.y_cm[w.n] = y0 + (y1 - y0) * t;
-        ++w.n;
-    }
-}
-
 // A point's clearance to line i of the map.
 float point_clearance(const WallMap& m, int i, float x, float y) {
     const WallLine& L = m.line(i);
     return L.nx * x + L.ny * y - L.c;
-}
-
-Footprint point_at(float x, float y) {
-    Footprint f;
-    for (int k = 0; k < Footprint::kPoints; ++k) {
-        f.x_cm[k] = x;
-        f.y_cm[k] = y;
-    }
-    return f;
 }
 
 }  // namespace
