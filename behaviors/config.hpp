@@ -118,8 +118,10 @@ struct BehaviorConfig {
     float avoid_min_forward_mm_s = 100.0f;
     // ...and when the level below turns (slower than that) a collision answer only backs off for
     // this long, still turning the way it was (measured: better than backing straight), and the
-    // level below carries on; 0 = it does nothing (the stall rules remain).
-    std::int64_t avoid_turning_back_us = 600000;
+    // level below carries on; 0 = it does nothing (the stall rules remain). 0.45 s with the
+    // safety filter (0.6 s before it): the longer back-off, keeping the turn, swung the robot into
+    // walls it had not seen (docs/experiments.md).
+    std::int64_t avoid_turning_back_us = 450000;
     // ...unless the wall line's centroid lies more than avoid_line_side_deg toward the side the
     // turn goes: reversing while turning toward a wall swings the fork tips into it (the rear and
     // sides are blind). 0 = keep turning anyway (default: 1 and 2 measured, not better for
@@ -188,7 +190,8 @@ struct BehaviorConfig {
     // that keeps clear, or the clearest when none does. Inside the margin a command may come
     // safety_creep_cm closer a cycle down to safety_floor_cm, below that none closer than now.
     // Measured (--random 1000 x 3 seeds, against the guard alone): avoided 90.3% -> 97.8% of wall
-    // situations, goals 98.2 -> 98.8% (docs/experiments.md). ----
+    // situations, goals 98.2 -> 98.8%; 98.2% and 98.5% with the 0.45 s turning back-off
+    // (docs/experiments.md). ----
     bool safety_filter = true;
     // The goal mouth is open: where the goal's bearing meets a known wall, that wall has an
     // opening of goal_mouth_half_cm each side (the field's 60 cm mouth less 5 cm each side for
