@@ -3,8 +3,6 @@
 #include "behaviors/subsumption.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstdlib>
 
 #include "behaviors/line_schema.hpp"
@@ -216,7 +214,6 @@ void Controller::start_manoeuvre(std::int64_t now_us, Side turn_to, bool escape)
     avoid_flips_ = 0;
     avoid_keep_rot_ = false;
     escape_ = escape;
-
     ++(escape ? stats_.stall_escapes : stats_.avoid_triggers);
     // A shot that the manoeuvre interrupts is over: resuming it 1.6 s later, from wherever the
     // robot then points, would not be a shot at the goal.
@@ -291,8 +288,7 @@ bool Controller::command_unsafe(std::int32_t trans_mm_s, std::int32_t rot_deg_s,
 
 void Controller::guard(const vision::Percept& p, std::int64_t now_us, Behaviour& winner, MotionCommand& out) {
     // A ball about to be taken: the fork tips may reach the wall (a ball against it, or in a corner).
-    const bool tips = !(p.ball.seen && !memory_.ball_held && p.ball.distance_cm < cfg_.guard_ball_cm &&
-                        std::fabs(p.ball.bearing_deg) <= cfg_.guard_ball_deg);
+    const bool tips = tips_count(p);
     const float clear_now = clearance_now(now_us, tips);
     report_clear_cm_ = clear_now;
     // A flip holds for guard_hold_us while it stays clear (no dithering at the edge of the margin).
@@ -374,9 +370,7 @@ float Controller::braking_clearance(float trans_mm_s, float rot_deg_s, std::int6
 
 void Controller::safety_filter(const vision::Percept& p, std::int64_t now_us, MotionCommand& out) {
     if (wall_map_.known() == 0) return;
-    const bool tips = !(p.ball.seen && !memory_.ball_held && p.ball.distance_cm < cfg_.guard_ball_cm &&
-                        std::fabs(p.ball.bearing_deg) <= cfg_.guard_ball_deg);
-    const unsigned mask = tips ? kAllPoints : kNoTips;
+    const unsigned mask = tips_count(p) ? kAllPoints : kNoTips;
     const float now_clear = wall_map_.clearance(pose_at(now_us), footprint_, mask);
     // What keeps clear: the margin; inside it, no more than safety_creep_cm closer a cycle, and
     // never below safety_floor_cm (already below it: no closer than now).
@@ -435,6 +429,32 @@ void Controller::safety_filter(const vision::Percept& p, std::int64_t now_us, Mo
     out.rot_deg_s = static_cast<std::int32_t>(std::lround(bw));
     filtered_ = true;
     ++stats_.filter_changes;
+}
+
+void Controller::update_mouth(const vision::Percept& p, const Pose2f& f) {
+    // The goal's bearing from the camera, where it meets a seen wall: the mouth.
+    const float a = f.th_rad + p.goal.bearing_deg * 0.017453293f;
+    const float dx = std::cos(a), dy = std::sin(a);
+    const float ox = f.x_cm + cfg_.camera_x_cm * std::cos(f.th_rad), oy = f.y_cm + cfg_.camera_x_cm * std::sin(f.th_rad);
+    float t = 0;
+    const int i = wall_map_.ray_hit(ox, oy, dx, dy, t);
+    if (i < 0 || !p.goal.range_ok) return;
+    const WallLine& L = wall_map_.line(i);
+    // Only where the ray meets a wall about as far as vision puts the goal (a ray that grazes a
+    // side wall seen, the goal's own wall not yet seen, meets it far away). Vision's goal distance
+    // is to the bottom of what it sees of the goal, inside the goal box: 0-25 cm beyond the mouth
+    // and more the more obliquely it is seen.
+    const float beyond = p.goal.distance_cm - t;
+    // And not where it grazes the wall (60 deg or more off its normal): small errors of the
+    // wall's angle move that point far along it.
+    const bool steep = -(L.nx * dx + L.ny * dy) > 0.5f;
+    if (steep && beyond > -15.0f && beyond < 0.25f * p.goal.distance_cm + 30.0f)
+        wall_map_.set_mouth(ox + t * dx, oy + t * dy, L.nx, L.ny, cfg_.goal_mouth_half_cm);
+}
+
+bool Controller::tips_count(const vision::Percept& p) const {
+    return !(p.ball.seen && !memory_.ball_held && p.ball.distance_cm < cfg_.guard_ball_cm &&
+             std::fabs(p.ball.bearing_deg) <= cfg_.guard_ball_deg);
 }
 
 void Controller::update_via(const vision::Percept& p, std::int64_t now_us) {
@@ -574,27 +594,9 @@ MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_u
     }
     const bool guarding = cfg_.wall_guard && odo_.valid;
     if (guarding) {
-        wall_map_.update(p.wall, pose_at(p.t_us), now_us, cfg_.wall_map);
-        if (p.goal.seen && cfg_.goal_mouth_half_cm > 0) {
-            // The goal's bearing from the camera, where it meets a known wall: the mouth.
-            const Pose2f f = pose_at(p.t_us);
-            const float a = f.th_rad + p.goal.bearing_deg * 0.017453293f;
-            const float ox = f.x_cm + cfg_.camera_x_cm * std::cos(f.th_rad), oy = f.y_cm + cfg_.camera_x_cm * std::sin(f.th_rad);
-            float t = 0;
-            const int i = wall_map_.ray_hit(ox, oy, std::cos(a), std::sin(a), t);
-            // Only where the ray meets a wall about as far as vision puts the goal (a ray that
-            // grazes a side wall seen, the goal's own wall not yet seen, meets it far away).
-            // Vision's goal distance is to the bottom of what it sees of the goal, inside the goal
-            // box: 0-25 cm beyond the mouth and more the more obliquely it is seen.
-            const float beyond = p.goal.distance_cm - t;
-            // And not where it grazes the wall (60 deg or more off its normal): small errors of
-            // the wall's angle move that point far along it.
-            const bool steep = i >= 0 && -(wall_map_.known_line(i).nx * std::cos(a) + wall_map_.known_line(i).ny * std::sin(a)) > 0.5f;
-            if (steep && p.goal.range_ok && beyond > -15.0f && beyond < 0.25f * p.goal.distance_cm + 30.0f) {
-                const WallLine& L = wall_map_.known_line(i);
-                wall_map_.set_mouth(ox + t * std::cos(a), oy + t * std::sin(a), L.nx, L.ny, cfg_.goal_mouth_half_cm, now_us);
-            }
-        }
+        const Pose2f frame_pose = pose_at(p.t_us);
+        wall_map_.update(p.wall, frame_pose, now_us, cfg_.wall_map);
+        if (p.goal.seen && cfg_.goal_mouth_half_cm > 0) update_mouth(p, frame_pose);
         if (cfg_.field_length_cm > 0 && cfg_.field_width_cm > 0)
             wall_map_.infer_field(cfg_.field_length_cm, cfg_.field_width_cm, cfg_.field_slack_cm, pose_at(now_us));
     }

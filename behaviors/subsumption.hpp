@@ -141,6 +141,12 @@ private:
                             float stop_below = -1e9f) const;
     // The last word: the nearest command that can still stop short of the known walls.
     void safety_filter(const vision::Percept& p, std::int64_t now_us, MotionCommand& out);
+    // The goal mouth from this percept's goal (its bearing where it meets a seen wall), f the
+    // pose the frame was taken at.
+    void update_mouth(const vision::Percept& p, const Pose2f& f);
+    // Whether the fork tips count against the walls: not near a ball about to be taken (it may
+    // lie against a wall or in a corner).
+    bool tips_count(const vision::Percept& p) const;
     bool filtered_ = false;
     void update_via(const vision::Percept& p, std::int64_t now_us);
     void command_via(std::int64_t now_us, MotionCommand& out) const;

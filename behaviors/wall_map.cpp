@@ -68,22 +68,24 @@ float chord_deviation(const float* x, const float* y, int i, int j, int& at) {
     return best;
 }
 
+// Square to the field within 15 deg: |cos| above this is parallel, below kSin15 perpendicular.
+constexpr float kCos15 = 0.966f, kSin15 = 0.259f;
+bool square(float cos_between) { return std::fabs(cos_between) > kCos15 || std::fabs(cos_between) < kSin15; }
+
 }  // namespace
 
-void WallMap::set_mouth(float x_cm, float y_cm, float nx, float ny, float half_width_cm, std::int64_t t_us) {
+void WallMap::set_mouth(float x_cm, float y_cm, float nx, float ny, float half_width_cm) {
     mouth_ok_ = true;
     mouth_x_ = x_cm;
     mouth_y_ = y_cm;
     mouth_nx_ = nx;
     mouth_ny_ = ny;
     mouth_half_ = half_width_cm;
-    mouth_us_ = t_us;
 }
 
 void WallMap::reset() {
     nfixed_ = 0;
     mouth_ok_ = false;
-    mouth_us_ = -1;
     n_ = 0;
     last_fits_ = 0;
     overflows_ = 0;
@@ -153,8 +155,7 @@ void WallMap::update(const vision::WallProfile& w, const Pose2f& pose, std::int6
             if (L.nx * o.nx + L.ny * o.ny >= cos_merge && std::fabs(d_new - d_old) <= cfg.merge_cm) match = i;
         }
         if (match >= 0) {
-            const WallLine o = lines_[match];
-            if (o.length_cm > L.length_cm) L.length_cm = o.length_cm;
+            if (lines_[match].length_cm > L.length_cm) L.length_cm = lines_[match].length_cm;
             lines_[match] = L;
         } else if (n_ < kCapacity) {
             lines_[n_++] = L;
@@ -172,8 +173,6 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
     nfixed_ = 0;
     for (int i = 0; i < n_; ++i) lines_[i].misfit = false;
     if (n_ == 0) return 0;
-    const float cos_slot = 0.966f;  // 15 deg
-    const float sin_slot = 0.259f;
     // The reference: the wall whose square (parallel or perpendicular) walls have been seen
     // longest in all; walls off square to it are misfits once two walls agree on it.
     int ref = 0, ref_agree = 0;
@@ -183,7 +182,7 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
         int agree = 0;
         for (int j = 0; j < n_; ++j) {
             const float d = lines_[i].nx * lines_[j].nx + lines_[i].ny * lines_[j].ny;
-            if (std::fabs(d) > cos_slot || std::fabs(d) < sin_slot) {
+            if (square(d)) {
                 score += lines_[j].length_cm;
                 ++agree;
             }
@@ -198,7 +197,7 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
     if (ref_agree >= 2) {
         for (int i = 0; i < n_; ++i) {
             const float d = rx * lines_[i].nx + ry * lines_[i].ny;
-            lines_[i].misfit = !(std::fabs(d) > cos_slot || std::fabs(d) < sin_slot);
+            lines_[i].misfit = !square(d);
         }
     }
     if (length_cm <= 0 || width_cm <= 0) return 0;
@@ -208,7 +207,7 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
     for (int i = 0; i < n_; ++i) {
         if (lines_[i].misfit) continue;
         for (int k = 0; k < 4; ++k) {
-            if (lines_[i].nx * sx[k] + lines_[i].ny * sy[k] < cos_slot) continue;
+            if (lines_[i].nx * sx[k] + lines_[i].ny * sy[k] < kCos15) continue;
             if (slot[k] < 0 || lines_[i].seen_us > lines_[slot[k]].seen_us) slot[k] = i;
         }
     }
@@ -229,7 +228,7 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
     bool mouth_fits = false;
     if (mouth_ok_) {
         for (int k = 0; k < 4; ++k) {
-            if (mouth_nx_ * sx[k] + mouth_ny_ * sy[k] <= cos_slot) continue;
+            if (mouth_nx_ * sx[k] + mouth_ny_ * sy[k] <= kCos15) continue;
             if (long_axis < 0) long_axis = k / 2;
             mouth_fits = long_axis == k / 2;
         }
@@ -240,8 +239,6 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
         if (L.nx * robot.x_cm + L.ny * robot.y_cm - L.c > width_cm - 10.0f) long_axis = k / 2;
     }
     if (long_axis < 0) return 0;
-    WallLine out[4];
-    int n = 0;
     for (int k = 0; k < 4; ++k) {
         if (slot[k] >= 0) continue;
         const int opp = k ^ 1;
@@ -265,10 +262,9 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
         if (w.nx * robot.x_cm + w.ny * robot.y_cm - w.c < 10.0f) continue;
         w.length_cm = 0;
         w.seen_us = -1;
-        out[n++] = w;
+        fixed_[nfixed_++] = w;
     }
-    set_fixed(out, n);
-    return n;
+    return nfixed_;
 }
 
 int WallMap::ray_hit(float ox, float oy, float dx, float dy, float& t_cm) const {
@@ -295,7 +291,7 @@ float WallMap::clearance(const Pose2f& pose, const Footprint& fp, unsigned mask)
         const WallLine& L = i < n_ ? lines_[i] : fixed_[i - n_];
         // The goal mouth's stretch of this wall, if the mouth is on it.
         float mouth_lo = 0, mouth_hi = 0;
-        if (mouth_ok_ && L.nx * mouth_nx_ + L.ny * mouth_ny_ > 0.966f &&
+        if (mouth_ok_ && L.nx * mouth_nx_ + L.ny * mouth_ny_ > kCos15 &&
             std::fabs(L.nx * mouth_x_ + L.ny * mouth_y_ - L.c) < 15.0f) {
             const float along = -L.ny * mouth_x_ + L.nx * mouth_y_;
             mouth_lo = along - mouth_half_;
@@ -307,9 +303,8 @@ float WallMap::clearance(const Pose2f& pose, const Footprint& fp, unsigned mask)
             const float py = pose.y_cm + sn * fp.x_cm[k] + cs * fp.y_cm[k];
             const float d = L.nx * px + L.ny * py - L.c;
             if (d >= best) continue;
-            if (L.gap_hi_cm > L.gap_lo_cm || mouth_hi > mouth_lo) {
+            if (mouth_hi > mouth_lo) {
                 const float along = -L.ny * px + L.nx * py;
-                if (along > L.gap_lo_cm && along < L.gap_hi_cm) continue;
                 if (along > mouth_lo && along < mouth_hi) continue;
             }
             best = d;

@@ -20,9 +20,6 @@ struct Pose2f {
 struct WallLine {
     float nx = 0, ny = 0, c = 0;
     float length_cm = 0;          // longest stretch seen of it
-    // An opening (the goal mouth): points whose position along the wall, s = (-ny, nx) . p,
-    // lies in (gap_lo_cm, gap_hi_cm) do not count against this wall. None when lo >= hi.
-    float gap_lo_cm = 0, gap_hi_cm = 0;
     std::int64_t seen_us = -1;    // last time a fit matched it
     bool misfit = false;          // off square to the field the other walls make (infer_field)
 };
@@ -70,24 +67,17 @@ public:
     // corner, say): it still counts in clearance() but not for the field or the mouth. Returns
     // how many walls were added.
     int infer_field(float length_cm, float width_cm, float slack_cm, const Pose2f& robot);
-    // Walls known beforehand (not fitted, not forgotten): also in clearance(). reset() drops them.
-    void set_fixed(const WallLine* lines, int n) {
-        nfixed_ = n < kCapacity ? n : kCapacity;
-        for (int i = 0; i < nfixed_; ++i) fixed_[i] = lines[i];
-    }
     // The goal mouth: an opening in the wall it lies on. (x, y) a point of the mouth on that wall,
     // (nx, ny) the wall's normal; points within half_width_cm of it along any known wall matching
     // that one (within 15 deg and 15 cm) do not count against it. clear_mouth() forgets it.
-    void set_mouth(float x_cm, float y_cm, float nx, float ny, float half_width_cm, std::int64_t t_us);
+    void set_mouth(float x_cm, float y_cm, float nx, float ny, float half_width_cm);
     void clear_mouth() { mouth_ok_ = false; }
     // The first seen wall (misfits left out) the ray from (ox, oy) along unit (dx, dy) meets,
     // approaching it: its index and the distance; -1 if none.
     int ray_hit(float ox, float oy, float dx, float dy, float& t_cm) const;
     const WallLine& known_line(int i) const { return i < n_ ? lines_[i] : fixed_[i - n_]; }
-    bool has_mouth() const { return mouth_ok_; }
-    std::int64_t mouth_us() const { return mouth_us_; }
     int size() const { return n_; }
-    int known() const { return n_ + nfixed_; }  // seen and fixed
+    int known() const { return n_ + nfixed_; }  // seen and inferred
     const WallLine& line(int i) const { return lines_[i]; }
     std::uint64_t overflows() const { return overflows_; }  // walls dropped to make room (the oldest)
     int last_fits() const { return last_fits_; }            // lines fitted from the last profile
@@ -95,11 +85,10 @@ public:
 private:
     WallLine lines_[kCapacity];
     int n_ = 0;
-    WallLine fixed_[kCapacity];
+    WallLine fixed_[4];  // the walls infer_field() added (at most the rectangle's four)
     int nfixed_ = 0;
     bool mouth_ok_ = false;
     float mouth_x_ = 0, mouth_y_ = 0, mouth_nx_ = 0, mouth_ny_ = 0, mouth_half_ = 0;
-    std::int64_t mouth_us_ = -1;
     int last_fits_ = 0;
     std::uint64_t overflows_ = 0;
 };

@@ -44,12 +44,12 @@ TEST(GoalMouth, PointsInTheMouthDoNotCountAgainstItsWall) {
     WallMap m = map_of({{60, 50, 60, -50}});  // a wall square ahead, 60 cm out
     ASSERT_EQ(m.size(), 1);
     EXPECT_NEAR(clearance_of(m, 59, 10), 1.0f, 0.05f);
-    m.set_mouth(60, 0, m.line(0).nx, m.line(0).ny, 25, 0);
+    m.set_mouth(60, 0, m.line(0).nx, m.line(0).ny, 25);
     EXPECT_GT(clearance_of(m, 59, 10), 1e8f) << "inside the mouth: that wall does not count";
     EXPECT_GT(clearance_of(m, 70, -20), 1e8f) << "beyond the wall line, still in the mouth";
     EXPECT_NEAR(clearance_of(m, 59, 30), 1.0f, 0.05f) << "beside the mouth the wall is solid";
     // A mouth on a different wall (not square with this one) opens nothing here.
-    m.set_mouth(60, 0, 0, 1, 25, 0);
+    m.set_mouth(60, 0, 0, 1, 25);
     EXPECT_NEAR(clearance_of(m, 59, 10), 1.0f, 0.05f);
     m.clear_mouth();
     EXPECT_NEAR(clearance_of(m, 59, 10), 1.0f, 0.05f);
@@ -93,13 +93,13 @@ TEST(FieldModel, TheMouthMarksAnEndWall) {
     // A corner: the goal's end wall ahead (x = 60) and a side wall left (y = 40); the mouth on
     // the end wall makes the x axis the long one: behind at x = -120, the other side at y = -80.
     WallMap m = map_of({{60, 30, 60, -40}, {-20, 40, 40, 40}});
-    m.set_mouth(60, -20, m.line(0).nx, m.line(0).ny, 25, 0);
+    m.set_mouth(60, -20, m.line(0).nx, m.line(0).ny, 25);
     EXPECT_EQ(m.infer_field(kLength, kWidth, kSlack, Pose2f{}), 2);
     EXPECT_NEAR(clearance_of(m, -115, 0), 7.0f, 0.3f);
     EXPECT_NEAR(clearance_of(m, 0, -75), 7.0f, 0.3f);
     // The same corner with the mouth on the side wall instead: that one is the end wall.
     WallMap swapped = map_of({{60, 30, 60, -40}, {-20, 40, 40, 40}});
-    swapped.set_mouth(0, 40, swapped.line(1).nx, swapped.line(1).ny, 25, 0);
+    swapped.set_mouth(0, 40, swapped.line(1).nx, swapped.line(1).ny, 25);
     EXPECT_EQ(swapped.infer_field(kLength, kWidth, kSlack, Pose2f{}), 2);
     EXPECT_NEAR(clearance_of(swapped, -55, 0), 7.0f, 0.3f) << "x = -60: 120 behind the x = 60 side wall";
     EXPECT_NEAR(clearance_of(swapped, 0, -135), 7.0f, 0.3f) << "y = -140: 180 from the y = 40 end wall";
@@ -109,7 +109,7 @@ TEST(FieldModel, SideWallsFollowFromTheMouthAlone) {
     // Only the goal's end wall seen, the mouth on it centred 10 cm left: the side walls at
     // y = 10 +- 60, and (it is an end wall) the other end wall 180 cm back.
     WallMap m = map_of({{60, 50, 60, -50}});
-    m.set_mouth(60, 10, m.line(0).nx, m.line(0).ny, 25, 0);
+    m.set_mouth(60, 10, m.line(0).nx, m.line(0).ny, 25);
     EXPECT_EQ(m.infer_field(kLength, kWidth, kSlack, Pose2f{}), 3);
     EXPECT_NEAR(clearance_of(m, 0, 65), 7.0f, 0.3f);
     EXPECT_NEAR(clearance_of(m, 0, -45), 7.0f, 0.3f);
