@@ -71,6 +71,15 @@ $(call lib,$(1)): $(call obj,$(SRC_$(1)))
 endef
 $(foreach m,$(MODULES),$(eval $(call module_rule,$(m))))
 
+# Code shared by tools, tests and benchmarks (never by the onboard binary): every tools/<dir>/*.cpp,
+# one archive. Empty when there is none.
+SRC_toollib := $(wildcard tools/*/*.cpp)
+TOOLLIB     := $(if $(SRC_toollib),$(BUILD)/lib/libtools.a)
+$(BUILD)/lib/libtools.a: $(call obj,$(SRC_toollib))
+	@mkdir -p $(@D)
+	@echo "  AR      $@"
+	$(Q)rm -f $@ && $(AR) rcs $@ $^ && touch $@
+
 # The onboard binary: no OpenCV in it.
 FIRMWARE_BIN := $(BUILD)/bin/soccer
 # Tools, tests and benchmarks may use everything, OpenCV included.
@@ -107,25 +116,25 @@ $(FIRMWARE_BIN): $(call obj,firmware/main.cpp) $(LIBS)
 	@echo "  LD      $@"
 	$(Q)$(CXX) $(LDFLAGS) -o $@ $< $(LIBS) $(INIH_LIBS) -lpthread
 
-$(BUILD)/bin/%: $(BUILD)/obj/tools/%.o $(LIBS)
+$(BUILD)/bin/%: $(BUILD)/obj/tools/%.o $(TOOLLIB) $(LIBS)
 	@mkdir -p $(@D)
 	@echo "  LD      $@"
-	$(Q)$(CXX) $(LDFLAGS) -o $@ $< $(LIBS) $(INIH_LIBS) $(OPENCV_LIBS) -lpthread
+	$(Q)$(CXX) $(LDFLAGS) -o $@ $< $(TOOLLIB) $(LIBS) $(INIH_LIBS) $(OPENCV_LIBS) -lpthread
 
 # Each folder tests/<area>/ is one GoogleTest binary test_<area>.
 define test_rule
-$(BUILD)/tests/test_$(1): $(call obj,$(wildcard tests/$(1)/*.cpp)) $(LIBS)
+$(BUILD)/tests/test_$(1): $(call obj,$(wildcard tests/$(1)/*.cpp)) $(TOOLLIB) $(LIBS)
 	@mkdir -p $$(@D)
 	@echo "  LD      $$@"
-	$(Q)$(CXX) $(LDFLAGS) -o $$@ $(call obj,$(wildcard tests/$(1)/*.cpp)) $(LIBS) $(INIH_LIBS) \
+	$(Q)$(CXX) $(LDFLAGS) -o $$@ $(call obj,$(wildcard tests/$(1)/*.cpp)) $(TOOLLIB) $(LIBS) $(INIH_LIBS) \
 	    $(OPENCV_LIBS) $(GTEST_LIBS)
 endef
 $(foreach a,$(TEST_AREAS),$(eval $(call test_rule,$(a))))
 
-$(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(LIBS)
+$(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(TOOLLIB) $(LIBS)
 	@mkdir -p $(@D)
 	@echo "  LD      $@"
-	$(Q)$(CXX) $(LDFLAGS) -o $@ $< $(LIBS) $(INIH_LIBS) $(OPENCV_LIBS) $(BENCH_LIBS)
+	$(Q)$(CXX) $(LDFLAGS) -o $@ $< $(TOOLLIB) $(LIBS) $(INIH_LIBS) $(OPENCV_LIBS) $(BENCH_LIBS)
 
 # ---- dependencies --------------------------------------------------------------------------------
 # check-deps: install what is missing when root on a Debian machine, else print the command.
@@ -201,11 +210,11 @@ $(FUZZ_P2OS_BIN): $(FUZZ_P2OS_SRC) $(wildcard hal/p2os/*.hpp)
 	$(Q)$(FUZZ_CXX) $(FUZZ_CXXFLAGS) $(FUZZ_P2OS_SRC) -o $@
 
 .PHONY: fuzz-short
-fuzz: $(FUZZ_P2OS_BIN)
+fuzz:: $(FUZZ_P2OS_BIN)
 	$(FUZZ_P2OS_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=1024 \
 	    -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus_p2os tests/fuzz/corpus_p2os
 
-fuzz-short: $(FUZZ_P2OS_BIN)
+fuzz-short:: $(FUZZ_P2OS_BIN)
 	@$(FUZZ_P2OS_BIN) -runs=$(FUZZ_RUNS) -max_len=1024 -seed=1 -artifact_prefix=$(FUZZ_BUILD)/ \
 	    $(FUZZ_BUILD)/corpus_p2os tests/fuzz/corpus_p2os >$(FUZZ_BUILD)/fuzz-short.log 2>&1 || \
 	    { tail -40 $(FUZZ_BUILD)/fuzz-short.log; echo "fuzz_p2os: FAILED"; exit 1; }
@@ -224,3 +233,9 @@ $(V4L2_SHIM): tests/v4l2/shim/fake_v4l2_preload.cpp tests/v4l2/fake_v4l2.cpp tes
 .PHONY: v4l2-shim
 v4l2-shim: $(V4L2_SHIM)
 # ==== end v4l2 shim (hal/v4l2) ===================================================================
+
+# ==== per-room make fragments =====================================================================
+# Each room may add its own targets in mk/<room>.mk. They extend the shared lists with `+=`
+# (DEB_PACKAGES, ...) and the shared targets with double-colon rules (`fuzz::`, `fuzz-short::`),
+# so a new room adds a file instead of editing the blocks above.
+include $(sort $(wildcard mk/*.mk))
