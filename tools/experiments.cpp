@@ -2,9 +2,6 @@
 // configurations (default; `make run`) or N random ones, in parallel processes, with a Table
 // 4.3-style report, a trajectory PNG per trial, a summary PNG and one closing summary line.
 #include <getopt.h>
-#include <poll.h>
-#include <sys/mman.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,15 +12,19 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <string>
 #include <sys/stat.h>
 #include <vector>
 
 #include "firmware/config.hpp"
 #include "firmware/trial.hpp"
+#include "firmware/version.hpp"
 #include "hal/sim/cells.hpp"
+#include "tools/expt/pictures.hpp"
+#include "tools/expt/plot.hpp"
+#include "tools/expt/pool.hpp"
+#include "tools/expt/report.hpp"
+#include "tools/expt/results.hpp"
 
 namespace {
 
@@ -45,6 +46,9 @@ struct Options {
     int only = 0;        // run just this trial of the set (1-based)
     bool trace = false;
     bool touches = false;  // list every lost avoiding situation (where and doing what)
+    int shard_k = 0, shard_n = 1;  // --shard K/N: only the trials at 0-based positions i with i % N == K
+    const char* results = nullptr;  // --results FILE: one row per trial
+    expt::Format results_format = expt::Format::csv;
 };
 
 void usage(std::FILE* f) {
@@ -62,7 +66,14 @@ void usage(std::FILE* f) {
                  "  --only K        run only trial K of the set (same seed as in the whole set)\n"
                  "  --trace         one line per cycle on stderr: truth, percept, command (use with --only)\n"
                  "  --touches       list every avoiding situation lost: time, the part that touched, the\n"
-                 "                  winning behaviour and its command, the robot's pose\n");
+                 "                  winning behaviour and its command, the robot's pose\n"
+                 "  --shard K/N     run only trials 1+K, 1+K+N, 1+K+2N, ... (0 <= K < N), each exactly as in\n"
+                 "                  the whole run; merge the shards' --results files with `experiments report`\n"
+                 "  --results FILE  write one row per trial to FILE (CSV with a header row)\n"
+                 "  --results-format csv|jsonl   jsonl: one JSON object per line\n"
+                 "\n"
+                 "       experiments report FILE...          the report and run: line of merged result files\n"
+                 "       experiments plot [--out DIR] FILE...  PNG summaries of result files (docs/experiments.md)\n");
 }
 
 // splitmix64: a small, well-mixed deterministic source for the random configurations.
@@ -94,104 +105,9 @@ std::vector<fw::TrialSpec> make_specs(const Options& o) {
         t.latency_us = o.latency_ms >= 0 ? static_cast<std::int64_t>(o.latency_ms * 1000) : -1;
         t.trace = o.trace;
         t.render_scale = o.render_scale;
-        if (o.only == 0 || o.only == i + 1) v.push_back(t);
+        if ((o.only == 0 || o.only == i + 1) && i % o.shard_n == o.shard_k) v.push_back(t);
     }
     return v;
-}
-
-const cv::Scalar kColour[kB] = {
-    {128, 128, 128},  // none
-    {200, 120, 40},   // finding ball: blue-ish
-    {40, 160, 40},    // approaching ball: green
-    {200, 40, 200},   // finding goal: magenta
-    {220, 200, 0},    // approaching goal: cyan
-    {0, 0, 230},      // shooting: red
-    {0, 200, 255},    // avoiding: yellow
-};
-const char* kShort[kB] = {"none", "find ball", "appr ball", "find goal", "appr goal", "shooting", "avoiding"};
-
-constexpr int kScale = 4, kMargin = 40;
-cv::Point to_px(const hal::sim::FieldConfig& f, double x, double y) {
-    return {kMargin + static_cast<int>(std::lround((x + f.length_cm / 2) * kScale)),
-            kMargin + static_cast<int>(std::lround((f.width_cm / 2 - y) * kScale))};
-}
-
-cv::Mat draw_field(const hal::sim::FieldConfig& f) {
-    cv::Mat img(static_cast<int>(f.width_cm * kScale) + 2 * kMargin + 40,
-                static_cast<int>(f.length_cm * kScale) + 2 * kMargin + 60, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::rectangle(img, to_px(f, -f.length_cm / 2, f.width_cm / 2), to_px(f, f.length_cm / 2, -f.width_cm / 2),
-                  cv::Scalar(70, 130, 60), cv::FILLED);
-    cv::rectangle(img, to_px(f, -f.length_cm / 2, f.width_cm / 2), to_px(f, f.length_cm / 2, -f.width_cm / 2),
-                  cv::Scalar(150, 40, 120), 3);
-    cv::rectangle(img, to_px(f, f.length_cm / 2, f.goal_width_cm / 2),
-                  to_px(f, f.length_cm / 2 + f.goal_depth_cm / 2, -f.goal_width_cm / 2), cv::Scalar(214, 178, 0), cv::FILLED);
-    // ball cells grid
-    for (int i = 1; i < 6; ++i) {
-        const double x = -f.length_cm / 2 + i * f.length_cm / 6;
-        cv::line(img, to_px(f, x, f.width_cm / 2), to_px(f, x, -f.width_cm / 2), cv::Scalar(90, 150, 80), 1);
-    }
-    for (int i = 1; i < 4; ++i) {
-        const double y = -f.width_cm / 2 + i * f.width_cm / 4;
-        cv::line(img, to_px(f, -f.length_cm / 2, y), to_px(f, f.length_cm / 2, y), cv::Scalar(90, 150, 80), 1);
-    }
-    return img;
-}
-
-void legend(cv::Mat& img, int y) {
-    int x = kMargin;
-    for (int b = 1; b < kB; ++b) {
-        cv::rectangle(img, {x, y - 10}, {x + 14, y + 2}, kColour[b], cv::FILLED);
-        cv::putText(img, kShort[b], {x + 18, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1);
-        x += 120;
-    }
-}
-
-void trajectory_png(const fw::TrialResult& r, const hal::sim::FieldConfig& f, const std::string& path) {
-    cv::Mat img = draw_field(f);
-    for (int i = 1; i < r.path_n; ++i) {
-        const fw::PathPoint& a = r.path[i - 1];
-        const fw::PathPoint& b = r.path[i];
-        cv::line(img, to_px(f, a.ball_x_cm, a.ball_y_cm), to_px(f, b.ball_x_cm, b.ball_y_cm), cv::Scalar(0, 120, 255), 2);
-        cv::line(img, to_px(f, a.robot_x_cm, a.robot_y_cm), to_px(f, b.robot_x_cm, b.robot_y_cm),
-                 kColour[static_cast<int>(b.active)], 3);
-    }
-    cv::circle(img, to_px(f, r.start_ball_x_cm, r.start_ball_y_cm), static_cast<int>(9.5 * kScale), cv::Scalar(0, 120, 255), 2);
-    const cv::Point rs = to_px(f, r.start_robot_x_cm, r.start_robot_y_cm);
-    cv::circle(img, rs, 8, cv::Scalar(0, 0, 0), 2);
-    cv::line(img, rs,
-             to_px(f, r.start_robot_x_cm + 25 * std::cos(r.start_robot_theta_rad),
-                   r.start_robot_y_cm + 25 * std::sin(r.start_robot_theta_rad)),
-             cv::Scalar(0, 0, 0), 2);
-    char title[200];
-    std::snprintf(title, sizeof title, "trial %d (%d,%d,%d): %s after %.1f s", r.spec.index, r.spec.triplet.ball_cell,
-                  r.spec.triplet.robot_cell, r.spec.triplet.orientation, fw::outcome_name(r.outcome), r.duration_s);
-    cv::putText(img, title, {kMargin, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1);
-    legend(img, img.rows - 15);
-    cv::imwrite(path, img);
-}
-
-void summary_png(const std::vector<fw::TrialResult>& rs, const std::string& path) {
-    const int w = 900, row = 22, h = 90 + row * static_cast<int>(std::min<std::size_t>(rs.size(), 40));
-    cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(img, "time per behaviour per trial (s); outcome", {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1);
-    const double px_per_s = 5.0;
-    for (std::size_t i = 0; i < rs.size() && i < 40; ++i) {
-        const fw::TrialResult& r = rs[i];
-        const int y = 45 + static_cast<int>(i) * row;
-        char lab[32];
-        std::snprintf(lab, sizeof lab, "%3d", r.spec.index);
-        cv::putText(img, lab, {5, y + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1);
-        double x = 45;
-        for (int b = 1; b < kB; ++b) {
-            const double len = r.behaviour_s[b] * px_per_s;
-            cv::rectangle(img, cv::Point(static_cast<int>(x), y), cv::Point(static_cast<int>(x + len), y + row - 4), kColour[b], cv::FILLED);
-            x += len;
-        }
-        cv::putText(img, fw::outcome_name(r.outcome), {static_cast<int>(x) + 6, y + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                    r.outcome == fw::Outcome::goal ? cv::Scalar(0, 140, 0) : cv::Scalar(0, 0, 200), 1);
-    }
-    legend(img, h - 15);
-    cv::imwrite(path, img);
 }
 
 bool parse_range(const char* s, double& lo, double& hi) {
@@ -208,9 +124,64 @@ bool parse_range(const char* s, double& lo, double& hi) {
     return end != b && *end == '\0' && lo > 0 && hi >= lo;
 }
 
+// What makes this run's rows comparable with another's: build, configuration text, sweep.
+expt::SweepId sweep_id(const Options& o, const fw::Config& cfg) {
+    expt::SweepId id;
+    id.version = fw::firmware_version();
+    char* text = nullptr;
+    std::size_t len = 0;
+    if (std::FILE* m = open_memstream(&text, &len)) {
+        fw::print_config_reference(m, cfg);
+        std::fclose(m);
+        id.config_hash = expt::fnv1a_hex(std::string(text, len));
+        std::free(text);
+    }
+    char s[256];
+    std::snprintf(s, sizeof s, "%s seed=%llu gain=%.17g:%.17g noise=%.17g latency_ms=%.17g render_scale=%d",
+                  o.random_n > 0 ? ("random=" + std::to_string(o.random_n)).c_str() : "thesis",
+                  static_cast<unsigned long long>(o.seed), o.gain_lo, o.gain_hi, o.noise, o.latency_ms, o.render_scale);
+    id.sweep = s;
+    id.trials = o.random_n > 0 ? o.random_n : hal::sim::kThesisTrialCount;
+    return id;
+}
+
+// experiments report FILE...: the report of merged result files, as one run prints it.
+int report_main(int argc, char** argv) {
+    if (argc < 1 || std::strcmp(argv[0], "--help") == 0 || std::strcmp(argv[0], "-h") == 0) {
+        std::fprintf(argc < 1 ? stderr : stdout, "usage: experiments report FILE...\n");
+        return argc < 1 ? 2 : 0;
+    }
+    std::vector<std::string> paths(argv, argv + argc);
+    std::vector<expt::TrialRow> rows;
+    std::string err;
+    if (!expt::merge_rows(paths, rows, err)) {
+        std::fprintf(stderr, "experiments report: %s\n", err.c_str());
+        return 2;
+    }
+    const int whole = rows.front().id.trials;
+    if (static_cast<int>(rows.size()) != whole)
+        std::fprintf(stderr, "experiments report: %zu of the sweep's %d trials present (a shard missing?)\n", rows.size(),
+                     whole);
+    expt::print_report(stdout, rows);
+    std::printf("merged %zu rows from %d file(s); sweep: %s; config %s; build %s\n", rows.size(), argc,
+                rows.front().id.sweep.c_str(), rows.front().id.config_hash.c_str(), rows.front().id.version.c_str());
+    expt::print_run_line(stdout, rows);
+    return expt::totals(rows).errors ? 1 : 0;
+}
+
+int run_main(int argc, char** argv);
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc > 1 && std::strcmp(argv[1], "report") == 0) return report_main(argc - 2, argv + 2);
+    if (argc > 1 && std::strcmp(argv[1], "plot") == 0) return expt::plot_main(argc - 1, argv + 1);
+    return run_main(argc, argv);
+}
+
+namespace {
+
+int run_main(int argc, char** argv) {
     Options o;
     const option opts[] = {{"thesis", no_argument, nullptr, 't'},      {"random", required_argument, nullptr, 'r'},
                            {"seed", required_argument, nullptr, 's'},  {"gain", required_argument, nullptr, 'g'},
@@ -219,6 +190,8 @@ int main(int argc, char** argv) {
                            {"out", required_argument, nullptr, 'o'},   {"no-pictures", no_argument, nullptr, 'P'},
                            {"no-progress", no_argument, nullptr, 'Q'},
                            {"only", required_argument, nullptr, 'O'},  {"render-scale", required_argument, nullptr, 'R'},  {"trace", no_argument, nullptr, 'T'}, {"touches", no_argument, nullptr, 'W'}, {"help", no_argument, nullptr, 'h'},
+                           {"shard", required_argument, nullptr, 'S'}, {"results", required_argument, nullptr, 'F'},
+                           {"results-format", required_argument, nullptr, 'X'},
                            {nullptr, 0, nullptr, 0}};
     int c;
     while ((c = getopt_long(argc, argv, "j:h", opts, nullptr)) != -1) {
@@ -262,6 +235,21 @@ int main(int argc, char** argv) {
                 o.render_scale = static_cast<int>(std::strtol(optarg, &end, 10));
                 if (*end || (o.render_scale != 1 && o.render_scale != 2)) { std::fprintf(stderr, "experiments: --render-scale \"%s\": need 1 or 2\n", optarg); return 2; }
                 break;
+            case 'S':
+                if (std::sscanf(optarg, "%d/%d", &o.shard_k, &o.shard_n) != 2 || o.shard_n < 1 || o.shard_k < 0 ||
+                    o.shard_k >= o.shard_n || std::strchr(optarg, '/') != std::strrchr(optarg, '/') ||
+                    std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n) != optarg) {
+                    std::fprintf(stderr, "experiments: --shard \"%s\": need K/N with 0 <= K < N\n", optarg);
+                    return 2;
+                }
+                break;
+            case 'F': o.results = optarg; break;
+            case 'X':
+                if (!expt::parse_format(optarg, o.results_format)) {
+                    std::fprintf(stderr, "experiments: --results-format \"%s\": need csv or jsonl\n", optarg);
+                    return 2;
+                }
+                break;
             case 'h': usage(stdout); return 0;
             default: usage(stderr); return 2;
         }
@@ -284,169 +272,52 @@ int main(int argc, char** argv) {
                 if (!acc.empty()) mkdir(acc.c_str(), 0755);
             }
     }
+    if (o.only && o.shard_n > 1) {
+        std::fprintf(stderr, "experiments: --only and --shard do not go together\n");
+        return 2;
+    }
+    std::FILE* results_file = nullptr;
+    if (o.results) {
+        results_file = std::fopen(o.results, "w");
+        if (!results_file) {
+            std::fprintf(stderr, "experiments: --results %s: %s\n", o.results, std::strerror(errno));
+            return 2;
+        }
+    }
     const std::vector<fw::TrialSpec> specs = make_specs(o);
     const int n = static_cast<int>(specs.size());
-    const int jobs = std::min(o.jobs, n);
-    std::vector<fw::TrialResult> results(static_cast<std::size_t>(n));
+    const int jobs = std::max(1, std::min(o.jobs, n));
+    std::vector<fw::TrialResult> results;
     const auto t0 = std::chrono::steady_clock::now();
-
-    // Workers take the next trial from a shared counter (so a long trial does not hold the others
-    // up); each result goes back whole over the worker's pipe.
-    int* next_trial = static_cast<int*>(mmap(nullptr, sizeof(int), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0));
-    if (next_trial == MAP_FAILED) { std::perror("experiments: mmap"); return 1; }
-    *next_trial = 0;
-    std::vector<int> fds;
-    std::vector<pid_t> pids;
-    for (int w = 0; w < jobs; ++w) {
-        int p[2];
-        if (pipe(p) != 0) { std::perror("experiments: pipe"); return 1; }
-        const pid_t pid = fork();
-        if (pid < 0) { std::perror("experiments: fork"); return 1; }
-        if (pid == 0) {
-            close(p[0]);
-            auto r = std::make_unique<fw::TrialResult>();
-            for (int i = __atomic_fetch_add(next_trial, 1, __ATOMIC_RELAXED); i < n;
-                 i = __atomic_fetch_add(next_trial, 1, __ATOMIC_RELAXED)) {
-                fw::run_trial(cfg, specs[static_cast<std::size_t>(i)], *r);
-                if (o.pictures && r->outcome != fw::Outcome::setup_error) {
-                    char name[64];
-                    std::snprintf(name, sizeof name, "/trial_%03d.png", r->spec.index);
-                    trajectory_png(*r, cfg.sim.world.field, o.out_dir + name);
-                }
-                const char* b = reinterpret_cast<const char*>(r.get());
-                std::size_t left = sizeof(fw::TrialResult);
-                while (left) {
-                    const ssize_t k = write(p[1], b, left);
-                    if (k <= 0) _exit(1);
-                    b += k;
-                    left -= static_cast<std::size_t>(k);
-                }
-            }
-            close(p[1]);
-            _exit(0);
-        }
-        close(p[1]);
-        fds.push_back(p[0]);
-        pids.push_back(pid);
-    }
-    // Read whichever worker has output (poll), so a worker is never held up by a slower one.
-    struct Inbox {
-        std::unique_ptr<fw::TrialResult> r = std::make_unique<fw::TrialResult>();
-        std::size_t got = 0;  // bytes of the current result read so far
-        bool open = true;     // the worker has not closed its pipe yet
+    const hal::sim::FieldConfig field = cfg.sim.world.field;
+    const auto pictures = [&](const fw::TrialResult& r) {
+        if (!o.pictures || r.outcome == fw::Outcome::setup_error) return;
+        char name[64];
+        std::snprintf(name, sizeof name, "/trial_%03d.png", r.spec.index);
+        expt::trajectory_png(r, field, o.out_dir + name);
     };
-    std::vector<Inbox> inbox(static_cast<std::size_t>(jobs));
-    int done = 0;
-    while (done < n) {
-        std::vector<pollfd> pfds;
-        bool any_open = false;
-        for (const Inbox& in : inbox) any_open = any_open || in.open;
-        if (!any_open) { std::fprintf(stderr, "experiments: workers ended with %d of %d trials\n", done, n); return 1; }
-        std::vector<int> who;
-        for (int w = 0; w < jobs; ++w)
-            if (inbox[static_cast<std::size_t>(w)].open) {
-                pfds.push_back(pollfd{fds[static_cast<std::size_t>(w)], POLLIN, 0});
-                who.push_back(w);
-            }
-        if (poll(pfds.data(), pfds.size(), -1) < 0) {
-            if (errno == EINTR) continue;
-            std::perror("experiments: poll");
-            return 1;
-        }
-        for (std::size_t k = 0; k < pfds.size(); ++k) {
-            if (!(pfds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-            const int w = who[k];
-            Inbox& in = inbox[static_cast<std::size_t>(w)];
-            char* b = reinterpret_cast<char*>(in.r.get());
-            const ssize_t got = read(pfds[k].fd, b + in.got, sizeof(fw::TrialResult) - in.got);
-            if (got == 0 && in.got == 0) {  // finished: no more trials for it
-                in.open = false;
-                continue;
-            }
-            if (got <= 0) { std::fprintf(stderr, "experiments: worker %d died\n", w); return 1; }
-            in.got += static_cast<std::size_t>(got);
-            if (in.got < sizeof(fw::TrialResult)) continue;
-            // The result's slot: its spec's place in this run (with --only that is not index - 1).
-            int slot = -1;
-            for (int i = 0; i < n && slot < 0; ++i)
-                if (specs[static_cast<std::size_t>(i)].index == in.r->spec.index) slot = i;
-            if (slot < 0) { std::fprintf(stderr, "experiments: worker %d sent trial %d\n", w, in.r->spec.index); return 1; }
-            results[static_cast<std::size_t>(slot)] = *in.r;
-            in.got = 0;
-            ++done;
-            if (o.progress) {
-                const int width = 40, fill = done * width / n;
-                std::fprintf(stderr, "\r[%.*s%*s] %d/%d", fill, "########################################", width - fill, "", done, n);
-            }
-        }
+    std::string err_pool;
+    if (!expt::run_pool(cfg, specs, jobs, o.progress, pictures, results, err_pool)) {
+        std::fprintf(stderr, "experiments: %s\n", err_pool.c_str());
+        return 1;
     }
-    if (o.progress) std::fprintf(stderr, "\n");
-    for (pid_t pid : pids) waitpid(pid, nullptr, 0);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    // Table 4.3, redone.
-    std::printf("%-5s %-11s %9s %9s %9s %9s %8s %8s %8s  %s\n", "trial", "config", "find_ball", "appr_ball", "find_goal",
-                "appr_goal", "shooting", "avoiding", "duration", "outcome");
-    double tot[kB] = {}, total_s = 0, goal_s = 0;
-    int goals = 0, situations = 0, avoided = 0, corners = 0, regains = 0, errors = 0;
-    std::uint64_t tree_manoeuvres = 0, stall_manoeuvres = 0;
-    int never_turned = 0;
-    int ball_situations = 0, ball_avoided = 0, placed = 0;  // lost trials in which the robot never turned 10 degrees
-    for (const fw::TrialResult& r : results) {
-        if (r.outcome == fw::Outcome::setup_error) {
-            std::printf("%-5d setup error: %s\n", r.spec.index, r.error);
-            ++errors;
-            continue;
-        }
-        char conf[32];
-        std::snprintf(conf, sizeof conf, "(%d,%d,%d)", r.spec.triplet.ball_cell, r.spec.triplet.robot_cell,
-                      r.spec.triplet.orientation);
-        std::printf("%-5d %-11s", r.spec.index, conf);
-        for (int b = 1; b < kB; ++b) {
-            if (r.behaviour_s[b] > 0)
-                std::printf(" %9.1f", r.behaviour_s[b]);
-            else
-                std::printf(" %9s", "-");
-            tot[b] += r.behaviour_s[b];
-        }
-        std::printf(" %8.1f  %s\n", r.duration_s, fw::outcome_name(r.outcome));
-        total_s += r.duration_s;
-        if (r.outcome != fw::Outcome::goal && r.max_turn_deg < 10) ++never_turned;
-        if (r.outcome == fw::Outcome::goal) {
-            ++goals;
-            goal_s += r.duration_s;
-        }
-        situations += r.avoid_situations;
-        tree_manoeuvres += r.avoid_triggers;
-        stall_manoeuvres += r.stall_escapes;
-        avoided += r.avoided;
-        ball_situations += r.ball_situations;
-        ball_avoided += r.ball_avoided;
-        placed += r.placed_against_wall ? 1 : 0;
-        if (r.corner) {
-            ++corners;
-            if (r.regained) ++regains;
+    const expt::SweepId id = sweep_id(o, cfg);
+    std::vector<expt::TrialRow> rows;
+    for (const fw::TrialResult& r : results) rows.push_back(expt::row_from_result(r, id));
+    if (results_file) {
+        expt::write_header(results_file, o.results_format);
+        for (const expt::TrialRow& r : rows) expt::write_row(results_file, o.results_format, r);
+        if (std::fclose(results_file) != 0) {
+            std::fprintf(stderr, "experiments: --results %s: %s\n", o.results, std::strerror(errno));
+            return 1;
         }
     }
-    std::printf("%-17s", "totals");
-    for (int b = 1; b < kB; ++b) std::printf(" %9.1f", tot[b]);
-    std::printf(" %8.1f\n", total_s);
-    std::printf("%-17s", "share");
-    for (int b = 1; b < kB; ++b) std::printf(" %8.1f%%", total_s > 0 ? 100.0 * tot[b] / total_s : 0.0);
-    std::printf("\n\n");
-    const int ran = n - errors;
-    const double rate = ran ? 100.0 * goals / ran : 0.0;
-    const double mean_goal = goals ? goal_s / goals : 0.0;
-    std::printf("goals %d of %d (%.1f%%), mean %.2f s per goal; thesis: 18 of 20 (90%%), 35.11 s per goal\n", goals, ran,
-                rate, mean_goal);
-    std::printf("avoiding situations %d, avoided %d; thesis: 10 of 12 (front within 10 cm of a wall, the ball not at the fork)\n",
-                situations, avoided);
-    std::printf("  with the ball at the fork (a ball at a wall) %d, left without touching %d; trials placed against a wall %d\n",
-                ball_situations, ball_avoided, placed);
-    std::printf("corner trials %d, ball regained %d; thesis: 4 of 5\n", corners, regains);
-    std::printf("lost trials in which the robot never turned 10 deg from its start heading: %d\n", never_turned);
-    std::printf("avoid manoeuvres: %llu started by the tree, %llu by the stall rules\n",
-                static_cast<unsigned long long>(tree_manoeuvres), static_cast<unsigned long long>(stall_manoeuvres));
+    // Table 4.3, redone.
+    expt::print_report(stdout, rows);
+    const expt::Totals tt = expt::totals(rows);
+    const int errors = tt.errors;
     if (o.touches) {
         static const char* kPart[4] = {"left bumper", "right bumper", "left tip", "right tip"};
         std::printf("\ntouches (lost avoiding situations): trial config t_s opened_s part kind winner trans rot escape robot(x y deg) ball(x y) map-clearance walls(seen+inferred) via\n");
@@ -468,10 +339,12 @@ int main(int argc, char** argv) {
         if (dropped) std::printf("touches beyond the per-trial capacity (%d), not listed: %d\n", fw::TrialResult::kMaxTouches, dropped);
     }
     if (o.pictures) std::printf("pictures: %s/trial_NNN.png, %s/summary.png\n", o.out_dir.c_str(), o.out_dir.c_str());
-    if (o.pictures) summary_png(results, o.out_dir + "/summary.png");
-    std::printf("simulated %.1f s in %.2f s wall clock with %d processes\n", total_s, wall_s, jobs);
-    std::printf("bench: run.realtime_factor %.1f x\n", wall_s > 0 ? total_s / wall_s : 0.0);
-    std::printf("run: %d trials, %d goals (%.0f%%), mean %.1f s per goal, avoid %d/%d, corner %d/%d\n", ran, goals, rate,
-                mean_goal, avoided, situations, regains, corners);
+    if (o.pictures) expt::summary_png(results, o.out_dir + "/summary.png");
+    if (o.results) std::printf("results: %s (%zu rows)\n", o.results, rows.size());
+    std::printf("simulated %.1f s in %.2f s wall clock with %d processes\n", tt.total_s, wall_s, jobs);
+    std::printf("bench: run.realtime_factor %.1f x\n", wall_s > 0 ? tt.total_s / wall_s : 0.0);
+    expt::print_run_line(stdout, rows);
     return errors ? 1 : 0;
 }
+
+}  // namespace
