@@ -305,7 +305,7 @@ int run_main(int argc, char** argv) {
 
     const expt::SweepId id = sweep_id(o, cfg);
     std::vector<expt::TrialRow> rows;
-    for (const fw::TrialResult& r : results) rows.push_back(expt::row_from_result(r, id));
+    for (const fw::TrialResult& r : results) rows.push_back(expt::row_from_result(r, cfg, id));
     if (results_file) {
         expt::write_header(results_file, o.results_format);
         for (const expt::TrialRow& r : rows) expt::write_row(results_file, o.results_format, r);

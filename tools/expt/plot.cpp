@@ -52,8 +52,8 @@ void rate_panel(cv::Mat& img, cv::Rect box, const std::string& title, const std:
             cv::line(img, {xm - 5, ypx(b.rate.hi)}, {xm + 5, ypx(b.rate.hi)}, kWhisker, 2);
         }
         char lab[64];
-        std::snprintf(lab, sizeof lab, b.lo == b.hi ? "%.3g" : "%.3g-%.3g", b.lo, b.hi);
-        text(img, lab, {x0 - 4, box.y + box.height + 16}, 0.35);
+        std::snprintf(lab, sizeof lab, "%.3g", (b.lo + b.hi) / 2);  // the bin's centre
+        text(img, lab, {x0, box.y + box.height + 16}, 0.35);
         std::snprintf(lab, sizeof lab, "n=%d", b.rate.n);
         text(img, lab, {x0, box.y + box.height + 30}, 0.35);
     }
@@ -61,7 +61,7 @@ void rate_panel(cv::Mat& img, cv::Rect box, const std::string& title, const std:
 
 void conditions_png(const std::vector<TrialRow>& rows, const std::string& path) {
     const char* cols[3] = {"gain", "read_noise_dn", "latency_us"};
-    const char* titles[3] = {"goal rate by lighting gain", "goal rate by read noise (DN)", "goal rate by latency (ms)"};
+    const char* titles[3] = {"goal rate by lighting gain (bin centres)", "by read noise (DN)", "by frame latency (ms)"};
     cv::Mat img(380, 1200, CV_8UC3, cv::Scalar(255, 255, 255));
     const Rate all = [&] {
         int k = 0, n = 0;

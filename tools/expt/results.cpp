@@ -261,7 +261,7 @@ bool fill_row(const std::vector<std::pair<std::string, std::string>>& fields, Tr
 
 }  // namespace
 
-TrialRow row_from_result(const fw::TrialResult& r, const SweepId& id) {
+TrialRow row_from_result(const fw::TrialResult& r, const fw::Config& cfg, const SweepId& id) {
     TrialRow w;
     w.id = id;
     w.index = r.spec.index;
@@ -270,8 +270,8 @@ TrialRow row_from_result(const fw::TrialResult& r, const SweepId& id) {
     w.orientation = r.spec.triplet.orientation;
     w.seed = r.spec.seed;
     w.gain = r.spec.gain;
-    w.read_noise_dn = r.spec.read_noise_dn;
-    w.latency_us = r.spec.latency_us;
+    w.read_noise_dn = r.spec.read_noise_dn >= 0 ? r.spec.read_noise_dn : cfg.sim.camera.read_noise_dn;
+    w.latency_us = r.spec.latency_us >= 0 ? r.spec.latency_us : cfg.sim.camera.latency_us;
     w.outcome = fw::outcome_name(r.outcome);
     w.duration_s = r.duration_s;
     for (int b = 0; b < kBehaviours; ++b) w.behaviour_s[b] = r.behaviour_s[b];

@@ -31,8 +31,8 @@ struct TrialRow {
     int ball_cell = 0, robot_cell = 0, orientation = 0;
     std::uint64_t seed = 0;  // the trial's own seed
     double gain = 1.0;
-    double read_noise_dn = -1;    // < 0: the config's
-    std::int64_t latency_us = -1;  // < 0: the config's
+    double read_noise_dn = 0;   // the camera's read noise in this trial (the config's unless drawn)
+    std::int64_t latency_us = 0;  // ...and its frame latency
     std::string outcome;  // fw::outcome_name
     double duration_s = 0;
     double behaviour_s[kBehaviours] = {};  // [0] (none) unused
@@ -49,7 +49,8 @@ struct TrialRow {
     bool setup_error() const { return outcome == fw::outcome_name(fw::Outcome::setup_error); }
 };
 
-TrialRow row_from_result(const fw::TrialResult& r, const SweepId& id);
+// The row of one result; cfg gives the conditions a spec left at the configuration's values.
+TrialRow row_from_result(const fw::TrialResult& r, const fw::Config& cfg, const SweepId& id);
 
 enum class Format { csv, jsonl };
 // "csv" / "jsonl"; false for anything else.
