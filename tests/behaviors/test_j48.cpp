@@ -15,7 +15,7 @@ using behaviors::J48Tree;
 
 namespace {
 
-// Tests run from the repository root (make test); the read-only reference is ../shared.
+// Tests run from the repository root (make test); the references are in tests/data (see its README).
 std::string read_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     EXPECT_TRUE(in.good()) << "cannot open " << path << " (run from the repository root)";
@@ -25,8 +25,8 @@ std::string read_text(const std::string& path) {
 }
 
 const char* const kThesisModel = "models/avoid-thesis.j48";
-const std::string kC45 = "../shared/data/c45/";
-const std::string kThesis = "../shared/seeds/000_908d99fb56cc25a0.txt";
+const std::string kC45 = "tests/data/c45/";
+const std::string kThesis = "tests/data/thesis-figure-4.1.txt";
 
 int line_of(const std::string& text, const std::string& needle) {
     std::istringstream in(text);
