@@ -1,16 +1,15 @@
 // INI configuration: the key table (every setting once, with type, range and help) and the
-// inih-driven reader that turns any bad input into "FILE:LINE: message".
+// reader (firmware/ini_text.hpp) that turns any bad input into "FILE:LINE: message".
 #include "firmware/config.hpp"
 
 #include "vision/config_text.hpp"
 
-#include <ini.h>
+#include "firmware/ini_text.hpp"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -298,37 +297,17 @@ bool valid_baud(std::int64_t b) {
     return b == 9600 || b == 19200 || b == 38400 || b == 57600 || b == 115200;
 }
 
-struct Parse {
-    const char* file;
-    Config* cfg;
-    const std::string* text;
-    std::size_t pos = 0;
-    int line = 0;  // line most recently handed to inih
+struct Parse final : IniHandler {
+    Config* cfg = nullptr;
     std::string error;
-    int error_line = 0;
     std::set<std::string> seen;
 
     void fail(const std::string& msg) {
-        if (!error.empty()) return;  // the first error wins
-        error = msg;
-        error_line = line;
+        if (error.empty()) error = msg;  // the first error wins
     }
+    bool on_value(const std::string& section, const std::string& key, const std::string& value,
+                  std::string& why) override;
 };
-
-char* read_line(char* str, int num, void* stream) {
-    Parse& p = *static_cast<Parse*>(stream);
-    const std::string& t = *p.text;
-    if (p.pos >= t.size() || num < 2) return nullptr;
-    int n = 0;
-    while (p.pos < t.size() && n < num - 1) {
-        const char ch = t[p.pos++];
-        str[n++] = ch;
-        if (ch == '\n') break;
-    }
-    str[n] = '\0';
-    ++p.line;
-    return str;
-}
 
 std::string where(const Key& k) { return std::string("[") + k.section + "] " + k.name; }
 
@@ -393,6 +372,7 @@ bool set_value(Parse& p, const Key& k, const char* value) {
             return bad("not a boolean (true/false, 1/0, yes/no, on/off)");
         case Type::text:
             if (v.empty()) return bad("empty");
+            if (v.size() > kMaxTextValue) return bad("longer than " + std::to_string(kMaxTextValue) + " bytes");
             *static_cast<std::string*>(f) = v;
             return true;
         case Type::choice: {
@@ -415,8 +395,7 @@ bool set_value(Parse& p, const Key& k, const char* value) {
     return bad("internal: unknown key type");
 }
 
-int on_key(void* user, const char* section, const char* name, const char* value) {
-    Parse& p = *static_cast<Parse*>(user);
+int on_key(Parse& p, const char* section, const char* name, const char* value) {
     if (std::strcmp(section, "vision") == 0) {
         // The vision layer owns its keys (vision/config_text.hpp); this reader only routes them.
         if (!p.seen.insert(std::string("vision.") + name).second) {
@@ -448,35 +427,33 @@ int on_key(void* user, const char* section, const char* name, const char* value)
     return 0;
 }
 
-}  // namespace
-
-bool load_config_text(const char* name, const std::string& text, Config& cfg, std::string& error) {
-    Parse p;
-    p.file = name;
-    p.cfg = &cfg;
-    p.text = &text;
-    const int rc = ini_parse_stream(read_line, &p, on_key, &p);
-    if (rc == 0 && p.error.empty()) return true;
-    std::ostringstream os;
-    if (rc > 0 && (p.error.empty() || rc < p.error_line))
-        os << name << ":" << rc << ": syntax error (expected [section], key = value or ; comment)";
-    else if (rc < 0)
-        os << name << ": cannot parse (" << rc << ")";
-    else
-        os << name << ":" << p.error_line << ": " << p.error;
-    error = os.str();
+bool Parse::on_value(const std::string& section, const std::string& key, const std::string& value,
+                     std::string& why) {
+    if (on_key(*this, section.c_str(), key.c_str(), value.c_str())) return true;
+    why = error;
     return false;
 }
 
-bool load_config(const char* path, Config& cfg, std::string& error) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        error = std::string(path) + ": cannot open: " + std::strerror(errno);
+}  // namespace
+
+bool load_config_text(const char* name, const std::string& text, Config& cfg, std::string& error,
+                      bool allow_empty) {
+    Parse p;
+    p.cfg = &cfg;
+    int keys = 0;
+    if (!parse_ini(name, text, p, error, &keys)) return false;
+    if (keys == 0 && !allow_empty) {
+        error = std::string(name) + ": empty config (no key = value line); give --defaults to run on the "
+                "built-in defaults";
         return false;
     }
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return load_config_text(path, ss.str(), cfg, error);
+    return true;
+}
+
+bool load_config(const char* path, Config& cfg, std::string& error, bool allow_empty) {
+    std::string text;
+    if (!read_regular_file(path, kMaxIniBytes, text, error)) return false;
+    return load_config_text(path, text, cfg, error, allow_empty);
 }
 
 void print_config_reference(std::FILE* out, const Config& defaults) {
@@ -512,7 +489,7 @@ void print_config_reference(std::FILE* out, const Config& defaults) {
                 std::fprintf(out, "%s = %s   ; %s\n", k.name, *static_cast<bool*>(f) ? "true" : "false", k.help);
                 break;
             case Type::text:
-                std::fprintf(out, "%s = %s   ; %s\n", k.name, static_cast<std::string*>(f)->c_str(), k.help);
+                std::fprintf(out, "%s = %s   ; %s\n", k.name, ini_quote(*static_cast<std::string*>(f)).c_str(), k.help);
                 break;
             case Type::choice: {
                 const std::int32_t idx = *static_cast<std::int32_t*>(f);

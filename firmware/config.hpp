@@ -71,12 +71,18 @@ struct Config {
 };
 
 // Reads path into cfg (which holds the defaults on entry). On any error returns false and puts
-// "FILE:LINE: message" in error; cfg is then unspecified and nothing may be started.
-bool load_config(const char* path, Config& cfg, std::string& error);
+// "FILE:LINE: message" in error; cfg is then unspecified and nothing may be started. The file
+// must be a regular file in the format of firmware/ini_text.hpp (lines up to 4096 bytes, text
+// values up to kMaxTextValue); one without a single key = value line is refused unless
+// allow_empty (the command line's --defaults).
+bool load_config(const char* path, Config& cfg, std::string& error, bool allow_empty = false);
 // Same, from text in memory; name stands for the file in messages.
-bool load_config_text(const char* name, const std::string& text, Config& cfg, std::string& error);
+bool load_config_text(const char* name, const std::string& text, Config& cfg, std::string& error,
+                      bool allow_empty = false);
+constexpr std::size_t kMaxTextValue = 1024;  // bytes of a text value (paths, labels)
 
-// Writes every key with its current value, type, range and help, as a commented INI file.
+// Writes every key with its current value, type, range and help, as a commented INI file that
+// load_config reads back to the same values (text values quoted where they need it).
 void print_config_reference(std::FILE* out, const Config& cfg);
 
 }  // namespace fw
