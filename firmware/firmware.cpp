@@ -9,17 +9,13 @@ namespace fw {
 
 bool Firmware::init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, hal::FrameSource& camera,
                     hal::RobotBase& base, std::string& error) {
+    return prepare(cfg, error) && attach(schedule, meter, camera, base, error);
+}
+
+bool Firmware::prepare(const Config& cfg, std::string& error) {
+    prepared_ = false;
     cfg_ = cfg;
     cfg_.apply_camera_model();
-    bb_.clock = &schedule;
-    bb_.camera = &camera;
-    bb_.base = &base;
-    bb_.percept = vision::Percept{};
-    bb_.command = behaviors::MotionCommand{};
-    bb_.base_state = hal::BaseState{};  // a re-init must not see the last run's odometry
-    bb_.faults = FaultCounts{};
-    bb_.telemetry = Telemetry{};
-
     const char* verr = nullptr;
     if (!bb_.vision.init(cfg_.vision, &verr)) {
         error = std::string("vision: ") + (verr ? verr : "cannot initialise");
@@ -31,6 +27,25 @@ bool Firmware::init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, 
         error = "behaviors: " + error;
         return false;
     }
+    prepared_ = true;
+    return true;
+}
+
+bool Firmware::attach(hal::Clock& schedule, hal::Clock& meter, hal::FrameSource& camera, hal::RobotBase& base,
+                      std::string& error) {
+    if (!prepared_) {
+        error = "internal: attach() before a successful prepare()";
+        return false;
+    }
+    bb_.clock = &schedule;
+    bb_.camera = &camera;
+    bb_.base = &base;
+    bb_.percept = vision::Percept{};
+    bb_.command = behaviors::MotionCommand{};
+    bb_.base_state = hal::BaseState{};  // a re-init must not see the last run's odometry
+    bb_.faults = FaultCounts{};
+    bb_.telemetry = Telemetry{};
+
     if (ex_) ex_->~Executive<Blackboard>();
     ex_ = new (ex_storage_) Executive<Blackboard>(kCycle, kCycleStages, cfg_.loop.period_us, schedule, meter,
                                                   safe_state);

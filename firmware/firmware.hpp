@@ -19,6 +19,13 @@ public:
     // called again to start afresh (a new trial).
     bool init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, hal::FrameSource& camera,
               hal::RobotBase& base, std::string& error);
+    // init() in its two halves, for start-up: prepare() reads and checks every file the config
+    // names (the avoid model) and builds vision and the controller, touching no device, so the
+    // onboard binary can stop on a bad file before any HAL device is opened; attach() then wires
+    // the clocks and the HAL and builds the executive (after a successful prepare() only).
+    bool prepare(const Config& cfg, std::string& error);
+    bool attach(hal::Clock& schedule, hal::Clock& meter, hal::FrameSource& camera, hal::RobotBase& base,
+                std::string& error);
     void run(std::uint64_t cycles, const volatile std::sig_atomic_t* stop);
     void run_cycle() { ex_->run_cycle(bb_); }
     // Motors to zero; called on exit and by the executive on any required-stage fault.
@@ -35,6 +42,7 @@ private:
     Blackboard bb_;
     alignas(Executive<Blackboard>) unsigned char ex_storage_[sizeof(Executive<Blackboard>)];
     Executive<Blackboard>* ex_ = nullptr;
+    bool prepared_ = false;
 };
 
 }  // namespace fw

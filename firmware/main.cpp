@@ -27,8 +27,9 @@ void on_signal(int) { g_stop = 1; }
 
 void usage(std::FILE* out) {
     std::fprintf(out,
-                 "usage: soccer [--config FILE] [--cycles N] [--realtime] [--stats] [--status] [--print-config]\n"
+                 "usage: soccer [--config FILE [--defaults]] [--cycles N] [--realtime] [--stats] [--status] [--print-config]\n"
                  "  --config FILE   INI configuration (default: built-in defaults)\n"
+                 "  --defaults      accept a config file without any key (run on the built-in defaults)\n"
                  "  --cycles N      stop after N cycles (0 = until SIGINT/SIGTERM; simulated: one minute)\n"
                  "  --realtime      real monotonic clock instead of the simulated one\n"
                  "  --stats         print the cycle table before running\n"
@@ -51,13 +52,20 @@ void realtime_setup() {
     for (std::size_t i = 0; i < sizeof stack; i += 4096) stack[i] = 0;
 }
 
-bool parse_count(const char* s, std::int64_t& out) {
-    char* end = nullptr;
-    const long long v = std::strtoll(s, &end, 10);
-    if (!*s || *end || v < 0) return false;
+// A decimal count in [0, max]: digits only (no sign, spaces or hex), no overflow.
+bool parse_count(const char* s, std::int64_t max, std::int64_t& out) {
+    if (!*s) return false;
+    std::int64_t v = 0;
+    for (const char* c = s; *c; ++c) {
+        if (*c < '0' || *c > '9') return false;
+        const int d = *c - '0';
+        if (v > (max - d) / 10) return false;
+        v = v * 10 + d;
+    }
     out = v;
     return true;
 }
+constexpr std::int64_t kMaxCycles = 1000000000000LL;  // as [loop] cycles
 
 }  // namespace
 
@@ -69,17 +77,20 @@ int main(int argc, char** argv) {
                                 {"print-config", no_argument, nullptr, 'p'},
                                 {"status", no_argument, nullptr, 'v'},
                                 {"help", no_argument, nullptr, 'h'},
+                                {"defaults", no_argument, nullptr, 'd'},
                                 {nullptr, 0, nullptr, 0}};
     const char* config_path = nullptr;
     std::int64_t cycles = -1;
     bool realtime = false, show_table = false, print_config = false, print_status = false;
+    bool allow_empty = false;  // --defaults
     int opt;
     while ((opt = getopt_long(argc, argv, "c:n:rspvh", long_opts, nullptr)) != -1) {
         switch (opt) {
             case 'c': config_path = optarg; break;
             case 'n':
-                if (!parse_count(optarg, cycles)) {
-                    std::fprintf(stderr, "soccer: --cycles \"%s\": not a non-negative integer\n", optarg);
+                if (!parse_count(optarg, kMaxCycles, cycles)) {
+                    std::fprintf(stderr, "soccer: --cycles \"%s\": not an integer in [0, %lld]\n", optarg,
+                                 static_cast<long long>(kMaxCycles));
                     return 2;
                 }
                 break;
@@ -88,6 +99,7 @@ int main(int argc, char** argv) {
             case 'p': print_config = true; break;
             case 'v': print_status = true; break;
             case 'h': usage(stdout); return 0;
+            case 'd': allow_empty = true; break;
             default: usage(stderr); return 2;
         }
     }
@@ -100,7 +112,7 @@ int main(int argc, char** argv) {
     fw::Config cfg;
     if (config_path) {
         std::string err;
-        if (!fw::load_config(config_path, cfg, err)) {
+        if (!fw::load_config(config_path, cfg, err, allow_empty)) {
             std::fprintf(stderr, "%s\n", err.c_str());
             return 2;
         }
@@ -121,8 +133,10 @@ int main(int argc, char** argv) {
     static fw::HalSet hal_set;     // static: built once, never rebuilt while cycles run
     static fw::Firmware firmware;
     std::string err;
-    if (!hal_set.init(cfg, schedule.now_us(), err) ||
-        !firmware.init(cfg, schedule, real_clock, hal_set.camera(), hal_set.base(), err)) {
+    // Every file (config above, the avoid model here) is read and checked before any device
+    // (serial port, camera) is opened: a bad file never reaches the robot.
+    if (!firmware.prepare(cfg, err) || !hal_set.init(cfg, schedule.now_us(), err) ||
+        !firmware.attach(schedule, real_clock, hal_set.camera(), hal_set.base(), err)) {
         std::fprintf(stderr, "soccer: %s\n", err.c_str());
         return 2;
     }
