@@ -8,9 +8,9 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <vector>
+
+#include "util/read_file.hpp"
 
 namespace behaviors {
 
@@ -56,6 +56,30 @@ bool parse_double(std::string_view s, double& out) {
     if (*b == '+') return false;  // Weka never prints a '+'; from_chars would refuse it anyway
     const auto r = std::from_chars(b, e, out);
     return r.ec == std::errc() && r.ptr == e && std::isfinite(out);
+}
+
+// Leaf weights are stored as float: anything larger is no training set (and would not convert).
+constexpr double kMaxWeight = 1e12;
+constexpr std::size_t kMaxModelBytes = 1 << 20;
+
+// Bytes a model file may not hold: NUL and control characters but tab and the CR of a CRLF.
+bool check_bytes(std::string_view text, int& lineno, int& column, unsigned& byte) {
+    lineno = 1;
+    column = 1;
+    for (std::size_t i = 0; i < text.size(); ++i, ++column) {
+        const unsigned c = static_cast<unsigned char>(text[i]);
+        if (c == '\n') {
+            ++lineno;
+            column = 0;
+            continue;
+        }
+        const bool crlf = c == '\r' && i + 1 < text.size() && text[i + 1] == '\n';
+        if ((c < 0x20 && c != '\t' && !crlf) || c == 0x7F) {
+            byte = c;
+            return false;
+        }
+    }
+    return true;
 }
 
 bool parse_int(std::string_view s, long& out) {
@@ -142,15 +166,15 @@ bool J48Parser::parse_leaf(std::string_view s, int lineno, TreeLine& out) {
     std::string_view counts = s.substr(open + 2, s.size() - open - 3);
     const std::size_t slash = counts.find('/');
     std::string_view n_text = counts.substr(0, slash);
-    if (!parse_double(n_text, out.weight) || out.weight < 0)
-        return fail(lineno, "leaf weight '%.*s' is not a number >= 0", static_cast<int>(n_text.size()),
-                    n_text.data());
+    if (!parse_double(n_text, out.weight) || out.weight < 0 || out.weight > kMaxWeight)
+        return fail(lineno, "leaf weight '%.*s' is not a number in [0, %g]", static_cast<int>(n_text.size()),
+                    n_text.data(), kMaxWeight);
     out.errors = 0;
     if (slash != std::string_view::npos) {
         std::string_view e_text = counts.substr(slash + 1);
-        if (!parse_double(e_text, out.errors) || out.errors < 0)
-            return fail(lineno, "leaf errors '%.*s' is not a number >= 0",
-                        static_cast<int>(e_text.size()), e_text.data());
+        if (!parse_double(e_text, out.errors) || out.errors < 0 || out.errors > kMaxWeight)
+            return fail(lineno, "leaf errors '%.*s' is not a number in [0, %g]",
+                        static_cast<int>(e_text.size()), e_text.data(), kMaxWeight);
         if (out.errors > out.weight)
             return fail(lineno, "leaf errors %g exceed its weight %g", out.errors, out.weight);
     }
@@ -207,9 +231,12 @@ bool J48Parser::parse_split(int depth, int parent) {
         return fail(first.lineno, "indentation depth %d where depth %d was expected", first.depth, depth);
     if (first.root_leaf) return fail(first.lineno, "a leaf without a condition is only allowed as the whole tree");
     const int attr = schema_.attribute_index(first.attr);
-    if (attr < 0)
+    if (attr < 0 || attr >= schema_.attribute_count())
         return fail(first.lineno, "unknown attribute '%.*s'", static_cast<int>(first.attr.size()),
                     first.attr.data());
+    if (attr > INT16_MAX)
+        return fail(first.lineno, "attribute '%.*s' has index %d, over %d", static_cast<int>(first.attr.size()),
+                    first.attr.data(), attr, INT16_MAX);
     const bool nominal = schema_.is_nominal(attr);
     J48Node& p = tree_.nodes_[parent];
     p.attr = static_cast<std::int16_t>(attr);
@@ -256,6 +283,14 @@ bool J48Parser::parse_split(int depth, int parent) {
             if (v < 0)
                 return fail(ln.lineno, "attribute '%.*s' has no value '%.*s'", static_cast<int>(ln.attr.size()),
                             ln.attr.data(), static_cast<int>(ln.value.size()), ln.value.data());
+            if (v > INT16_MAX)
+                return fail(ln.lineno, "value '%.*s' has index %d, over %d", static_cast<int>(ln.value.size()),
+                            ln.value.data(), v, INT16_MAX);
+            for (int s = tree_.nodes_[parent].first_child; s >= 0; s = tree_.nodes_[s].next_sibling)
+                if (tree_.nodes_[s].edge_value == v)
+                    return fail(ln.lineno, "'%.*s = %.*s' given twice (first at line %d)",
+                                static_cast<int>(ln.attr.size()), ln.attr.data(), static_cast<int>(ln.value.size()),
+                                ln.value.data(), tree_.nodes_[s].line);
             edge_value = static_cast<std::int16_t>(v);
         }
         const int child = new_node(ln.lineno);
@@ -328,6 +363,11 @@ bool J48Parser::run(std::string_view text) {
         b = e + 1;
     }
     last_lineno_ = static_cast<int>(raw.size());
+    int bad_line = 0, bad_col = 0;
+    unsigned bad_byte = 0;
+    if (!check_bytes(text, bad_line, bad_col, bad_byte))
+        return fail(bad_line, "%s 0x%02X at column %d", bad_byte == 0 ? "NUL byte" : "control character", bad_byte,
+                    bad_col);
 
     std::size_t i = 0;
     while (i < raw.size() && trim(raw[i]) != "J48 pruned tree" && trim(raw[i]) != "J48 unpruned tree") ++i;
@@ -344,6 +384,9 @@ bool J48Parser::run(std::string_view text) {
 
     for (; i < raw.size() && !raw[i].empty(); ++i) {
         TreeLine ln;
+        if (lines_.size() + 1 >= static_cast<std::size_t>(J48Tree::kMaxNodes))  // the root is one more
+            return fail(static_cast<int>(i) + 1, "tree needs more than %d nodes (J48Tree::kMaxNodes)",
+                        J48Tree::kMaxNodes);
         if (!split_line(raw[i], static_cast<int>(i) + 1, ln)) return false;
         lines_.push_back(ln);
     }
@@ -387,15 +430,13 @@ bool J48Tree::parse(std::string_view text, const char* name, const AttributeSche
 }
 
 bool J48Tree::load(const char* path, const AttributeSchema& schema, std::string& error) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
+    std::string text;
+    if (!util::read_regular_file(path, kMaxModelBytes, text, error)) {
         clear();
-        error = std::string(path) + ":0: cannot open the model file";
+        error = "model " + error;
         return false;
     }
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parse(ss.str(), path, schema, error);
+    return parse(text, path, schema, error);
 }
 
 int J48Tree::class_index(std::string_view label) const {
@@ -417,8 +458,12 @@ int J48Tree::leaf_of(const double* x) const {
             const bool left = v <= n.threshold || v - n.threshold < kSmall;
             if (!left) c = nodes_[c].next_sibling;
         } else {
-            while (c >= 0 && nodes_[c].edge_value != static_cast<int>(v)) c = nodes_[c].next_sibling;
-            if (c < 0 || static_cast<double>(nodes_[c].edge_value) != v) return -1;
+            // A nominal value is a value index: anything but a whole number in the range an edge
+            // can hold is no branch's (and must not reach the int conversion).
+            if (!(v >= 0 && v <= INT16_MAX) || v != std::floor(v)) return -1;
+            const int vi = static_cast<int>(v);
+            while (c >= 0 && nodes_[c].edge_value != vi) c = nodes_[c].next_sibling;
+            if (c < 0) return -1;
         }
         i = c;
     }

@@ -73,12 +73,17 @@ public:
     // and leaves the tree empty.
     bool parse(std::string_view text, const char* name, const AttributeSchema& schema,
                std::string& error);
-    // Reads the file at path, then parse() (init-time: allocates a buffer for the text).
+    // Reads the file at path, then parse() (init-time: allocates a buffer for the text). The
+    // path must name a regular file of at most 1 MiB: "model PATH: is a directory, ..." else.
+    // Also refused, with NAME:LINE: NUL bytes and control characters (tab and CRLF excepted),
+    // leaf weights over 1e12, a nominal value given twice in one split, schema indexes over
+    // INT16_MAX.
     bool load(const char* path, const AttributeSchema& schema, std::string& error);
 
     bool empty() const { return count_ == 0; }
     // Class index for the values x[0..attribute_count), or -1 when the route met a missing
-    // value (NaN, or a nominal value no branch has): the caller counts that outcome.
+    // value (NaN, or a nominal value no branch has: any value that is not a whole number in
+    // [0, 32767], infinities included, is no branch's): the caller counts that outcome.
     int classify(const double* x) const;
     // Node index of the leaf x reaches, or -1 as above.
     int leaf_of(const double* x) const;

@@ -5,6 +5,7 @@
 #include "vision/config_text.hpp"
 
 #include "firmware/ini_text.hpp"
+#include "util/read_file.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -452,7 +453,7 @@ bool load_config_text(const char* name, const std::string& text, Config& cfg, st
 
 bool load_config(const char* path, Config& cfg, std::string& error, bool allow_empty) {
     std::string text;
-    if (!read_regular_file(path, kMaxIniBytes, text, error)) return false;
+    if (!util::read_regular_file(path, kMaxIniBytes, text, error)) return false;
     return load_config_text(path, text, cfg, error, allow_empty);
 }
 

@@ -38,8 +38,4 @@ bool parse_ini(const char* name, std::string_view text, IniHandler& handler, std
 // value as the reader reads it back: unchanged when that is safe, else quoted and escaped.
 std::string ini_quote(std::string_view value);
 
-// Reads a whole regular file of at most max_bytes. Directories, devices, FIFOs and sockets are
-// refused without being read; so is a file that grows past max_bytes. error = "PATH: message".
-bool read_regular_file(const char* path, std::size_t max_bytes, std::string& out, std::string& error);
-
 }  // namespace fw

@@ -494,5 +494,5 @@ TEST(J48Parse, UnknownNominalValueAndMissingFile) {
     J48Tree t;
     std::string e2;
     EXPECT_FALSE(t.load("models/no-such-model.j48", kIris, e2));
-    EXPECT_EQ(e2.rfind("models/no-such-model.j48:0: ", 0), 0u) << e2;
+    EXPECT_EQ(e2, "model models/no-such-model.j48: cannot open: No such file or directory") << e2;
 }
