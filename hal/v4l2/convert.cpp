@@ -38,6 +38,13 @@ const char* fourcc_str(std::uint32_t fourcc, char buf[5]) {
 
 bool plan_layout(FrameLayout& l, char* err, std::size_t err_len) {
     constexpr int W = vision::kCaptureWidth, H = vision::kCaptureHeight;
+    // The driver's answer is untrusted: bound it before any arithmetic on it (a width of
+    // 715828000 overflowed the row size below; found by tests/fuzz/fuzz_v4l2.cpp).
+    if (l.width > kMaxFrameSide || l.height > kMaxFrameSide) {
+        std::snprintf(err, err_len, "driver delivers %dx%d, larger than %dx%d", l.width, l.height, kMaxFrameSide,
+                      kMaxFrameSide);
+        return false;
+    }
     if (l.width < W || l.height < H || l.width % W != 0 || l.height % H != 0) {
         // Cropping would change the field of view the camera model is calibrated for, and a
         // non-integer resample would blur colour edges the classifier relies on: refuse both.

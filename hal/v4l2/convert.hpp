@@ -28,8 +28,11 @@ struct FrameLayout {
     int scale_y = 1;
 };
 
-// Checks that width x height is an integer multiple (per axis) of the capture size and that the
-// pitch holds a row; fills scale_x/scale_y. false: err says why.
+// Largest width or height plan_layout accepts (V4L2 drivers report up to 8192).
+constexpr int kMaxFrameSide = 8192;
+
+// Checks that width x height is an integer multiple (per axis) of the capture size, at most
+// kMaxFrameSide per side, and that the pitch holds a row; fills scale_x/scale_y. false: err says why.
 bool plan_layout(FrameLayout& l, char* err, std::size_t err_len);
 // Bytes a frame must occupy: every row's pitch except the last row, which needs only its pixels.
 std::size_t min_frame_bytes(const FrameLayout& l);
