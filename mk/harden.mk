@@ -16,17 +16,20 @@ FUZZ_SRC_v4l2      := tests/fuzz/fuzz_v4l2.cpp hal/v4l2/convert.cpp
 FUZZ_MAXLEN_ini    := 8192
 FUZZ_MAXLEN_j48    := 8192
 FUZZ_MAXLEN_v4l2   := 4096
+# The pixel loops' comparisons made trace-cmp half of each run; the layout fields are plain
+# u32s the fuzzer mutates well without it.
+FUZZ_EXTRA_v4l2    := -fno-sanitize-coverage=trace-cmp
 # Short runs: executions per target in make test (seeded, so the same inputs every time).
 FUZZ_SHORT_ini     ?= 20000
 FUZZ_SHORT_j48     ?= 20000
-FUZZ_SHORT_v4l2    ?= 3000
+FUZZ_SHORT_v4l2    ?= 10000
 FUZZ_LONG_RUNS     ?= 10000000
 
 define harden_fuzz_rule
 $(FUZZ_BUILD)/fuzz_$(1): $(FUZZ_SRC_$(1)) $(wildcard firmware/*.hpp behaviors/*.hpp vision/*.hpp hal/v4l2/*.hpp util/*.hpp)
 	@mkdir -p $$(@D) $(FUZZ_BUILD)/corpus_$(1)
 	@echo "  FUZZ-LD $$@"
-	$(Q)$(FUZZ_CXX) $(HARDEN_FUZZ_FLAGS) $(FUZZ_SRC_$(1)) -o $$@
+	$(Q)$(FUZZ_CXX) $(HARDEN_FUZZ_FLAGS) $(FUZZ_EXTRA_$(1)) $(FUZZ_SRC_$(1)) -o $$@
 
 fuzz:: $(FUZZ_BUILD)/fuzz_$(1)
 	$(FUZZ_BUILD)/fuzz_$(1) -max_total_time=$(FUZZ_SECONDS) -max_len=$(FUZZ_MAXLEN_$(1)) \

@@ -1,8 +1,8 @@
 // libFuzzer target for the V4L2 frame conversion: the input plays a driver's VIDIOC_S_FMT answer
 // (fourcc, width, height, bytesperline as the u32s a driver returns) followed by pixel bytes.
 // What pixfmt_from_fourcc and plan_layout accept is converted from a buffer of exactly
-// min_frame_bytes() (so a read past the frame is an AddressSanitizer report), capped at 1 MiB
-// as the camera's buffer checks would; a few output pixels are checked against the block mean
+// min_frame_bytes() (so a read past the frame is an AddressSanitizer report), capped at 256 KiB
+// (the camera's own buffer checks are tested in tests/v4l2); a few output pixels are checked against the block mean
 // computed here from the definition. Entry point only with -DHARDEN_FUZZ_MAIN (see fuzz_ini.cpp).
 #include <linux/videodev2.h>
 
@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <vector>
+#include <memory>
 
 #include "hal/v4l2/convert.hpp"
 
@@ -28,7 +28,9 @@ std::uint32_t u32(const std::uint8_t* p) {
            static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
 }
 
-constexpr std::size_t kMaxFrame = 1u << 20;
+// Frames up to 320x240 RGB (the sizes a 160x120 request is answered with, and one step up); the
+// same code handles larger scales, which only cost more time per input.
+constexpr std::size_t kMaxFrame = 256u << 10;
 
 // The source pixel (x, y) of the frame as RGB, by the definition of each format.
 vision::Rgb8 source_pixel(const std::uint8_t* f, const hal::v4l2::FrameLayout& l, int x, int y) {
@@ -73,12 +75,14 @@ extern "C" int v4l2_fuzz_one(const std::uint8_t* data, std::size_t size) {
     // The pixel bytes: the rest of the input, repeated to fill the frame.
     const std::uint8_t* px = data + 13;
     const std::size_t n = size - 13;
-    std::vector<std::uint8_t> frame(need);
-    std::memcpy(frame.data(), px, n < need ? n : need);
+    // Exactly need bytes on the heap, so a read past the frame is an ASan report.
+    const std::unique_ptr<std::uint8_t[]> buf(new std::uint8_t[need]);
+    std::uint8_t* const fr = buf.get();
+    std::memcpy(fr, px, n < need ? n : need);
     for (std::size_t have = n; have < need; have *= 2)  // tile by doubling
-        std::memcpy(frame.data() + have, frame.data(), have < need - have ? have : need - have);
+        std::memcpy(fr + have, fr, have < need - have ? have : need - have);
     static vision::CaptureImage out;
-    convert_frame(frame.data(), l, out);
+    convert_frame(fr, l, out);
     check(out.width == vision::kCaptureWidth && out.height == vision::kCaptureHeight, "output size");
     // Four output pixels against the rounded block mean from the definition.
     for (int k = 0; k < 4; ++k) {
@@ -86,7 +90,7 @@ extern "C" int v4l2_fuzz_one(const std::uint8_t* data, std::size_t size) {
         unsigned sum[3] = {0, 0, 0};
         for (int y = 0; y < l.scale_y; ++y)
             for (int x = 0; x < l.scale_x; ++x) {
-                const vision::Rgb8 c = source_pixel(frame.data(), l, ox * l.scale_x + x, oy * l.scale_y + y);
+                const vision::Rgb8 c = source_pixel(fr, l, ox * l.scale_x + x, oy * l.scale_y + y);
                 sum[0] += c.r;
                 sum[1] += c.g;
                 sum[2] += c.b;
