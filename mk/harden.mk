@@ -26,7 +26,7 @@ FUZZ_SHORT_v4l2    ?= 10000
 FUZZ_LONG_RUNS     ?= 10000000
 
 define harden_fuzz_rule
-$(FUZZ_BUILD)/fuzz_$(1): $(FUZZ_SRC_$(1)) $(wildcard firmware/*.hpp behaviors/*.hpp vision/*.hpp hal/v4l2/*.hpp util/*.hpp)
+$(FUZZ_BUILD)/fuzz_$(1): $(FUZZ_SRC_$(1)) mk/harden.mk $(wildcard firmware/*.hpp behaviors/*.hpp vision/*.hpp hal/v4l2/*.hpp util/*.hpp)
 	@mkdir -p $$(@D) $(FUZZ_BUILD)/corpus_$(1)
 	@echo "  FUZZ-LD $$@"
 	$(Q)$(FUZZ_CXX) $(HARDEN_FUZZ_FLAGS) $(FUZZ_EXTRA_$(1)) $(FUZZ_SRC_$(1)) -o $$@
