@@ -43,10 +43,19 @@ struct Outcome {
     int status = -1;
     std::string out;
     std::uint64_t packets = 0, bytes = 0;  // what reached the emulator
+    // With a signal: ms from the signal to zero setpoints at the robot, to motors disabled
+    // (ENABLE 0), to the robot's own watchdog stopping it, and to the process's exit (-1: never).
+    double zero_ms = -1, disabled_ms = -1, watchdog_ms = -1, exit_ms = -1;
 };
 
-// Runs soccer with args (output captured) while stepping emu every 2 ms, up to 20 s.
-Outcome run_with(hal::p2os::PioneerEmulator* emu, const std::vector<std::string>& args) {
+struct Signal {
+    int sig = 0;  // 0: none
+    hal::Micros after_driving_us = 1'000'000;  // sent this long after the robot first drives
+};
+
+// Runs soccer with args (output captured) while stepping emu every 2 ms, up to 20 s; with a
+// signal, keeps stepping the emulator 3 s after the exit to see what the robot does.
+Outcome run_with(hal::p2os::PioneerEmulator* emu, const std::vector<std::string>& args, Signal signal = {}) {
     Outcome r;
     int fds[2];
     if (pipe(fds) != 0) return r;
@@ -66,14 +75,38 @@ Outcome run_with(hal::p2os::PioneerEmulator* emu, const std::vector<std::string>
     hal::MonotonicClock clk;
     const hal::Micros end = clk.now_us() + 20'000'000;
     int st = 0;
+    hal::Micros t_driving = -1, t_sig = -1;
+    const auto ms_since = [&](hal::Micros t) { return (clk.now_us() - t) * 1e-3; };
+    const auto watch = [&] {
+        if (!emu) return;
+        emu->step(clk.now_us());
+        const bool moving = emu->trans_setpoint_mm_s() != 0 || emu->rot_setpoint_deg_s() != 0;
+        if (moving && t_driving < 0) t_driving = clk.now_us();
+        if (t_sig < 0) return;
+        if (r.zero_ms < 0 && !moving) r.zero_ms = ms_since(t_sig);
+        if (r.disabled_ms < 0 && !emu->motors_enabled()) r.disabled_ms = ms_since(t_sig);
+        if (r.watchdog_ms < 0 && emu->watchdog_tripped()) r.watchdog_ms = ms_since(t_sig);
+    };
     while (waitpid(pid, &st, WNOHANG) == 0) {
-        if (emu) emu->step(clk.now_us());
+        watch();
+        if (signal.sig && t_sig < 0 && t_driving >= 0 && clk.now_us() - t_driving >= signal.after_driving_us) {
+            kill(pid, signal.sig);
+            t_sig = clk.now_us();
+        }
         if (clk.now_us() > end) {
             kill(pid, SIGKILL);
             waitpid(pid, &st, 0);
             break;
         }
         usleep(2000);
+    }
+    if (t_sig >= 0) {
+        r.exit_ms = ms_since(t_sig);
+        const hal::Micros after = clk.now_us() + 3'000'000;
+        while (clk.now_us() < after) {
+            watch();
+            usleep(2000);
+        }
     }
     char buf[4096];
     ssize_t k;
@@ -138,6 +171,36 @@ TEST_F(StartupOrder, AGoodModelConnectsToTheSameRobot) {
     const Outcome r = run_with(&emu, {"--config", ini, "--cycles", "10"});
     EXPECT_EQ(r.status, 0) << r.out;
     EXPECT_GT(r.packets, 3u) << r.out;  // the sync handshake at least
+}
+
+// Signals, measured against the emulator standing for the Pioneer on a serial device.
+TEST_F(StartupOrder, SigintAndSigtermStopTheRobotAndDisableItsMotors) {
+    const std::string ini = file(".ini", serial_config(link, "models/avoid-thesis.j48"));
+    for (int sig : {SIGINT, SIGTERM}) {
+        const Outcome r = run_with(&emu, {"--config", ini, "--cycles", "0"}, Signal{sig});
+        std::printf("fault-table: %-16s zero at the robot %.0f ms, motors disabled %.0f ms, exit %.0f ms after the "
+                    "signal\n", sig == SIGINT ? "SIGINT" : "SIGTERM", r.zero_ms, r.disabled_ms, r.exit_ms);
+        EXPECT_EQ(r.status, 0) << r.out;
+        EXPECT_NE(r.out.find("ENABLE 0 + CLOSE sent"), std::string::npos) << r.out;
+        ASSERT_GE(r.zero_ms, 0) << r.out;
+        EXPECT_LE(r.zero_ms, 200);
+        ASSERT_GE(r.disabled_ms, 0) << r.out;
+        EXPECT_LE(r.disabled_ms, 600);
+        EXPECT_LT(r.watchdog_ms, 0) << "stopped by the firmware, not by the robot's watchdog";
+    }
+}
+
+TEST_F(StartupOrder, SigkillLeavesTheRobotToItsOwnWatchdog) {
+    // Nothing in a process can answer SIGKILL: the robot's P2OS watchdog (2 s without a
+    // command) is what stops it. The table states this; this test measures it.
+    const std::string ini = file(".ini", serial_config(link, "models/avoid-thesis.j48"));
+    const Outcome r = run_with(&emu, {"--config", ini, "--cycles", "0"}, Signal{SIGKILL});
+    std::printf("fault-table: %-16s zero at the robot %.0f ms (its own watchdog), exit %.0f ms after the signal\n",
+                "SIGKILL", r.watchdog_ms, r.exit_ms);
+    EXPECT_EQ(r.status, 128 + SIGKILL);
+    ASSERT_GE(r.watchdog_ms, 0);
+    EXPECT_GE(r.watchdog_ms, 1800);
+    EXPECT_LE(r.watchdog_ms, 2300);
 }
 
 TEST(SoccerRefuses, ADirectoryAnEmptyFileOrANulByteAsConfig) {
