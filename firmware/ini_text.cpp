@@ -120,6 +120,11 @@ bool parse_value(std::string_view s, std::string& value, std::string& why) {
                 why = "\\x00 (a NUL byte) in a quoted value";
                 return false;
             }
+            if (byte > 0x7F) {
+                // A lone escaped byte could make the value invalid UTF-8: write such text as itself.
+                why = "\\x" + std::string(s.substr(i + 1, 2)) + " in a quoted value: \\xHH is for 01..7F only";
+                return false;
+            }
             value += static_cast<char>(byte);
             i += 2;
         } else {

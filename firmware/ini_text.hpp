@@ -7,7 +7,7 @@
 //   blank | ; comment | # comment | [section] | key = value
 // key: letters, digits, '_', '-', '.'. value: the rest of the line, spaces trimmed, ended by an
 // inline comment (';' or '#' after a space or tab), or a quoted string "..." in which \" \\ and
-// \xHH (HH not 00) are the only escapes and ';' '#' are literal. After a closing quote only
+// \xHH (HH 01..7F, so a value is always UTF-8) are the only escapes and ';' '#' are literal. After a closing quote only
 // spaces and a comment may follow.
 // Refused with FILE:LINE (and the column where it helps): a line over kMaxIniLine bytes, a NUL
 // byte or another control character (tab excepted), bytes that are not UTF-8, a text over

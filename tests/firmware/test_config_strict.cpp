@@ -139,6 +139,10 @@ TEST(ConfigQuoting, MalformedQuotesAreRefusedWithTheirLine) {
     EXPECT_EQ(load("[robot]\nport = \"/dev/\\q\"\n").error,
               "test.ini:2: port: unknown escape \\q in a quoted value (\\\" \\\\ \\xHH)");
     EXPECT_EQ(load("[robot]\nport = \"a\\x00b\"\n").error, "test.ini:2: port: \\x00 (a NUL byte) in a quoted value");
+    // Found by fuzz_ini: "\x82" decoded to a lone UTF-8 continuation byte that --print-config
+    // then wrote raw, and the printed config did not read back.
+    EXPECT_EQ(load("[robot]\nport = \"a\\x82\"\n").error,
+              "test.ini:2: port: \\x82 in a quoted value: \\xHH is for 01..7F only");
     EXPECT_EQ(load("[robot]\nport = \"/dev/tty\" extra\n").error, "test.ini:2: port: text after the closing quote");
     EXPECT_EQ(load("[robot]\nport = \"\"\n").error, "test.ini:2: [robot] port = \"\": empty");
 }
