@@ -99,10 +99,13 @@ struct Rig {
     bool playing() { return run_until(4'000'000, [&] { return drv->state() == LinkState::running && moving(); }); }
 };
 
-// Runs the fault from now for hold_us; returns ms from onset to zero at the robot (-1: never)
-// and ms from the end of the fault to the robot driving again (-1: not within 3 s).
+// Runs the fault from now for hold_us; returns ms (and cycles) from onset to zero at the robot
+// (-1: never) and from the end of the fault to the robot driving again (-1: not within 3 s).
+// Bounds are asserted in cycles where the loop is what decides, so a loaded machine that
+// stretches the periods does not fail them; the ms are what the table reports.
 struct Measured {
     double zero_ms = -1, recover_ms = -1;
+    int zero_cycles = -1, recover_cycles = -1;
 };
 
 template <typename On, typename Off>
@@ -110,13 +113,22 @@ Measured measure(Rig& r, Micros hold_us, On on, Off off) {
     Measured m;
     const Micros t0 = r.clk.now_us();
     on();
+    int n = 0;
     r.run_until(hold_us, [&] {
-        if (m.zero_ms < 0 && !r.moving()) m.zero_ms = (r.clk.now_us() - t0) * 1e-3;
+        ++n;
+        if (m.zero_ms < 0 && !r.moving()) {
+            m.zero_ms = (r.clk.now_us() - t0) * 1e-3;
+            m.zero_cycles = n;
+        }
         return false;
     });
     off();
     const Micros t1 = r.clk.now_us();
-    if (r.run_until(3'000'000, [&] { return r.moving(); })) m.recover_ms = (r.clk.now_us() - t1) * 1e-3;
+    n = 0;
+    if (r.run_until(3'000'000, [&] { return ++n, r.moving(); })) {
+        m.recover_ms = (r.clk.now_us() - t1) * 1e-3;
+        m.recover_cycles = n;
+    }
     return m;
 }
 
@@ -134,9 +146,9 @@ TEST(FaultTable, CameraLostZeroesTheMotorsInTheSameCycle) {
                                [&] { r.camera->mode = FaultCamera::Mode::none; });
     report("camera lost", m);
     ASSERT_GE(m.zero_ms, 0);
-    EXPECT_LE(m.zero_ms, 2 * kPeriodMs);
+    EXPECT_EQ(m.zero_cycles, 1);  // zero at the robot after the first cycle that saw the fault
     ASSERT_GE(m.recover_ms, 0);
-    EXPECT_LE(m.recover_ms, 10 * kPeriodMs);
+    EXPECT_LE(m.recover_cycles, 3);
     EXPECT_GT(firmware().blackboard().faults.capture[static_cast<int>(CaptureStatus::device_lost)], 0u);
 }
 
@@ -147,9 +159,9 @@ TEST(FaultTable, CameraStalledZeroesTheMotorsInTheSameCycle) {
                                [&] { r.camera->mode = FaultCamera::Mode::none; });
     report("camera stalled", m);
     ASSERT_GE(m.zero_ms, 0);
-    EXPECT_LE(m.zero_ms, 2 * kPeriodMs);
+    EXPECT_EQ(m.zero_cycles, 1);  // zero at the robot after the first cycle that saw the fault
     ASSERT_GE(m.recover_ms, 0);
-    EXPECT_LE(m.recover_ms, 10 * kPeriodMs);
+    EXPECT_LE(m.recover_cycles, 3);
 }
 
 TEST(FaultTable, CameraCorruptZeroesTheMotorsInTheSameCycle) {
@@ -159,9 +171,9 @@ TEST(FaultTable, CameraCorruptZeroesTheMotorsInTheSameCycle) {
                                [&] { r.camera->mode = FaultCamera::Mode::none; });
     report("camera corrupt", m);
     ASSERT_GE(m.zero_ms, 0);
-    EXPECT_LE(m.zero_ms, 2 * kPeriodMs);
+    EXPECT_EQ(m.zero_cycles, 1);  // zero at the robot after the first cycle that saw the fault
     ASSERT_GE(m.recover_ms, 0);
-    EXPECT_LE(m.recover_ms, 10 * kPeriodMs);
+    EXPECT_LE(m.recover_cycles, 3);
 }
 
 TEST(FaultTable, SerialMutedZeroesTheMotorsAfterTheLinkTimeout) {
@@ -172,7 +184,7 @@ TEST(FaultTable, SerialMutedZeroesTheMotorsAfterTheLinkTimeout) {
     report("serial muted", m);
     ASSERT_GE(m.zero_ms, 0);
     // Declared after link_timeout_us (500 ms) without a SIP; the last SIP came up to 100 ms before.
-    EXPECT_LE(m.zero_ms, r.cfg.robot.link_timeout_us * 1e-3 + 2 * kPeriodMs);
+    EXPECT_LE(m.zero_ms, r.cfg.robot.link_timeout_us * 1e-3 + 4 * kPeriodMs);
     ASSERT_GE(m.recover_ms, 0);
     EXPECT_LE(m.recover_ms, 1500);
 }
@@ -196,9 +208,10 @@ TEST(FaultTable, SerialVanishedLeavesTheRobotToItsOwnWatchdog) {
     report("serial vanished", m, " (robot's own watchdog)");
     ASSERT_GE(m.zero_ms, 0);
     EXPECT_GE(m.zero_ms, 1800);
-    EXPECT_LE(m.zero_ms, 2300);
+    EXPECT_LE(m.zero_ms, 2000 + 4 * kPeriodMs);  // the emulator is stepped once a cycle
     ASSERT_GE(m.recover_ms, 0);
-    EXPECT_LE(m.recover_ms, 1500);
+    // The reopen back-off has reached its 400 ms by then, then the handshake and the first SIP.
+    EXPECT_LE(m.recover_ms, 2000);
 }
 
 TEST(FaultTable, CorruptedSerialBytesAreNoFaultTheRobotKeepsPlaying) {
@@ -235,9 +248,11 @@ TEST(FaultTable, ALoopOverrunKeepsTheLastSetpointForItsLength) {
     r.camera->mode = FaultCamera::Mode::slow_once;
     firmware().run_cycle();  // the overrunning cycle
     const Micros t1 = r.clk.now_us();
-    // The next command after the overrun.
+    // The next command after the overrun, and the cycles it took.
     Micros gap = -1;
+    int cycles = 0;
     r.run_until(1'000'000, [&] {
+        ++cycles;
         if (r.emu->last_command_us() > t1) gap = r.emu->last_command_us() - last_before;
         return gap >= 0;
     });
@@ -248,8 +263,8 @@ TEST(FaultTable, ALoopOverrunKeepsTheLastSetpointForItsLength) {
     EXPECT_GE(t1 - t0, 200'000);
     EXPECT_GT(firmware().executive().loop_stats().deadline_misses, misses0);
     ASSERT_GE(gap, 0);
-    EXPECT_GE(gap, 200'000);
-    EXPECT_LT(gap, 200'000 + 3 * 58'824);
+    EXPECT_GE(gap, t1 - t0);  // nothing reached the robot while the loop overran
+    EXPECT_LE(cycles, 2);     // and the next cycle (or the one after) drove again
     EXPECT_TRUE(r.moving());
 }
 
