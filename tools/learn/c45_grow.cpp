@@ -15,6 +15,7 @@ struct Sorted {
     double v;
     double w;
     int row;
+    int cls;
 };
 using SortedList = std::vector<Sorted>;
 
@@ -102,7 +103,7 @@ std::vector<SortedList> Grower::sort_all(const Insts& all) const {
         SortedList& l = s[static_cast<std::size_t>(a)];
         for (const Inst& i : all) {
             const double v = d_.at(static_cast<std::size_t>(i.row), a);
-            if (!is_missing(v)) l.push_back(Sorted{v, i.w, i.row});
+            if (!is_missing(v)) l.push_back(Sorted{v, i.w, i.row, d_.class_of(static_cast<std::size_t>(i.row))});
         }
         std::stable_sort(l.begin(), l.end(), [](const Sorted& x, const Sorted& y) { return x.v < y.v; });
     }
@@ -130,7 +131,7 @@ double Grower::data_threshold(int a, double mid) const {
 Candidate Grower::numeric(const SortedList& s, double total_w) const {
     Candidate c;
     Dist dist(2, nc_);
-    for (const Sorted& e : s) dist.add(1, d_.class_of(static_cast<std::size_t>(e.row)), e.w);
+    for (const Sorted& e : s) dist.add(1, e.cls, e.w);
     const std::size_t k = s.size();
     double min_split = 0.1 * dist.total / nc_;
     if (sm_or_eq(min_split, o_.min_instances)) min_split = o_.min_instances;
@@ -142,7 +143,7 @@ Candidate Grower::numeric(const SortedList& s, double total_w) const {
     double best = 0;
     for (std::size_t next = 1; next < k; ++next) {
         if (!(s[next - 1].v + 1e-5 < s[next].v)) continue;
-        for (std::size_t i = last; i < next; ++i) dist.shift(1, 0, d_.class_of(static_cast<std::size_t>(s[i].row)), s[i].w);
+        for (std::size_t i = last; i < next; ++i) dist.shift(1, 0, s[i].cls, s[i].w);
         if (gr_or_eq(dist.per_bag[0], min_split) && gr_or_eq(dist.per_bag[1], min_split)) {
             const double g = info_gain(dist, total_w, def);
             if (gr(g, best)) {
@@ -160,7 +161,7 @@ Candidate Grower::numeric(const SortedList& s, double total_w) const {
     c.split = (s[si + 1].v + s[si].v) / 2;
     if (c.split == s[si + 1].v) c.split = s[si].v;
     c.dist = Dist(2, nc_);
-    for (std::size_t i = 0; i < k; ++i) c.dist.add(i <= si ? 0 : 1, d_.class_of(static_cast<std::size_t>(s[i].row)), s[i].w);
+    for (std::size_t i = 0; i < k; ++i) c.dist.add(i <= si ? 0 : 1, s[i].cls, s[i].w);
     c.gain = best;
     c.ratio = gain_ratio(c.dist, total_w, best);
     c.usable = true;
@@ -244,7 +245,7 @@ std::unique_ptr<C45Node> Grower::grow(Insts insts, std::vector<SortedList> sorte
             }
             for (int b = 0; b < nb; ++b)
                 if (gr(share[static_cast<std::size_t>(b)], 0))
-                    kids[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)].push_back(Sorted{e.v, e.w * share[static_cast<std::size_t>(b)], e.row});
+                    kids[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)].push_back(Sorted{e.v, e.w * share[static_cast<std::size_t>(b)], e.row, e.cls});
         }
         SortedList().swap(sorted[static_cast<std::size_t>(a)]);
     }

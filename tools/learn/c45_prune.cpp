@@ -8,6 +8,20 @@
 
 namespace learn {
 
+namespace {
+const double* make_lf_table() {
+    static double t[kLfTable];
+    t[0] = 0;
+    for (int i = 1; i < kLfTable; ++i) {
+        const double x = i;
+        t[i] = x * std::log(x) / std::log(2.0);
+    }
+    return t;
+}
+}  // namespace
+
+const double* const kLfValues = make_lf_table();
+
 int Dist::max_class() const {
     double m = 0;
     int k = 0;

@@ -15,7 +15,18 @@ inline bool gr(double a, double b) { return a - b > kSmall; }
 inline bool sm(double a, double b) { return b - a > kSmall; }
 inline bool gr_or_eq(double a, double b) { return b - a < kSmall || a >= b; }
 inline bool sm_or_eq(double a, double b) { return a - b < kSmall || a <= b; }
-inline double lf(double x) { return x < 1e-6 ? 0 : x * std::log(x) / std::log(2.0); }
+// x log2 x, 0 below 1e-6 (Weka's logFunc); whole weights up to kLfTable come from a table of the
+// same expression, so the result is bit-identical and the gain loop spends no time in log().
+constexpr int kLfTable = 1 << 16;
+extern const double* const kLfValues;
+inline double lf(double x) {
+    if (x < 1e-6) return 0;
+    if (x < kLfTable) {
+        const int i = static_cast<int>(x);
+        if (static_cast<double>(i) == x) return kLfValues[i];
+    }
+    return x * std::log(x) / std::log(2.0);
+}
 
 // One instance at a node: its row and its (possibly fractional) weight.
 struct Inst {
