@@ -52,7 +52,7 @@ bool tokenize(std::string_view s, std::vector<Token>& out, std::string& error) {
             i = j + 1;
         } else {
             std::size_t j = i;
-            while (j < s.size() && !std::strchr(" \t\r,{}%'\"", s[j])) ++j;
+            while (j < s.size() && (s[j] == '\0' || !std::strchr(" \t\r,{}%'\"", s[j]))) ++j;
             out.push_back(Token{std::string(s.substr(i, j - i)), false, false});
             i = j;
         }
@@ -73,10 +73,18 @@ bool parse_number(std::string_view s, double& out) {
 }
 
 std::string quote_if_needed(const std::string& s) {
-    if (!s.empty() && s != "?" && s.find_first_of(" \t,{}%'\"\\") == std::string::npos) return s;
+    bool plain = !s.empty() && s != "?";
+    for (char c : s)
+        if (static_cast<unsigned char>(c) <= ' ' || std::strchr(",{}%'\"\\", c)) plain = false;
+    if (plain) return s;
     std::string q = "'";
     for (char c : s) {
         if (c == '\'' || c == '\\') q += '\\';
+        if (c == '\n' || c == '\r' || c == '\t') {
+            q += '\\';
+            q += c == '\n' ? 'n' : c == '\r' ? 'r' : 't';
+            continue;
+        }
         q += c;
     }
     return q + "'";
