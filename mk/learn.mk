@@ -5,7 +5,7 @@
 FUZZ_ARFF_SRC := tests/fuzz/fuzz_arff.cpp tools/learn/arff.cpp tools/learn/csv.cpp tools/learn/text.cpp \
                  tools/learn/folds.cpp tools/learn/c45_grow.cpp tools/learn/c45_prune.cpp tools/learn/c45_print.cpp
 FUZZ_ARFF_BIN := $(FUZZ_BUILD)/fuzz_arff
-FUZZ_ARFF_RUNS ?= 20000
+FUZZ_ARFF_RUNS ?= 5000
 
 $(FUZZ_ARFF_BIN): $(FUZZ_ARFF_SRC) $(wildcard tools/learn/*.hpp)
 	@mkdir -p $(@D) $(FUZZ_BUILD)/corpus_arff

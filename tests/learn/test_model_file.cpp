@@ -70,6 +70,7 @@ TEST(ModelFile, J48ToolWritesTheModelWithDashD) {
         learn_test::run(learn_test::tool("j48") + " -t tests/data/c45/iris.arff -no-cv -d " + out);
     ASSERT_EQ(o.status, 0) << o.out;
     EXPECT_EQ(o.out.find("Stratified cross-validation"), std::string::npos);  // -no-cv
+    EXPECT_EQ(o.out.find('\r'), std::string::npos);  // stderr is a pipe here: no progress bar
     const std::string text = learn_test::read_text(out);
     std::remove(out.c_str());
     EXPECT_EQ(text.rfind("J48 model made by j48 -t tests/data/c45/iris.arff -C 0.25 -M 2 (150 instances", 0), 0u) << text;

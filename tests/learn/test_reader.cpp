@@ -137,4 +137,10 @@ TEST(ReaderCli, MalformedFileStopsWithFileLineAndExit2) {
     EXPECT_EQ(missing.status, 2);
     EXPECT_EQ(missing.out, "/nonexistent.arff:0: cannot open the file\n");
     std::remove(name);
+    // Weka's own refusals of option combinations, and bad values, are usage errors (exit 2).
+    const learn_test::Outcome uc = learn_test::run(learn_test::tool("j48") + " -t tests/data/c45/iris.arff -U -C 0.1");
+    EXPECT_EQ(uc.status, 2);
+    EXPECT_NE(uc.out.find("-C makes no sense for an unpruned tree (-U)"), std::string::npos) << uc.out;
+    EXPECT_EQ(learn_test::run(learn_test::tool("j48") + " -t tests/data/c45/iris.arff -M zero").status, 2);
+    EXPECT_EQ(learn_test::run(learn_test::tool("j48") + " -t tests/data/c45/iris.arff -C 0.7").status, 2);
 }

@@ -143,7 +143,8 @@ public:
         mlp_->setLayerSizes(std::vector<int>{enc_.cols(), hidden, nc_});
         mlp_->setActivationFunction(cv::ml::ANN_MLP::SIGMOID_SYM, 1, 1);
         mlp_->setTrainMethod(cv::ml::ANN_MLP::BACKPROP, 0.3, 0.2);
-        mlp_->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, 500 * static_cast<int>(rows.size()), 0));
+        // OpenCV multiplies maxCount by the number of rows itself (train_backprop): 500 epochs.
+        mlp_->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, 500, 0));
         mlp_->train(cv::ml::TrainData::create(enc_.matrix(rows), cv::ml::ROW_SAMPLE, targets));
     }
     void distribution(const double* x, double* out) const override {
