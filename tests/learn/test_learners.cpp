@@ -45,9 +45,10 @@ TEST(Learners, NaiveBayesMatchesWekaOnIrisAndWeather) {
     EXPECT_EQ(cv_correct(learn::make_naive_bayes, load("tests/data/learn/labor.arff")), 51);         // missing values
 }
 
-TEST(Learners, ConjunctiveRuleMatchesWekaOnIris) {
+TEST(Learners, ConjunctiveRuleMatchesWekaOnIrisWeatherLabor) {
     EXPECT_EQ(cv_correct(learn::make_conjunctive_rule, load("tests/data/c45/iris.arff")), 100);  // 66.67 %
     EXPECT_EQ(cv_correct(learn::make_conjunctive_rule, load("tests/data/c45/weather.numeric.arff")), 9);
+    EXPECT_EQ(cv_correct(learn::make_conjunctive_rule, load("tests/data/learn/labor.arff")), 44);  // 77.19 %, missing values
 }
 
 TEST(Learners, SvmAndMlpNearWekasSmoAndMultilayerPerceptronOnIris) {

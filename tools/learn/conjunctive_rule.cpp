@@ -22,6 +22,15 @@ double entropy(const std::vector<double>& v) {
     return (s + t * std::log(t)) / (t * std::log(2.0));
 }
 
+// The rule learner's own entropy of counts v summing to sum (0 for an empty bag).
+double entropy(const std::vector<double>& v, double sum) {
+    if (sm_or_eq(sum, 1e-6)) return 0;
+    double e = 0;
+    for (double x : v)
+        if (!eq(x, 0)) e -= x * std::log(x) / std::log(2.0);
+    return (e + sum * std::log(sum) / std::log(2.0)) / sum;
+}
+
 struct Antd {
     int attr = -1;
     bool nominal = false;
@@ -32,8 +41,8 @@ struct Antd {
     bool covers(const double* x) const {
         const double v = x[attr];
         if (is_missing(v)) return false;
-        if (nominal) return static_cast<int>(v) == value;
-        return le ? v <= split : v > split;
+        if (nominal) return eq(v, value);
+        return le ? sm_or_eq(v, split) : gr(v, split);
     }
 };
 
@@ -47,12 +56,14 @@ public:
         const std::vector<double>& src = all ? cnsqt_ : def_;
         double s = 0;
         for (double v : src) s += v;
-        for (std::size_t c = 0; c < src.size(); ++c) out[c] = s > 0 ? src[c] / s : 1.0 / static_cast<double>(src.size());
+        for (std::size_t c = 0; c < src.size(); ++c) out[c] = s > 0 ? src[c] / s : 0;
     }
 
 private:
-    bool best_numeric(const std::vector<int>& data, int a, double def_info, Antd& out) const;
-    bool best_nominal(const std::vector<int>& data, int a, double def_info, Antd& out) const;
+    // Weka's splitData: the best antecedent on attribute a for the data still covered, scored by
+    // the weighted entropy of covered against everything else (uncovered so far included).
+    bool best_numeric(const std::vector<int>& data, int a, double def_info, const std::vector<double>& unc, Antd& out) const;
+    bool best_nominal(const std::vector<int>& data, int a, double def_info, const std::vector<double>& unc, Antd& out) const;
     void grow(std::vector<int> data);
     void prune(const std::vector<int>& data);
     std::vector<double> dist(const std::vector<int>& rows) const {
@@ -81,22 +92,37 @@ int max_index(const std::vector<double>& v) {
     return k;
 }
 
-bool ConjunctiveRule::best_numeric(const std::vector<int>& data_in, int a, double def_info, Antd& out) const {
+bool ConjunctiveRule::best_numeric(const std::vector<int>& data_in, int a, double def_info,
+                                   const std::vector<double>& unc, Antd& out) const {
     std::vector<int> data;
-    for (int r : data_in)
-        if (!is_missing(d_->at(static_cast<std::size_t>(r), a))) data.push_back(r);
+    std::vector<double> fst(static_cast<std::size_t>(nc_)), snd(fst), missing(fst);
+    for (int r : data_in) {
+        const int c = d_->class_of(static_cast<std::size_t>(r));
+        if (is_missing(d_->at(static_cast<std::size_t>(r), a))) missing[static_cast<std::size_t>(c)] += 1;
+        else data.push_back(r);
+    }
     std::stable_sort(data.begin(), data.end(), [&](int x, int y) { return d_->at(static_cast<std::size_t>(x), a) < d_->at(static_cast<std::size_t>(y), a); });
-    double min_split = 0.1 * static_cast<double>(data_in.size()) / nc_;
+    const double sum = static_cast<double>(data_in.size());
+    double min_split = 0.1 * sum / nc_;
     if (sm_or_eq(min_split, min_no_)) min_split = min_no_;
     else if (gr(min_split, 25)) min_split = 25;
-    std::vector<double> fst(static_cast<std::size_t>(nc_)), snd = dist(data);
+    for (int r : data) snd[static_cast<std::size_t>(d_->class_of(static_cast<std::size_t>(r)))] += 1;
     double fst_n = 0, snd_n = static_cast<double>(data.size());
-    if (sm(snd_n, 2 * min_split)) return false;
-    out = Antd{a, false, 0, true, 0, 0, 0};
+    if (sm(snd_n, 2 * min_split) || data.empty()) return false;
+    double whole = sum;
+    for (double u : unc) whole += u;
+    out = Antd{a, false, d_->at(static_cast<std::size_t>(data.back()), a), true, 0, 0, def_info};
+    auto info_of = [&](const std::vector<double>& in, double in_n, const std::vector<double>& rest) {
+        std::vector<double> other(static_cast<std::size_t>(nc_));
+        for (int z = 0; z < nc_; ++z)
+            other[static_cast<std::size_t>(z)] = unc[static_cast<std::size_t>(z)] + rest[static_cast<std::size_t>(z)] + missing[static_cast<std::size_t>(z)];
+        const double other_n = whole - in_n;
+        return (entropy(in, in_n) * in_n + entropy(other, other_n) * other_n) / whole;
+    };
     std::size_t prev = 0;
     for (std::size_t s = 1; s < data.size(); ++s) {
         const double vs = d_->at(static_cast<std::size_t>(data[s]), a), vp = d_->at(static_cast<std::size_t>(data[prev]), a);
-        if (!(vs > vp)) continue;
+        if (eq(vs, vp)) continue;
         for (std::size_t y = prev; y < s; ++y) {
             const int c = d_->class_of(static_cast<std::size_t>(data[y]));
             fst[static_cast<std::size_t>(c)] += 1;
@@ -105,15 +131,15 @@ bool ConjunctiveRule::best_numeric(const std::vector<int>& data_in, int a, doubl
             snd_n -= 1;
         }
         if (!(sm(fst_n, min_split) || sm(snd_n, min_split))) {
-            const double fe = entropy(fst), se = entropy(snd);
-            const double whole = static_cast<double>(data_in.size());
-            const double fg = fst_n / whole * (def_info - fe), sg = snd_n / whole * (def_info - se);
-            const bool first = fg > sg;
+            const double fe = entropy(fst, fst_n), se = entropy(snd, snd_n);
+            const double fi = info_of(fst, fst_n, snd), si = info_of(snd, snd_n, fst);
+            const double fg = def_info - fi, sg = def_info - si;
+            const bool first = gr(fg, sg) || (eq(fg, sg) && sm(fe, se));
             const double g = first ? fg : sg;
             if (gr(g, out.gain)) {
                 out.split = (vs + vp) / 2;
                 out.le = first;
-                out.info = first ? fe : se;
+                out.info = first ? fi : si;
                 out.gain = g;
             }
         }
@@ -122,24 +148,39 @@ bool ConjunctiveRule::best_numeric(const std::vector<int>& data_in, int a, doubl
     return true;
 }
 
-bool ConjunctiveRule::best_nominal(const std::vector<int>& data, int a, double def_info, Antd& out) const {
+bool ConjunctiveRule::best_nominal(const std::vector<int>& data, int a, double def_info,
+                                   const std::vector<double>& unc, Antd& out) const {
     const std::size_t nv = d_->attributes[static_cast<std::size_t>(a)].values.size();
-    std::vector<std::vector<double>> cd(nv, std::vector<double>(static_cast<std::size_t>(nc_)));
-    std::vector<double> w(nv);
+    std::vector<std::vector<double>> stats(nv, std::vector<double>(static_cast<std::size_t>(nc_)));
+    std::vector<double> cover(nv), all(static_cast<std::size_t>(nc_));
     for (int r : data) {
         const double v = d_->at(static_cast<std::size_t>(r), a);
+        const std::size_t c = static_cast<std::size_t>(d_->class_of(static_cast<std::size_t>(r)));
+        all[c] += 1;
         if (is_missing(v)) continue;
-        cd[static_cast<std::size_t>(v)][static_cast<std::size_t>(d_->class_of(static_cast<std::size_t>(r)))] += 1;
-        w[static_cast<std::size_t>(v)] += 1;
+        stats[static_cast<std::size_t>(v)][c] += 1;
+        cover[static_cast<std::size_t>(v)] += 1;
     }
+    double whole = static_cast<double>(data.size());
+    for (double u : unc) whole += u;
+    int heavy = 0;
+    for (double c : cover) heavy += gr_or_eq(c, min_no_);
+    if (heavy < 2) return false;
     out = Antd{a, true, 0, true, 0, 0, 0};
+    double min_entropy = 1.7976931348623157e308;
     for (std::size_t x = 0; x < nv; ++x) {
-        const double e = entropy(cd[x]);
-        const double g = w[x] / static_cast<double>(data.size()) * (def_info - e);
-        if (gr(g, out.gain) && gr_or_eq(w[x], min_no_)) {
-            out.gain = g;
+        const double t = cover[x];
+        if (sm(t, min_no_)) continue;
+        std::vector<double> other(static_cast<std::size_t>(nc_));
+        for (int y = 0; y < nc_; ++y)
+            other[static_cast<std::size_t>(y)] = all[static_cast<std::size_t>(y)] - stats[x][static_cast<std::size_t>(y)] + unc[static_cast<std::size_t>(y)];
+        const double e = entropy(stats[x], t);
+        const double g = def_info - (e * t + entropy(other, whole - t) * (whole - t)) / whole;
+        if (gr(g, out.gain) || (eq(g, out.gain) && sm(e, min_entropy))) {
             out.value = static_cast<int>(x);
-            out.info = e;
+            out.gain = g;
+            out.info = g - def_info;  // as Weka keeps it (the next antecedent's default information)
+            min_entropy = e;
         }
     }
     return true;
@@ -151,15 +192,15 @@ void ConjunctiveRule::grow(std::vector<int> data) {
     covered_ = {cov};
     uncovered_ = {unc};
     std::vector<bool> used(static_cast<std::size_t>(d_->attribute_count()));
-    int unused = d_->attribute_count() - 1;
+    int unused = d_->attribute_count();  // Weka counts the class attribute too
     while (true) {
         Antd best;
         bool found = false;
         for (int a = 0; a < d_->attribute_count(); ++a) {
             if (a == d_->class_index || used[static_cast<std::size_t>(a)]) continue;
             Antd cand;
-            const bool ok = d_->attributes[static_cast<std::size_t>(a)].nominal ? best_nominal(data, a, def_info, cand)
-                                                                               : best_numeric(data, a, def_info, cand);
+            const bool ok = d_->attributes[static_cast<std::size_t>(a)].nominal ? best_nominal(data, a, def_info, unc, cand)
+                                                                               : best_numeric(data, a, def_info, unc, cand);
             if (ok && gr(cand.gain, found ? best.gain : 0)) {
                 best = cand;
                 found = true;
@@ -191,7 +232,7 @@ void ConjunctiveRule::grow(std::vector<int> data) {
 
 void ConjunctiveRule::prune(const std::vector<int>& prune_rows) {
     const double total = static_cast<double>(prune_rows.size());
-    const double def_accu = accurate(prune_rows, max_index(covered_[0]));
+    const double def_accu = accurate(prune_rows, max_index(covered_[0])) / total;
     const std::size_t n = antds_.size();
     std::vector<double> worth(n);
     std::vector<int> data = prune_rows, other;
@@ -210,7 +251,7 @@ void ConjunctiveRule::prune(const std::vector<int>& prune_rows) {
         uncovered_.pop_back();
     }
     if (antds_.size() == 1) {
-        const double delta = sm(worth[0], 1.0) ? (worth[0] - def_accu / total) / worth[0] : worth[0] - def_accu / total;
+        const double delta = sm(worth[0], 1.0) ? (worth[0] - def_accu) / worth[0] : worth[0] - def_accu;
         if (sm_or_eq(delta, 0)) {
             antds_.clear();
             covered_.resize(1);
