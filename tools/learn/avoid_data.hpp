@@ -30,6 +30,10 @@ struct AvoidCounts {
     long frames = 0, no_line = 0, no_line_collision = 0, collisions = 0;
 };
 
+// Counts one measured frame and, when it shows a wall line, adds it as an instance: the one
+// step every source (simulator, frames directory, recorder log) shares.
+void add_avoid_frame(Dataset& d, AvoidCounts& n, const vision::Percept& p, int collision);
+
 // ---- the simulated field ----
 struct AvoidSimOptions {
     int paths = 600;           // straight drives from random poses

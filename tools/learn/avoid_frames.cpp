@@ -37,6 +37,17 @@ void add_avoid_instance(Dataset& d, const vision::LineFeatures& f, int collision
     d.values.push_back(collision);
 }
 
+void add_avoid_frame(Dataset& d, AvoidCounts& n, const vision::Percept& p, int collision) {
+    ++n.frames;
+    if (p.line_seen) {
+        add_avoid_instance(d, p.line_features, collision);
+        n.collisions += collision;
+    } else {
+        ++n.no_line;
+        n.no_line_collision += collision;
+    }
+}
+
 namespace {
 
 class FramesDirectory final : public FrameSource {
@@ -117,14 +128,7 @@ bool collect_avoid_frames(FrameSource& src, const vision::VisionConfig& vc, Data
     for (std::int64_t i = 0; src.next(*frame, cls, error); ++i) {
         vision::Percept p;
         pipe->process(vision::view(static_cast<const vision::CaptureImage&>(*frame)), i, p);
-        ++n.frames;
-        if (p.line_seen) {
-            add_avoid_instance(out, p.line_features, cls);
-            n.collisions += cls;
-        } else {
-            ++n.no_line;
-            n.no_line_collision += cls;
-        }
+        add_avoid_frame(out, n, p, cls);
     }
     return error.empty();
 }

@@ -74,14 +74,7 @@ bool collect_avoid_sim(const fw::Config& cfg_in, const AvoidSimOptions& o, Datas
             cam->render_scene(s, index, index * cfg.loop.period_us, *frame, nullptr);
             vision::Percept p;
             pipe->process(vision::view(static_cast<const vision::CaptureImage&>(frame->image)), index, p);
-            ++n.frames;
-            if (p.line_seen) {
-                add_avoid_instance(out, p.line_features, cls);
-                n.collisions += cls;
-            } else {
-                ++n.no_line;
-                n.no_line_collision += cls;
-            }
+            add_avoid_frame(out, n, p, cls);
             s.robot.x_cm += c * o.step_cm;
             s.robot.y_cm += sn * o.step_cm;
         }
