@@ -80,3 +80,14 @@ TEST(ModelFile, J48ToolWritesTheModelWithDashD) {
     EXPECT_NE(text.find(m.text()), std::string::npos);
     EXPECT_EQ(compare(d, m, text), 150);
 }
+
+TEST(Progress, BarOnATerminalOnlyAndNotWithNoProgress) {
+    // script(1) gives the tool a terminal; its stdout goes to /dev/null, so what comes back is stderr.
+    if (learn_test::run("command -v script").status != 0) GTEST_SKIP() << "script(1) not installed";
+    const std::string j48 = learn_test::tool("j48") + " -t tests/data/c45/iris.arff";
+    const learn_test::Outcome tty = learn_test::run("script -qec '" + j48 + " >/dev/null' /dev/null");
+    EXPECT_NE(tty.out.find("\rj48: cross-validation ["), std::string::npos) << tty.out;
+    EXPECT_NE(tty.out.find("10/10"), std::string::npos) << tty.out;
+    const learn_test::Outcome off = learn_test::run("script -qec '" + j48 + " --no-progress >/dev/null' /dev/null");
+    EXPECT_EQ(off.out.find("cross-validation ["), std::string::npos) << off.out;
+}
