@@ -22,6 +22,11 @@ struct BaseState {
     float battery_v = 0;
     bool motors_enabled = false;
     bool link_ok = false;
+    // Sonar (P2OS SIP, off unless configured): the latest range of transducer i in mm (0: none
+    // yet); bit i of sonar_fresh: read in the newest report.
+    static constexpr int kSonars = 16;
+    std::uint16_t sonar_mm[kSonars] = {};
+    std::uint32_t sonar_fresh = 0;
 };
 
 enum class BaseStatus : std::uint8_t { ok, link_down, fault };

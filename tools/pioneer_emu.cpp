@@ -26,7 +26,10 @@ void usage(std::FILE* f) {
         "  --kinematic         built-in kinematic model instead of the simulated field\n"
         "  --seed N            world / fault random seed (default 1)\n"
         "  --name NAME         robot name in the SYNC2 reply (default emu-p2dx)\n"
-        "  --sonars N          sonar readings per SIP while sonar is on (default 16)\n"
+        "  --no-rear-sonar     only the 8 front transducers fitted (default: 8 front + 8 rear)\n"
+        "  --no-hostbaud       firmware without HOSTBAUD (CONFIG ResetBaud 0)\n"
+        "  --hostbaud-fails    HOSTBAUD is taken but the robot stays at its speed\n"
+        "  --log-packets       print every packet both ways, decoded, on stderr\n"
         "  --watchdog-ms N     P2OS watchdog (default 2000)\n"
         "  --baud B            the robot's baud: a host at another speed sees garbage\n"
         "  --drop F            fraction of robot->host bytes dropped (0..1)\n"
@@ -69,6 +72,7 @@ int main(int argc, char** argv) {
     std::uint64_t seed = 1;
     double mute_at = -1, mute_for = 0, vanish_at = -1, vanish_for = 0, duration = -1;
     double status_ms = 1000;
+    bool log_packets = false;
     for (int i = 1; i < argc; ++i) {
         const char* a = argv[i];
         const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
@@ -89,8 +93,14 @@ int main(int argc, char** argv) {
         } else if (!std::strcmp(a, "--name")) {
             if (!v || std::strlen(v) >= sizeof ec.name) bad(a, v, "needs a name under 32 chars");
             std::snprintf(ec.name, sizeof ec.name, "%s", take());
-        } else if (!std::strcmp(a, "--sonars")) {
-            ec.sonar_count = static_cast<int>(num(a, take(), 0, 32));
+        } else if (!std::strcmp(a, "--no-rear-sonar")) {
+            ec.rear_sonar = false;
+        } else if (!std::strcmp(a, "--no-hostbaud")) {
+            ec.hostbaud_supported = false;
+        } else if (!std::strcmp(a, "--hostbaud-fails")) {
+            faults.hostbaud_fails = true;
+        } else if (!std::strcmp(a, "--log-packets")) {
+            log_packets = true;
         } else if (!std::strcmp(a, "--watchdog-ms")) {
             ec.watchdog_us = static_cast<Micros>(num(a, take(), 100, 60000) * 1000);
         } else if (!std::strcmp(a, "--baud")) {
@@ -147,6 +157,7 @@ int main(int argc, char** argv) {
     hal::p2os::PioneerEmulator emu(ec);
     emu.faults() = faults;
     if (world) emu.attach_world(world.get());
+    emu.set_log(stderr, log_packets);
     if (!emu.open_pty(link)) {
         std::fprintf(stderr, "pioneer_emu: %s\n", emu.error());
         return 1;
@@ -204,6 +215,18 @@ int main(int argc, char** argv) {
         // at 9600 baud (1 ms) times two.
         clock.sleep_until_us(now + 2000);
     }
+    // Diagnostics: what the clients sent, by command.
+    const hal::p2os::EmulatorCounters& c = emu.counters();
+    std::fprintf(stderr, "pioneer_emu: commands:");
+    for (int k = 0; k < 256; ++k)
+        if (c.cmd_count[k]) std::fprintf(stderr, " %s(%d)=%llu", hal::p2os::emu_command_name(static_cast<std::uint8_t>(k)), k,
+                                         static_cast<unsigned long long>(c.cmd_count[k]));
+    std::fprintf(stderr, "\npioneer_emu: unsupported %llu, malformed %llu, ignored %llu, sessions %llu, tcp refused %llu, "
+                 "hostbaud switches %llu, log lines suppressed %llu\n",
+                 static_cast<unsigned long long>(c.unsupported), static_cast<unsigned long long>(c.bad_args),
+                 static_cast<unsigned long long>(c.ignored_in_wait), static_cast<unsigned long long>(c.sessions),
+                 static_cast<unsigned long long>(c.tcp_refused), static_cast<unsigned long long>(c.hostbaud_switches),
+                 static_cast<unsigned long long>(c.log_suppressed));
     std::fprintf(stderr, "pioneer_emu: exit\n");
     return 0;
 }

@@ -26,14 +26,17 @@ enum Cmd : std::uint8_t {
     kClose = 2, kSync2 = 2,
     kPolling = 3, kEnable = 4, kSetA = 5, kSetV = 6, kSetO = 7, kMove = 8, kRotate = 9,
     kSetRV = 10, kVel = 11, kHead = 12, kDHead = 13, kSay = 15, kConfig = 18, kEncoder = 19,
-    kRVel = 21, kSetRA = 23, kSonar = 28, kStop = 29, kVel2 = 32, kBumpStall = 44,
-    kHostBaud = 50, kEStop = 55,
+    kRVel = 21, kDcHead = 22, kSetRA = 23, kSonar = 28, kStop = 29, kDigOut = 30, kVel2 = 32,
+    kGripper = 33, kIoRequest = 40, kBumpStall = 44, kHostBaud = 50, kEStop = 55,
+    kBatteryInfo = 62,
 };
 
 // Robot packet types.
 constexpr std::uint8_t kSipStopped = 0x32;
 constexpr std::uint8_t kSipMoving = 0x33;
 constexpr std::uint8_t kConfigPacket = 0x20;
+constexpr std::uint8_t kEncoderPacket = 0x90;
+constexpr std::uint8_t kIoPacket = 0xF0;
 
 // Checksum over body[0..n) = everything between the count byte and the checksum: 16-bit sum of
 // big-endian byte pairs, an odd last byte XORed in.

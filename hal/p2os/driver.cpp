@@ -10,10 +10,6 @@
 namespace hal::p2os {
 
 namespace {
-// ARIA's retry order; stepping is modulo its length (the p2os driver indexed past its array).
-constexpr int kBaudOrder[] = {9600, 38400, 115200, 19200, 57600};
-constexpr int kBaudCount = sizeof kBaudOrder / sizeof kBaudOrder[0];
-constexpr int kSyncFailuresPerBaud = 2;
 constexpr std::size_t kReadChunk = 256;
 constexpr int kMaxReadsPerCall = 16;
 // Normal packets leave this much of the cycle budget for forced ones (zero motion 18 + ENABLE 0
@@ -41,8 +37,7 @@ const char* link_state_name(LinkState s) {
 
 P2osDriver::P2osDriver(const P2osConfig& cfg) : cfg_(cfg) {
     port_.set_backoff(cfg_.backoff);
-    for (int i = 0; i < kBaudCount; ++i)
-        if (kBaudOrder[i] == cfg_.baud) baud_index_ = i;
+    baud_index_ = baud_order_index(cfg_.baud);
 }
 
 P2osDriver::~P2osDriver() {
@@ -75,6 +70,9 @@ bool P2osDriver::open(Micros now_us) {
     odo_.reset();
     odometry_reset_done_ = false;
     have_sip_ = false;
+    have_config_ = false;
+    trans_limit_ = cfg_.max_trans_mm_s;
+    rot_limit_ = cfg_.max_rot_deg_s;
     want_ = sent_ = BaseCommand{};
     budget_t_us_ = now_us;
     budget_ubytes_ = cycle_budget_bytes() * 1'000'000;
@@ -89,6 +87,7 @@ bool P2osDriver::open(Micros now_us) {
 void P2osDriver::enter(LinkState s, Micros now_us) {
     state_ = s;
     state_since_us_ = now_us;
+    step_since_us_ = now_us;
     open_step_ = 0;
 }
 
@@ -168,12 +167,7 @@ void P2osDriver::go_safe(Micros now_us) {
 }
 
 void P2osDriver::flush(Micros now_us) {
-    if (port_.flush(now_us) == PortStatus::lost) {
-        ++counters_.port_losses;
-        sent_ = BaseCommand{};
-        rx_.reset();
-        enter(LinkState::port_closed, now_us);
-    }
+    if (port_.flush(now_us) == PortStatus::lost) lost_port(now_us);
 }
 
 void P2osDriver::read_input(Micros now_us) {
@@ -182,186 +176,11 @@ void P2osDriver::read_input(Micros now_us) {
         std::size_t n = 0;
         const PortStatus st = port_.read(buf, sizeof buf, n, now_us);
         if (st == PortStatus::lost) {
-            ++counters_.port_losses;
-            sent_ = BaseCommand{};
-            rx_.reset();
-            enter(LinkState::port_closed, now_us);
+            lost_port(now_us);
             return;
         }
         if (st != PortStatus::ok) return;
         rx_.feed(buf, n, [&](const PacketView& p) { on_packet(p, now_us); });
-    }
-}
-
-void P2osDriver::on_packet(const PacketView& p, Micros now_us) {
-    const std::uint8_t type = p.data[0];
-    const bool is_sip = type == kSipStopped || type == kSipMoving;
-    switch (state_) {
-        case LinkState::sync0:
-        case LinkState::sync1:
-        case LinkState::sync2:
-            if (is_sip) {
-                // Still connected from an earlier session: CLOSE, let it settle, sync again.
-                std::uint8_t b[8];
-                send(b, encode_cmd(b, sizeof b, kClose), true);
-                ++counters_.streaming_closes;
-                enter(LinkState::closing, now_us);
-                return;
-            }
-            if (state_ == LinkState::sync0 && type == kSync0 && open_step_ == 2) {
-                enter(LinkState::sync1, now_us);
-            } else if (state_ == LinkState::sync1 && type == kSync1 && open_step_ == 2) {
-                enter(LinkState::sync2, now_us);
-            } else if (state_ == LinkState::sync2 && type == kSync2 && open_step_ == 2) {
-                parse_identity(p.data, p.n, identity_);
-                sync_failures_ = 0;
-                enter(LinkState::opening, now_us);
-            } else {
-                ++counters_.other_packets;
-            }
-            return;
-        case LinkState::wait_sip:
-        case LinkState::running:
-        case LinkState::shutting_down:
-            if (!is_sip) {
-                ++counters_.other_packets;
-                return;
-            }
-            if (parse_sip(p.data, p.n, sip_) != SipStatus::ok) {
-                ++counters_.bad_sips;
-                return;
-            }
-            ++counters_.sips;
-            have_sip_ = true;
-            sip_t_us_ = now_us;
-            last_sip_us_ = now_us;
-            odo_.update(sip_.xpos, sip_.ypos, cfg_.params.dist_conv);
-            if (state_ == LinkState::wait_sip) {
-                ++counters_.connects;
-                enter(LinkState::running, now_us);
-            }
-            return;
-        default:
-            ++counters_.other_packets;
-            return;
-    }
-}
-
-void P2osDriver::pump(Micros now_us) {
-    const Micros in_state = now_us - state_since_us_;
-    switch (state_) {
-        case LinkState::off:
-        case LinkState::running:
-            break;
-        case LinkState::port_closed:
-            if (port_.service(now_us)) {
-                rx_.reset();
-                enter(LinkState::sync0, now_us);
-                pump(now_us);
-            }
-            break;
-        case LinkState::sync0:
-        case LinkState::sync1:
-        case LinkState::sync2:
-            // Steps: 0 nothing sent, 1 zero motion sent (before SYNC0 only), 2 SYNCk sent.
-            if (open_step_ == 0) {
-                // Before SYNC0 a zero motion command: a robot that is still connected takes
-                // SYNC0 as PULSE and would resume its last setpoint after a watchdog stop.
-                // Once per attempt, so a SYNC0 waiting for budget is not starved by repeats.
-                if (state_ == LinkState::sync0) go_safe(now_us);
-                open_step_ = 1;
-            }
-            if (open_step_ == 1) {
-                const std::uint8_t cmd = state_ == LinkState::sync0   ? kSync0
-                                         : state_ == LinkState::sync1 ? kSync1
-                                                                      : kSync2;
-                if (send_cmd(cmd)) {
-                    open_step_ = 2;
-                    state_since_us_ = now_us;
-                }
-            } else if (in_state >= cfg_.sync_timeout_us) {  // step 2: waiting for the echo
-                ++counters_.sync_timeouts;
-                if (cfg_.try_other_bauds && ++sync_failures_ >= kSyncFailuresPerBaud) {
-                    sync_failures_ = 0;
-                    baud_index_ = (baud_index_ + 1) % kBaudCount;
-                    port_.set_baud(kBaudOrder[baud_index_]);
-                }
-                rx_.reset();
-                enter(LinkState::sync0, now_us);
-            }
-            break;
-        case LinkState::closing:
-            if (in_state >= cfg_.close_settle_us) {
-                port_.drop_input();
-                rx_.reset();
-                enter(LinkState::sync0, now_us);
-                pump(now_us);
-            }
-            break;
-        case LinkState::opening: {
-            // One step per packet, in order; a step that does not fit this cycle's budget
-            // waits for the next cycle.
-            bool progressed = true;
-            while (progressed && state_ == LinkState::opening) {
-                progressed = false;
-                switch (open_step_) {
-                    case 0: progressed = send_cmd(kOpen); break;
-                    case 1: progressed = send_int(kEnable, 1); break;
-                    case 2: progressed = !cfg_.sonar_off || send_int(kSonar, 0); break;
-                    case 3:
-                        progressed = !cfg_.reset_odometry || odometry_reset_done_ || send_cmd(kSetO);
-                        if (progressed && cfg_.reset_odometry && !odometry_reset_done_) {
-                            odometry_reset_done_ = true;
-                            odo_.reset();
-                        }
-                        break;
-                    case 4:
-                        progressed = send_motion(BaseCommand{}, false);
-                        if (progressed) enter(LinkState::wait_sip, now_us);
-                        break;
-                }
-                if (progressed && state_ == LinkState::opening) ++open_step_;
-            }
-            break;
-        }
-        case LinkState::wait_sip:
-            if (in_state >= cfg_.link_timeout_us) {
-                ++counters_.sync_timeouts;
-                rx_.reset();
-                enter(LinkState::sync0, now_us);
-            }
-            break;
-        case LinkState::shutting_down:
-            if (open_step_ == 0) {
-                want_ = BaseCommand{};
-                send_motion(want_, true);
-                std::uint8_t b[12];
-                send(b, encode_int(b, sizeof b, kEnable, 0), true);
-                open_step_ = 1;
-            } else if (in_state >= cfg_.close_settle_us) {
-                std::uint8_t b[8];
-                send(b, encode_cmd(b, sizeof b, kClose), true);
-                port_.flush(now_us);
-                port_.close();
-                enter(LinkState::off, now_us);
-            }
-            break;
-    }
-    if (state_ == LinkState::running) {
-        if (now_us - last_sip_us_ > cfg_.link_timeout_us) {
-            ++counters_.link_losses;
-            // sync0 entry sends the zero motion command in this same call.
-            rx_.reset();
-            enter(LinkState::sync0, now_us);
-            pump(now_us);
-        } else if (now_us - last_command_call_us_ > cfg_.command_timeout_us &&
-                   (want_.trans_mm_s != 0 || want_.rot_deg_s != 0 || sent_.trans_mm_s != 0 ||
-                    sent_.rot_deg_s != 0)) {
-            // Client-side command timeout (ROS p2os added one): the robot's own watchdog would
-            // keep driving on the last setpoint for 2 s, and forever if something still pulses.
-            ++counters_.command_timeouts;
-            go_safe(now_us);
-        }
     }
 }
 
@@ -386,6 +205,8 @@ BaseStatus P2osDriver::poll(BaseState& out, Micros now_us) {
         out.rear_bumpers = sip_.rear_bumpers();
         out.battery_v = sip_.battery_dv * 0.1f;
         out.motors_enabled = sip_.has_flags && sip_.motors_enabled();
+        for (int i = 0; i < BaseState::kSonars; ++i) out.sonar_mm[i] = sonar_mm_[i];
+        out.sonar_fresh = sonar_fresh_;
     }
     out.link_ok = state_ == LinkState::running;
     if (!out.link_ok) out.motors_enabled = false;
@@ -398,8 +219,8 @@ BaseStatus P2osDriver::poll(BaseState& out, Micros now_us) {
 BaseStatus P2osDriver::command(const BaseCommand& cmd, Micros now_us) {
     refill(now_us);
     last_command_call_us_ = now_us;
-    want_.trans_mm_s = clamp(cmd.trans_mm_s, cfg_.max_trans_mm_s);
-    want_.rot_deg_s = clamp(cmd.rot_deg_s, cfg_.max_rot_deg_s);
+    want_.trans_mm_s = clamp(cmd.trans_mm_s, trans_limit_);
+    want_.rot_deg_s = clamp(cmd.rot_deg_s, rot_limit_);
     if (state_ == LinkState::running) {
         service_motion(now_us);
         // Keep-alive here rather than in poll(): a resend due this cycle already feeds the

@@ -109,6 +109,8 @@ public:
                                  double y_cm);
     // Centre of a ball held in the fork pocket, robot frame x.
     static double pocket_x_cm(const WorldConfig& c);
+    // The enclosure's kWalls segments (field frame, cm): what a range sensor sees besides the ball.
+    const world_geometry::Seg* walls() const { return walls_; }
 
 private:
     struct Pending {

@@ -111,11 +111,16 @@ TEST(P2osDriverEmu, HandshakeOpensEnablesSilencesSonarAndResetsOdometry) {
     EXPECT_TRUE(rig.emu.motors_enabled());
     EXPECT_FALSE(rig.emu.sonar_on());
     EXPECT_EQ(rig.emu.counters().cmd_count[kSetO], 1u);
-    // The order the robot saw: SYNC0 SYNC1 SYNC2 OPEN ENABLE SONAR SETO VEL RVEL (the zero
+    // CONFIG answered: the driver holds itself to the robot's limits.
+    EXPECT_TRUE(rig.drv->has_robot_config());
+    EXPECT_STREQ(rig.drv->robot_config().serial, "SIM");
+    EXPECT_EQ(rig.drv->trans_limit_mm_s(), 750);
+    EXPECT_EQ(rig.drv->counters().config_timeouts, 0u);
+    // The order the robot saw: SYNC0 SYNC1 SYNC2 OPEN CONFIG ENABLE SONAR SETO VEL RVEL (the zero
     // motion commands before SYNC0 are ignored while it waits).
     std::uint8_t h[PioneerEmulator::kHistory];
     const std::size_t n = rig.emu.history(h, sizeof h);
-    const std::uint8_t want[] = {kSync0, kSync1, kSync2, kOpen, kEnable, kSonar, kSetO, kVel, kRVel};
+    const std::uint8_t want[] = {kSync0, kSync1, kSync2, kOpen, kConfig, kEnable, kSonar, kSetO, kVel, kRVel};
     std::size_t start = 0;
     while (start < n && !(h[start] == kSync0 && start + 1 < n && h[start + 1] == kSync1)) ++start;
     ASSERT_GE(n - start, sizeof want);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hal/p2os/codec.hpp"
+#include "hal/p2os/config_packet.hpp"
 #include "hal/p2os/driver.hpp"
 #include "hal/p2os/receiver.hpp"
 #include "hal/p2os/sip.hpp"
@@ -122,6 +123,15 @@ struct Harness {
         ASSERT_EQ(cycle().back().cmd, kSync2);
         const char id[] = "\x02scripted\0Pioneer\0p2dx";
         robot.reply(Bytes(id, id + sizeof id));
+        // OPEN and CONFIG, then the robot's configuration packet (no HOSTBAUD offered).
+        for (const Sent& x : cycle()) opened.push_back(x);
+        RobotConfigPacket rc;
+        rc.trans_vel_max = 750;
+        rc.rot_vel_max = 100;
+        rc.reset_baud = 0;
+        std::uint8_t body[kMaxCount];
+        const std::size_t n = encode_config_body(rc, body, sizeof body);
+        robot.reply(Bytes(body, body + n));
         for (int i = 0; i < 3; ++i)
             for (const Sent& x : cycle()) opened.push_back(x);
         robot.sip();
@@ -151,11 +161,12 @@ TEST(P2osDriverScript, HandshakeOrderAndBytesPerCycleAt9600) {
     h.start();
     ASSERT_NO_FATAL_FAILURE(h.handshake());
     EXPECT_STREQ(h.drv->identity().name, "scripted");
-    ASSERT_EQ(h.opened.size(), 6u);
-    const std::uint8_t order[] = {kOpen, kEnable, kSonar, kSetO, kVel, kRVel};
-    for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(h.opened[i].cmd, order[i]) << i;
-    EXPECT_EQ(h.opened[1].arg, 1);  // ENABLE 1
-    EXPECT_EQ(h.opened[2].arg, 0);  // SONAR 0
+    ASSERT_EQ(h.opened.size(), 7u);
+    const std::uint8_t order[] = {kOpen, kConfig, kEnable, kSonar, kSetO, kVel, kRVel};
+    for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(h.opened[i].cmd, order[i]) << i;
+    EXPECT_EQ(h.opened[2].arg, 1);  // ENABLE 1
+    EXPECT_EQ(h.opened[3].arg, 0);  // SONAR 0
+    EXPECT_TRUE(h.drv->has_robot_config());
     // 9600 baud carries 56 bytes in a 58.8 ms cycle; the 48-byte opening is spread over cycles.
     EXPECT_EQ(h.drv->cycle_budget_bytes(), 56);
     EXPECT_LE(h.max_bytes, 56u);
