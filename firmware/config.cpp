@@ -72,6 +72,9 @@ const Key kKeys[] = {
     I64("robot", "baud", robot.baud, 9600, 115200, "9600, 19200, 38400, 57600 or 115200"),
     I64("robot", "link_timeout_us", robot.link_timeout_us, 100000, 10000000, "no SIP this long: safe state"),
     BOOL("robot", "use_vel2", robot.use_vel2, "VEL2 wheel speeds instead of VEL + RVEL"),
+    I64("robot", "switch_baud", robot.switch_baud, 0, 115200,
+        "after CONFIG, HOSTBAUD to this speed if the robot offers it (0 = stay; back to baud if not heard)"),
+    CHOICE("robot", "sonar", robot.sonar, "off|front|rear|both", "sonar arrays fired (ranges in the base state)"),
     // [behaviors] the control system
     TEXT("behaviors", "avoid_model", behaviors.avoid_model, "avoid tree, Weka J48 text format"),
     I64("behaviors", "seed", behaviors.params.seed, 0, 1e15, "random turn side when nothing was seen"),

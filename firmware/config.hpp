@@ -47,6 +47,8 @@ struct RobotConfig {
     std::int64_t baud = 9600;
     std::int64_t link_timeout_us = 500000;  // no SIP for this long: safe state, reconnect
     bool use_vel2 = false;             // VEL2 wheel speeds instead of VEL + RVEL
+    std::int64_t switch_baud = 38400;  // HOSTBAUD after connect (ARIA's p2dx SwitchToBaudRate), 0 = stay
+    std::int32_t sonar = 0;            // off, front, rear, both: the thesis's forward is vision-only
     bool simulated() const { return port == "sim"; }
     bool emulated() const { return port == "emulator"; }
 };

@@ -165,6 +165,8 @@ bool HalSet::init_serial(const Config& cfg, hal::Micros now_us, std::string& err
     pc.baud = static_cast<int>(cfg.robot.baud);
     pc.link_timeout_us = cfg.robot.link_timeout_us;
     pc.use_vel2 = cfg.robot.use_vel2;
+    pc.switch_baud = static_cast<int>(cfg.robot.switch_baud);
+    pc.sonar_arrays = static_cast<std::uint8_t>(cfg.robot.sonar);  // 0 off, 1 front, 2 rear, 3 both
     pc.cycle_us = cfg.loop.period_us;
     p2os_ = std::make_unique<hal::p2os::P2osDriver>(pc);
     if (!p2os_->open(now_us)) {

@@ -151,10 +151,12 @@ int main(int argc, char** argv) {
     }
     if (const hal::p2os::P2osDriver* d = hal_set.p2os()) {
         const hal::p2os::DriverCounters& c = d->counters();
-        std::printf("p2os: %s at %d baud, connects %llu, link losses %llu, sips %llu, bad checksums %llu, "
-                    "max bytes per cycle %llu (budget %lld), exit %s\n",
+        std::printf("p2os: %s at %d baud, connects %llu, link losses %llu (timeout %llu, port lost %llu, resync %llu), "
+                    "sips %llu, bad checksums %llu, max bytes per cycle %llu (budget %lld), exit %s\n",
                     hal_set.emulator() ? "emulator" : cfg.robot.port.c_str(), d->baud(),
-                    static_cast<unsigned long long>(c.connects), static_cast<unsigned long long>(c.link_losses),
+                    static_cast<unsigned long long>(c.connects), static_cast<unsigned long long>(c.link_loss_total()),
+                    static_cast<unsigned long long>(c.link_losses), static_cast<unsigned long long>(c.port_losses),
+                    static_cast<unsigned long long>(c.resyncs),
                     static_cast<unsigned long long>(c.sips),
                     static_cast<unsigned long long>(d->rx_counters().bad_checksum),
                     static_cast<unsigned long long>(c.max_tx_bytes_per_call),

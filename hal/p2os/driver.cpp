@@ -67,6 +67,16 @@ bool P2osDriver::open(Micros now_us) {
                       cfg_.baud);
         return false;
     }
+    if (cfg_.switch_baud != 0 && !supported_baud(cfg_.switch_baud)) {
+        std::snprintf(err_, sizeof err_, "[robot] switch_baud=%d: use 0 (stay), 9600 19200 38400 57600 115200",
+                      cfg_.switch_baud);
+        return false;
+    }
+    if (cfg_.sonar_arrays > 3) {
+        std::snprintf(err_, sizeof err_, "sonar arrays 0x%x: a 2-DX has array 1 (front) and 2 (rear)",
+                      cfg_.sonar_arrays);
+        return false;
+    }
     odo_.reset();
     odometry_reset_done_ = false;
     have_sip_ = false;

@@ -200,6 +200,11 @@ bool PioneerEmulator::handle_other(const PacketView& p, std::int32_t v, bool has
             if (need(has_str)) sonar_.set_polling(p.data + 3, p.data[2]);
             return true;
         case kConfig:
+            if (!cfg_.answers_config) {  // not in this firmware: as any unknown command
+                ++counters_.unsupported;
+                log_bad("unsupported", p, now_us);
+                return false;
+            }
             send_config();
             return true;
         case kEncoder:  // > 0 a continuous stream of 0x90 packets after each SIP, 0 stop

@@ -49,6 +49,7 @@ struct EmulatorConfig {
     double accel_mm_s2 = 300, decel_mm_s2 = 600, rot_accel_deg_s2 = 100, rot_decel_deg_s2 = 100;
     bool rear_sonar = true;          // the 8 rear transducers (array 2) are fitted
     bool hostbaud_supported = true;  // CONFIG ResetBaud 2; otherwise HOSTBAUD is ignored
+    bool answers_config = true;      // false: firmware older than CONFIG (P2OS < 1.4), ignored
     std::uint8_t battery_dv = 130;
     P2dxParams params;
 };
