@@ -81,6 +81,8 @@ bool P2osDriver::open(Micros now_us) {
     odometry_reset_done_ = false;
     have_sip_ = false;
     have_config_ = false;
+    switched_ = false;
+    baud_before_ = 0;
     trans_limit_ = cfg_.max_trans_mm_s;
     rot_limit_ = cfg_.max_rot_deg_s;
     want_ = sent_ = BaseCommand{};

@@ -152,6 +152,7 @@ private:
     bool have_config_ = false;
     bool heard_ = false;              // any valid packet since the HOSTBAUD switch
     int baud_before_ = 0;             // the speed before HOSTBAUD (0: not switched)
+    bool switched_ = false;           // running at the HOSTBAUD speed, baud_before_ the old one
     Micros step_since_us_ = 0;        // when the current opening step started
     std::int32_t trans_limit_ = 0, rot_limit_ = 0;
     std::uint16_t sonar_mm_[BaseState::kSonars] = {};

@@ -123,10 +123,11 @@ void P2osDriver::on_packet(const PacketView& p, Micros now_us) {
 
 void P2osDriver::sync_timeout() {
     ++counters_.sync_timeouts;
-    if (baud_before_ != 0) {
-        // Not heard at the speed HOSTBAUD chose: a robot that restarted (or closed the session)
-        // is back at its power-up speed.
+    if (switched_) {
+        // No echo at the speed HOSTBAUD chose: a robot that restarted (or ended the session) is
+        // back at its power-up speed.
         port_.set_baud(baud_before_);
+        switched_ = false;
         baud_before_ = 0;
         ++counters_.baud_reverts;
         sync_failures_ = 0;
@@ -182,7 +183,7 @@ void P2osDriver::pump_opening(Micros now_us) {
             case kBaudCheck:
                 if (heard_) {
                     ++counters_.baud_switches;
-                    baud_before_ = 0;
+                    switched_ = true;
                     progressed = true;
                 } else if (in_step >= cfg_.baud_check_us) {
                     // Not heard at the new speed: back to the old one and carry on there.

@@ -294,9 +294,17 @@ void PioneerEmulator::end_session(const char* why, Micros now_us) {
     trans_pos_mode_ = rot_pos_mode_ = false;
     encoder_stream_ = false;
     io_requests_ = 0;
-    if (hostbaud_ != 0) switch_baud(0);  // back at 9600, listening for the next client
+    // The host port goes back to its power-up speed for the next client (the host's side of the
+    // line is the host's business: it must notice and follow).
     hostbaud_ = 0;
     if (why && log_ && was) std::fprintf(log_, "pioneer_emu: %.3f s: session ended: %s\n", now_us * 1e-6, why);
+}
+
+void PioneerEmulator::power_cycle(Micros now_us) {
+    if (log_) std::fprintf(log_, "pioneer_emu: %.3f s: power cycle\n", now_us * 1e-6);
+    start_session(EmuChannel::none, now_us);
+    pose_.trans_mm_s = pose_.rot_deg_s = 0;
+    cmd_v_ = cmd_w_ = 0;
 }
 
 void PioneerEmulator::config_packet(RobotConfigPacket& c) const {

@@ -121,6 +121,9 @@ public:
     // robot keeps its state, as when a USB adapter is pulled out and plugged back in.
     void vanish();
     bool come_back();
+    // The robot restarts (reset button, power): session over, odometry and limits as at power-up,
+    // the host port back at its power-up speed.
+    void power_cycle(Micros now_us);
     bool present() const { return master_ >= 0; }
 
     EmulatorFaults& faults() { return faults_; }
