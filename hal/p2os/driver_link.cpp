@@ -206,8 +206,8 @@ void P2osDriver::pump_opening(Micros now_us) {
                     odo_.reset();
                 }
                 break;
-            case kZeroMotion:
-                progressed = send_motion(BaseCommand{}, false);
+            case kZeroMotion:  // a zero command may use the reserve kept for it
+                progressed = send_motion(BaseCommand{}, true);
                 if (progressed) enter(LinkState::wait_sip, now_us);
                 break;
         }

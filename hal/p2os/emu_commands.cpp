@@ -281,6 +281,8 @@ void PioneerEmulator::start_session(EmuChannel ch, Micros now_us) {
     rot_decel_ = cfg_.rot_decel_deg_s2;
     digout_ = 0;
     bumpstall_ = 0;
+    cmd_v_ = cmd_w_ = 0;  // a fresh robot stands still (the simulated field's coasts to rest)
+    if (!world_) pose_.trans_mm_s = pose_.rot_deg_s = 0;
     reset_odometry(now_us);
 }
 
@@ -303,8 +305,6 @@ void PioneerEmulator::end_session(const char* why, Micros now_us) {
 void PioneerEmulator::power_cycle(Micros now_us) {
     if (log_) std::fprintf(log_, "pioneer_emu: %.3f s: power cycle\n", now_us * 1e-6);
     start_session(EmuChannel::none, now_us);
-    pose_.trans_mm_s = pose_.rot_deg_s = 0;
-    cmd_v_ = cmd_w_ = 0;
 }
 
 void PioneerEmulator::config_packet(RobotConfigPacket& c) const {

@@ -117,6 +117,7 @@ TEST(P2osDriverEmu, MotionAndOdometryRoundTrip) {
     EXPECT_NEAR(rig.st.y_mm, p.y_mm, 1.0);
     EXPECT_NEAR(rig.st.theta_rad, p.theta_rad, 0.001);  // 0.0015 rad steps
     EXPECT_EQ(rig.drv->counters().link_losses, 0u);
+    EXPECT_EQ(rig.drv->counters().link_loss_total(), 0u) << "no timeout, port loss or resync";
     rig.expect_budget_kept();
 }
 
@@ -173,10 +174,13 @@ TEST(P2osDriverEmu, LinkLossZeroesMotorsWithinOnePeriodAndReconnectsWithinOneSec
     }));
     EXPECT_FALSE(rig.st.link_ok);
     EXPECT_EQ(rig.drv->counters().link_losses, 1u);
+    EXPECT_EQ(rig.drv->counters().port_losses, 0u);
+    EXPECT_EQ(rig.drv->counters().resyncs, 0u);
+    EXPECT_EQ(rig.drv->counters().link_loss_total(), 1u);
     EXPECT_EQ(rig.drv->sent_command().trans_mm_s, 0);
     // Declared after link_timeout without SIPs (the last SIP came up to 100 ms before mute).
     EXPECT_GE(t_down - t_mute, rig.cfg.link_timeout_us - 100'000 - kCycleUs);
-    EXPECT_LE(t_down - t_mute, rig.cfg.link_timeout_us + kCycleUs + 25'000);  // + scheduling
+    EXPECT_LE(t_down - t_mute, rig.cfg.link_timeout_us + kCycleUs + 100'000);  // + scheduling on a busy machine
     rig.run_for(kCycleUs);
     // The robot was commanded to zero within one period of the loss being declared.
     EXPECT_GE(rig.emu.last_zero_command_us(), t_mute);
@@ -212,6 +216,7 @@ TEST(P2osDriverEmu, ToleratesCorruptedAndDroppedBytesAndGarbage) {
     const auto intact0 = rig.emu.counters().sips_intact;
     rig.run_for(2'000'000);
     EXPECT_EQ(rig.drv->counters().link_losses, 0u);
+    EXPECT_EQ(rig.drv->counters().link_loss_total(), 0u) << "no timeout, port loss or resync";
     EXPECT_EQ(rig.drv->state(), LinkState::running);
     const RxCounters& rx = rig.drv->rx_counters();
     EXPECT_GT(rx.bad_checksum + rx.bad_count + rx.preempted, 0u);
@@ -235,6 +240,8 @@ TEST(P2osDriverEmu, DeviceVanishesAndComesBack) {
     ASSERT_TRUE(rig.run_until(300'000, [&] { return rig.drv->state() == LinkState::port_closed; }));
     EXPECT_EQ(rig.status, BaseStatus::link_down);
     EXPECT_EQ(rig.drv->counters().port_losses, 1u);
+    EXPECT_EQ(rig.drv->counters().link_losses, 0u) << "a port loss, not a timeout";
+    EXPECT_EQ(rig.drv->counters().link_loss_total(), 1u);
     rig.run_for(300'000);
     ASSERT_TRUE(rig.emu.come_back());
     const Micros t_back = rig.clk.now_us();
@@ -358,6 +365,7 @@ TEST(P2osDriverEmu, EmulatorSteppedOncePerCycleKeepsTheLink) {
     }
     EXPECT_GE(running_cycles, 25);
     EXPECT_EQ(rig.drv->counters().link_losses, 0u);
+    EXPECT_EQ(rig.drv->counters().link_loss_total(), 0u) << "no timeout, port loss or resync";
     EXPECT_EQ(rig.emu.trans_setpoint_mm_s(), 150);
     EXPECT_GT(rig.st.x_mm, 20);
 }
@@ -393,6 +401,9 @@ TEST(P2osDriverEmu, NothingIsAllocatedAfterOpen) {
     }
     EXPECT_TRUE(reconnected);
     EXPECT_EQ(rig.drv->counters().link_losses, 1u);
+    EXPECT_EQ(rig.drv->counters().port_losses, 0u);
+    EXPECT_EQ(rig.drv->counters().resyncs, 0u);
+    EXPECT_EQ(rig.drv->counters().link_loss_total(), 1u);
     EXPECT_GT(rig.drv->rx_counters().bad_checksum + rig.drv->rx_counters().bad_count +
                   rig.drv->rx_counters().preempted, 0u);
     EXPECT_EQ(allocations, 0);

@@ -167,11 +167,25 @@ TEST(P2osDriverScript, HandshakeOrderAndBytesPerCycleAt9600) {
     EXPECT_EQ(h.opened[2].arg, 1);  // ENABLE 1
     EXPECT_EQ(h.opened[3].arg, 0);  // SONAR 0
     EXPECT_TRUE(h.drv->has_robot_config());
-    // 9600 baud carries 56 bytes in a 58.8 ms cycle; the 48-byte opening is spread over cycles.
+    // 9600 baud carries 56 bytes in a 58.8 ms cycle; the 54-byte opening goes out over two:
+    // OPEN + CONFIG (12), then with the answer ENABLE, SONAR, SETO and the zero motion (42, the
+    // zero motion in the reserve kept for it).
     EXPECT_EQ(h.drv->cycle_budget_bytes(), 56);
     EXPECT_LE(h.max_bytes, 56u);
-    EXPECT_GT(h.drv->counters().budget_deferrals, 0u);
     EXPECT_LE(static_cast<std::int64_t>(h.drv->counters().max_tx_bytes_per_call), 56);
+}
+
+TEST(P2osDriverScript, SonarArraysOnRequestAndAnOpeningOverTheBudgetWaits) {
+    Harness h;
+    h.cfg.sonar_arrays = 3;
+    h.start();
+    ASSERT_NO_FATAL_FAILURE(h.handshake());
+    // SONAR 0 (all off), then 3 (bit 0 on, array 1) and 5 (array 2): 69 bytes of opening.
+    EXPECT_TRUE(has(h.opened, kSonar, 0));
+    EXPECT_TRUE(has(h.opened, kSonar, 3));
+    EXPECT_TRUE(has(h.opened, kSonar, 5));
+    EXPECT_GT(h.drv->counters().budget_deferrals, 0u);
+    EXPECT_LE(h.max_bytes, 56u);
 }
 
 TEST(P2osDriverScript, OpeningFitsOneCycleAt115200) {
