@@ -38,9 +38,10 @@ int main(int argc, char** argv) {
         const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
         if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h")) {
             std::printf(
-                "usage: p2os_drive --port DEV [--baud B] [--try-bauds] [--vel2]\n"
-                "                  [--trans MM_S] [--rot DEG_S] [--seconds S]\n"
-                "  defaults: --baud 9600 --trans 0 --rot 0 --seconds 2 (lift the wheels first)\n");
+                "usage: p2os_drive --port DEV [--baud B] [--try-bauds] [--switch-baud B] [--vel2]\n"
+                "                  [--sonar off|front|rear|both] [--trans MM_S] [--rot DEG_S] [--seconds S]\n"
+                "  defaults: --baud 9600 --switch-baud 0 (stay) --sonar off --trans 0 --rot 0 --seconds 2\n"
+                "  (lift the wheels first)\n");
             return 0;
         } else if (!std::strcmp(a, "--port")) {
             if (!v || std::strlen(v) >= sizeof cfg.port) bad(a, v, "needs a device path");
@@ -48,6 +49,16 @@ int main(int argc, char** argv) {
             ++i;
         } else if (!std::strcmp(a, "--baud")) {
             cfg.baud = static_cast<int>(num(a, v, 1, 10'000'000));
+            ++i;
+        } else if (!std::strcmp(a, "--switch-baud")) {
+            cfg.switch_baud = static_cast<int>(num(a, v, 0, 10'000'000));
+            ++i;
+        } else if (!std::strcmp(a, "--sonar")) {
+            const char* names[] = {"off", "front", "rear", "both"};
+            int k = 0;
+            while (k < 4 && !(v && !std::strcmp(v, names[k]))) ++k;
+            if (k == 4) bad(a, v, "use off, front, rear or both");
+            cfg.sonar_arrays = static_cast<std::uint8_t>(k);
             ++i;
         } else if (!std::strcmp(a, "--try-bauds")) {
             cfg.try_other_bauds = true;
@@ -91,6 +102,18 @@ int main(int argc, char** argv) {
                 const auto& id = drv.identity();
                 std::printf("connected: name=%s class=%s subclass=%s baud=%d\n", id.name,
                             id.robot_class, id.subclass, drv.baud());
+                if (drv.has_robot_config()) {
+                    const auto& rc_ = drv.robot_config();
+                    std::printf("config: serial=%s firmware=%s TransVelMax=%u (top %u) RotVelMax=%u (top %u) "
+                                "TransAcc=%u TransDecel=%u RotAcc=%u RotDecel=%u TransKP/KV/KI=%u/%u/%u "
+                                "RotKP/KV/KI=%u/%u/%u ResetBaud=%u sonar front=%u rear=%u\n",
+                                rc_.serial, rc_.firmware_version, rc_.trans_vel_max, rc_.trans_vel_top,
+                                rc_.rot_vel_max, rc_.rot_vel_top, rc_.trans_acc, rc_.trans_decel, rc_.rot_acc,
+                                rc_.rot_decel, rc_.trans_kp, rc_.trans_kv, rc_.trans_ki, rc_.rot_kp, rc_.rot_kv,
+                                rc_.rot_ki, rc_.reset_baud, rc_.front_sonar, rc_.rear_sonar);
+                } else {
+                    std::printf("config: no answer to CONFIG; limits from the command line\n");
+                }
                 drive_until = now + seconds * 1'000'000;
             } else if (now > connect_deadline) {
                 std::fprintf(stderr, "p2os_drive: no connection in 5 s (state %s): %s\n",
@@ -105,10 +128,15 @@ int main(int argc, char** argv) {
         if (now >= drive_until) break;
         drv.command(cmd, now);
         if (now >= next_print) {
-            std::printf("t=%.2f link=%s x=%.0f y=%.0f th=%.3f L=%d R=%d batt=%.1f stall=%d%d\n",
+            std::printf("t=%.2f link=%s x=%.0f y=%.0f th=%.3f L=%d R=%d batt=%.1f stall=%d%d",
                         (now - (drive_until - seconds * 1'000'000)) * 1e-6,
                         hal::base_status_name(s), st.x_mm, st.y_mm, st.theta_rad, st.left_mm_s,
                         st.right_mm_s, st.battery_v, st.left_stall, st.right_stall);
+            if (cfg.sonar_arrays) {
+                std::printf(" sonar mm:");
+                for (int k = 0; k < hal::BaseState::kSonars; ++k) std::printf(" %u", st.sonar_mm[k]);
+            }
+            std::printf("\n");
             next_print = now + 500'000;
         }
     }
@@ -121,10 +149,13 @@ int main(int argc, char** argv) {
     }
     const auto& c = drv.counters();
     const auto& r = drv.rx_counters();
-    std::printf("sips=%llu bad_checksum=%llu bad_count=%llu link_losses=%llu max_bytes_per_cycle=%llu "
-                "(budget %lld)\n",
+    std::printf("sips=%llu bad_checksum=%llu bad_count=%llu link_losses=%llu (timeout %llu, port lost %llu, "
+                "resync %llu) baud=%d switches=%llu reverts=%llu max_bytes_per_cycle=%llu (budget %lld)\n",
                 static_cast<unsigned long long>(c.sips), static_cast<unsigned long long>(r.bad_checksum),
-                static_cast<unsigned long long>(r.bad_count), static_cast<unsigned long long>(c.link_losses),
+                static_cast<unsigned long long>(r.bad_count), static_cast<unsigned long long>(c.link_loss_total()),
+                static_cast<unsigned long long>(c.link_losses), static_cast<unsigned long long>(c.port_losses),
+                static_cast<unsigned long long>(c.resyncs), drv.baud(),
+                static_cast<unsigned long long>(c.baud_switches), static_cast<unsigned long long>(c.baud_reverts),
                 static_cast<unsigned long long>(c.max_tx_bytes_per_call),
                 static_cast<long long>(drv.cycle_budget_bytes()));
     return rc;

@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
     hal::p2os::PioneerEmulator emu(ec);
     emu.faults() = faults;
     if (world) emu.attach_world(world.get());
-    emu.set_log(stderr, log_packets);
+    emu.set_log(stderr, log_packets, t0);
     if (!emu.open_pty(link)) {
         std::fprintf(stderr, "pioneer_emu: %s\n", emu.error());
         return 1;

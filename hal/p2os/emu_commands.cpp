@@ -299,11 +299,11 @@ void PioneerEmulator::end_session(const char* why, Micros now_us) {
     // The host port goes back to its power-up speed for the next client (the host's side of the
     // line is the host's business: it must notice and follow).
     hostbaud_ = 0;
-    if (why && log_ && was) std::fprintf(log_, "pioneer_emu: %.3f s: session ended: %s\n", now_us * 1e-6, why);
+    if (why && log_ && was) std::fprintf(log_, "pioneer_emu: %.3f s: session ended: %s\n", (now_us - log_t0_us_) * 1e-6, why);
 }
 
 void PioneerEmulator::power_cycle(Micros now_us) {
-    if (log_) std::fprintf(log_, "pioneer_emu: %.3f s: power cycle\n", now_us * 1e-6);
+    if (log_) std::fprintf(log_, "pioneer_emu: %.3f s: power cycle\n", (now_us - log_t0_us_) * 1e-6);
     start_session(EmuChannel::none, now_us);
 }
 

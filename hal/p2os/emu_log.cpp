@@ -81,7 +81,7 @@ bool PioneerEmulator::log_allowed(Micros now_us) {
 
 void PioneerEmulator::log_bad(const char* what, const PacketView& p, Micros now_us) {
     if (!log_allowed(now_us)) return;
-    std::fprintf(log_, "pioneer_emu: %.3f s: %s command %u (%s), body:", now_us * 1e-6, what,
+    std::fprintf(log_, "pioneer_emu: %.3f s: %s command %u (%s), body:", (now_us - log_t0_us_) * 1e-6, what,
                  p.data[0], emu_command_name(p.data[0]));
     hex(log_, p.data, p.n);
     std::fprintf(log_, "\n");
@@ -90,7 +90,7 @@ void PioneerEmulator::log_bad(const char* what, const PacketView& p, Micros now_
 void PioneerEmulator::log_packet(const char* dir, const std::uint8_t* body, std::size_t n, Micros now_us) {
     if (!log_ || n == 0) return;
     const bool in = dir[0] == '<';
-    std::fprintf(log_, "pioneer_emu: %.3f s %s %s", now_us * 1e-6, dir,
+    std::fprintf(log_, "pioneer_emu: %.3f s %s %s", (now_us - log_t0_us_) * 1e-6, dir,
                  in ? emu_command_name(body[0]) : packet_name(body[0]));
     std::int32_t v = 0;
     if (in && decode_int_arg(body + 1, n - 1, v) == ArgStatus::ok) std::fprintf(log_, " %d", v);

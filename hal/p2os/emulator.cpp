@@ -211,7 +211,7 @@ void PioneerEmulator::accept_clients(Micros now_us) {
             why = "the robot is in use on the serial port";
         if (why) {
             ++counters_.tcp_refused;
-            if (log_) std::fprintf(log_, "pioneer_emu: %.3f s: tcp client refused: %s\n", now_us * 1e-6, why);
+            if (log_) std::fprintf(log_, "pioneer_emu: %.3f s: tcp client refused: %s\n", (now_us - log_t0_us_) * 1e-6, why);
             ::close(c);
             continue;
         }
@@ -219,7 +219,7 @@ void PioneerEmulator::accept_clients(Micros now_us) {
         rx_tcp_.reset();
         // MobileSim: every client gets a fresh robot (odometry at zero, motors off).
         start_session(EmuChannel::tcp, now_us);
-        if (log_) std::fprintf(log_, "pioneer_emu: %.3f s: tcp client connected: new session\n", now_us * 1e-6);
+        if (log_) std::fprintf(log_, "pioneer_emu: %.3f s: tcp client connected: new session\n", (now_us - log_t0_us_) * 1e-6);
     }
 }
 

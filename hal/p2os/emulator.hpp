@@ -104,11 +104,12 @@ public:
     }
     // Diagnostics to log (nullptr: none): refused clients, sessions, unsupported and malformed
     // packets with their bytes (at most kLogPerSecond lines a second); with packets = true every
-    // packet both ways, decoded.
+    // packet both ways, decoded. Times are printed in seconds since t0_us.
     static constexpr int kLogPerSecond = 20;
-    void set_log(std::FILE* log, bool packets) {
+    void set_log(std::FILE* log, bool packets, Micros t0_us = 0) {
         log_ = log;
         log_packets_ = packets;
+        log_t0_us_ = t0_us;
     }
 
     // Moves the robot in the simulated field instead of the built-in kinematic model: the
@@ -207,7 +208,7 @@ private:
     void* sink_ctx_ = nullptr;
     std::FILE* log_ = nullptr;
     bool log_packets_ = false;
-    Micros log_window_us_ = 0;
+    Micros log_window_us_ = 0, log_t0_us_ = 0;
     int log_lines_ = 0;
     Micros now_us_ = 0;
     EmuLink link_ = EmuLink::waiting;
