@@ -101,25 +101,13 @@ bool PioneerEmulator::handle_motion(const PacketView& p, std::int32_t v, bool ha
         return has_int;
     };
     const double th = pose_.theta_rad;
+    if (cmd == kSetA || cmd == kSetRA || cmd == kSetV || cmd == kSetRV) {
+        if (need()) handle_limits(cmd, v);
+        return true;
+    }
     switch (cmd) {
         case kEnable:
             if (need()) motors_enabled_ = v != 0;
-            return true;
-        case kSetA:  // +accel, -decel (mm/s2), capped at the top value
-        case kSetRA: {
-            if (!need() || v == 0) return true;
-            const bool rot = cmd == kSetRA;
-            const double top = rot ? std::fmax(cfg_.rot_accel_deg_s2, cfg_.rot_decel_deg_s2)
-                                   : std::fmax(cfg_.accel_mm_s2, cfg_.decel_mm_s2);
-            const double a = std::fmin(std::abs(v), top);
-            (v > 0 ? (rot ? rot_accel_ : accel_) : (rot ? rot_decel_ : decel_)) = a;
-            return true;
-        }
-        case kSetV:
-            if (need()) max_trans_ = std::fmin(std::abs(v), cfg_.max_trans_mm_s);
-            return true;
-        case kSetRV:
-            if (need()) max_rot_ = std::fmin(std::abs(v), cfg_.max_rot_deg_s);
             return true;
         case kSetO:
             reset_odometry(now_us);
@@ -170,6 +158,31 @@ bool PioneerEmulator::handle_motion(const PacketView& p, std::int32_t v, bool ha
                 cmd_v_ = cmd_w_ = 0;
                 if (!world_) pose_.trans_mm_s = pose_.rot_deg_s = 0;
             }
+            return true;
+        default:
+            return false;
+    }
+}
+
+bool PioneerEmulator::handle_limits(std::uint8_t cmd, std::int32_t v) {
+    // Called with a valid int argument: SETA / SETRA +accel -decel, SETV / SETRV the speed
+    // limits, each capped at the top value.
+    switch (cmd) {
+        case kSetA:
+        case kSetRA: {
+            if (v == 0) return true;
+            const bool rot = cmd == kSetRA;
+            const double top = rot ? std::fmax(cfg_.rot_accel_deg_s2, cfg_.rot_decel_deg_s2)
+                                   : std::fmax(cfg_.accel_mm_s2, cfg_.decel_mm_s2);
+            const double a = std::fmin(std::abs(v), top);
+            (v > 0 ? (rot ? rot_accel_ : accel_) : (rot ? rot_decel_ : decel_)) = a;
+            return true;
+        }
+        case kSetV:
+            max_trans_ = std::fmin(std::abs(v), cfg_.max_trans_mm_s);
+            return true;
+        case kSetRV:
+            max_rot_ = std::fmin(std::abs(v), cfg_.max_rot_deg_s);
             return true;
         default:
             return false;

@@ -166,6 +166,7 @@ private:
     void handle(const PacketView& p, Micros now_us, EmuChannel from);
     bool handle_sync(std::uint8_t cmd, Micros now_us, EmuChannel from);
     bool handle_motion(const PacketView& p, std::int32_t v, bool has_int, Micros now_us);
+    bool handle_limits(std::uint8_t cmd, std::int32_t v);
     bool handle_other(const PacketView& p, std::int32_t v, bool has_int, Micros now_us);
     void send_config();
     void send_encoder();

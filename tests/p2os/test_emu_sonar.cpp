@@ -118,7 +118,9 @@ TEST(EmuSonar, PerArrayEnableAndTheSipCountFollows) {
     h.run(500'000);
     for (const Sip& x : sips(h, from))
         for (int k = 0; k < x.sonar_count; ++k)
-            if (x.sonar_number[k] < 8) EXPECT_TRUE(x.sonar_number[k] == 2 || x.sonar_number[k] == 3);
+            if (x.sonar_number[k] < 8) {
+                EXPECT_TRUE(x.sonar_number[k] == 2 || x.sonar_number[k] == 3);
+            }
 }
 
 TEST(EmuSonar, FrontOnlyRobotHasNoRearArray) {
