@@ -12,6 +12,7 @@ namespace {
 constexpr int kBaudOrder[] = {9600, 38400, 115200, 19200, 57600};
 constexpr int kBaudCount = sizeof kBaudOrder / sizeof kBaudOrder[0];
 constexpr int kSyncFailuresPerBaud = 2;
+constexpr int kSyncFailuresAtSwitched = 4;  // ~1.4 s of silence before trying the power-up speed
 
 // Opening steps, one packet each unless noted; a step that does not fit this cycle's budget
 // waits for the next cycle.
@@ -124,13 +125,16 @@ void P2osDriver::on_packet(const PacketView& p, Micros now_us) {
 void P2osDriver::sync_timeout() {
     ++counters_.sync_timeouts;
     if (switched_) {
-        // No echo at the speed HOSTBAUD chose: a robot that restarted (or ended the session) is
-        // back at its power-up speed.
-        port_.set_baud(baud_before_);
-        switched_ = false;
-        baud_before_ = 0;
-        ++counters_.baud_reverts;
-        sync_failures_ = 0;
+        // No echo at the speed HOSTBAUD chose. A robot still in its session (a pulled cable, a
+        // mute spell) answers there again; one that restarted listens at its power-up speed. So
+        // after kSyncFailuresAtSwitched tries here, kSyncFailuresPerBaud at the old speed, and
+        // back: silence cannot tell the two apart.
+        const bool at_new = port_.baud() == cfg_.switch_baud;
+        if (++sync_failures_ >= (at_new ? kSyncFailuresAtSwitched : kSyncFailuresPerBaud)) {
+            sync_failures_ = 0;
+            port_.set_baud(at_new ? baud_before_ : cfg_.switch_baud);
+            if (at_new) ++counters_.baud_reverts;
+        }
     } else if (cfg_.try_other_bauds && ++sync_failures_ >= kSyncFailuresPerBaud) {
         sync_failures_ = 0;
         baud_index_ = (baud_index_ + 1) % kBaudCount;
@@ -174,6 +178,7 @@ void P2osDriver::pump_opening(Micros now_us) {
                 // The robot changes speed once it has taken the command: wait, then follow.
                 if (in_step < cfg_.baud_settle_us) break;
                 baud_before_ = port_.baud();
+                switched_ = false;
                 port_.set_baud(cfg_.switch_baud);
                 rx_.reset();
                 heard_ = false;
