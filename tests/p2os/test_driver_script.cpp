@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hal/p2os/codec.hpp"
+#include "hal/p2os/config_packet.hpp"
 #include "hal/p2os/driver.hpp"
 #include "hal/p2os/receiver.hpp"
 #include "hal/p2os/sip.hpp"
@@ -122,6 +123,15 @@ struct Harness {
         ASSERT_EQ(cycle().back().cmd, kSync2);
         const char id[] = "\x02scripted\0Pioneer\0p2dx";
         robot.reply(Bytes(id, id + sizeof id));
+        // OPEN and CONFIG, then the robot's configuration packet (no HOSTBAUD offered).
+        for (const Sent& x : cycle()) opened.push_back(x);
+        RobotConfigPacket rc;
+        rc.trans_vel_max = 750;
+        rc.rot_vel_max = 100;
+        rc.reset_baud = 0;
+        std::uint8_t body[kMaxCount];
+        const std::size_t n = encode_config_body(rc, body, sizeof body);
+        robot.reply(Bytes(body, body + n));
         for (int i = 0; i < 3; ++i)
             for (const Sent& x : cycle()) opened.push_back(x);
         robot.sip();
@@ -151,16 +161,31 @@ TEST(P2osDriverScript, HandshakeOrderAndBytesPerCycleAt9600) {
     h.start();
     ASSERT_NO_FATAL_FAILURE(h.handshake());
     EXPECT_STREQ(h.drv->identity().name, "scripted");
-    ASSERT_EQ(h.opened.size(), 6u);
-    const std::uint8_t order[] = {kOpen, kEnable, kSonar, kSetO, kVel, kRVel};
-    for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(h.opened[i].cmd, order[i]) << i;
-    EXPECT_EQ(h.opened[1].arg, 1);  // ENABLE 1
-    EXPECT_EQ(h.opened[2].arg, 0);  // SONAR 0
-    // 9600 baud carries 56 bytes in a 58.8 ms cycle; the 48-byte opening is spread over cycles.
+    ASSERT_EQ(h.opened.size(), 7u);
+    const std::uint8_t order[] = {kOpen, kConfig, kEnable, kSonar, kSetO, kVel, kRVel};
+    for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(h.opened[i].cmd, order[i]) << i;
+    EXPECT_EQ(h.opened[2].arg, 1);  // ENABLE 1
+    EXPECT_EQ(h.opened[3].arg, 0);  // SONAR 0
+    EXPECT_TRUE(h.drv->has_robot_config());
+    // 9600 baud carries 56 bytes in a 58.8 ms cycle; the 54-byte opening goes out over two:
+    // OPEN + CONFIG (12), then with the answer ENABLE, SONAR, SETO and the zero motion (42, the
+    // zero motion in the reserve kept for it).
     EXPECT_EQ(h.drv->cycle_budget_bytes(), 56);
     EXPECT_LE(h.max_bytes, 56u);
-    EXPECT_GT(h.drv->counters().budget_deferrals, 0u);
     EXPECT_LE(static_cast<std::int64_t>(h.drv->counters().max_tx_bytes_per_call), 56);
+}
+
+TEST(P2osDriverScript, SonarArraysOnRequestAndAnOpeningOverTheBudgetWaits) {
+    Harness h;
+    h.cfg.sonar_arrays = 3;
+    h.start();
+    ASSERT_NO_FATAL_FAILURE(h.handshake());
+    // SONAR 0 (all off), then 3 (bit 0 on, array 1) and 5 (array 2): 69 bytes of opening.
+    EXPECT_TRUE(has(h.opened, kSonar, 0));
+    EXPECT_TRUE(has(h.opened, kSonar, 3));
+    EXPECT_TRUE(has(h.opened, kSonar, 5));
+    EXPECT_GT(h.drv->counters().budget_deferrals, 0u);
+    EXPECT_LE(h.max_bytes, 56u);
 }
 
 TEST(P2osDriverScript, OpeningFitsOneCycleAt115200) {
