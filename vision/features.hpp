@@ -29,23 +29,30 @@ struct FeatureScratch {
     std::int32_t* g;          // (max_w + 2) * (max_h + 2)
     std::int32_t* s;          // max_w + 2
     std::int32_t* t;          // max_w + 2
+    std::int32_t* row_bound;  // max_h + 2
     Pt16* contour;            // contour_cap
     Pt16* hull;               // 2 * max_h + 2
-    int max_w, max_h, contour_cap;
+    double* radius;           // radius_cap: contour points' distances to the centroid
+    int max_w, max_h, contour_cap, radius_cap;
 };
 
 template <int MaxW, int MaxH>
 struct StaticFeatureScratch {
     static constexpr int kPadW = MaxW + 2, kPadH = MaxH + 2;
     static constexpr int kContourCap = 4 * kPadW * kPadH;
+    // Contours up to four times the box's perimeter keep their distances for roundness's
+    // second pass; longer (ragged) ones compute them again.
+    static constexpr int kRadiusCap = 8 * (kPadW + kPadH);
     std::uint8_t mask[kPadW * kPadH];
     std::int32_t g[kPadW * kPadH];
     std::int32_t s[kPadW];
     std::int32_t t[kPadW];
+    std::int32_t row_bound[kPadH];
     Pt16 contour[kContourCap];
     Pt16 hull[2 * MaxH + 2];
+    double radius[kRadiusCap];
     FeatureScratch scratch() {
-        return FeatureScratch{mask, g, s, t, contour, hull, MaxW, MaxH, kContourCap};
+        return FeatureScratch{mask, g, s, t, row_bound, contour, hull, radius, MaxW, MaxH, kContourCap, kRadiusCap};
     }
 };
 

@@ -31,15 +31,20 @@ Eigen::Matrix3f camera_axes(const CameraModel& cam) {
 
 }  // namespace
 
+CameraRays::CameraRays(const CameraModel& c)
+    : cam(c), f(focal_px(c)), cu(0.5f * static_cast<float>(c.width_px - 1)),
+      cv(0.5f * static_cast<float>(c.height_px - 1)), axes(camera_axes(c)) {}
+
 FloorFix locate(const CameraModel& cam, float u, float v, float plane_z_cm) {
-    const float f = focal_px(cam);
-    const float cu = 0.5f * static_cast<float>(cam.width_px - 1);
-    const float cv = 0.5f * static_cast<float>(cam.height_px - 1);
-    const Eigen::Vector3f ray_cam(1.0f, -(u - cu) / f, -(v - cv) / f);
-    const Eigen::Vector3f d = camera_axes(cam) * ray_cam;
+    return locate(CameraRays(cam), u, v, plane_z_cm);
+}
+
+FloorFix locate(const CameraRays& rays, float u, float v, float plane_z_cm) {
+    const CameraModel& cam = rays.cam;
+    const Eigen::Vector3f ray_cam(1.0f, -(u - rays.cu) / rays.f, -(v - rays.cv) / rays.f);
+    const Eigen::Vector3f d = rays.axes * ray_cam;
     const Eigen::Vector3f lens(cam.mount_x_cm, cam.mount_y_cm, cam.mount_height_cm);
     FloorFix fix;
-    fix.bearing_deg = std::atan2(d.y(), d.x()) / kDegToRad;
     const float dz = plane_z_cm - lens.z();
     if ((dz < 0 && d.z() < 0) || (dz > 0 && d.z() > 0)) {
         const Eigen::Vector3f pt = lens + (dz / d.z()) * d;
@@ -47,15 +52,19 @@ FloorFix locate(const CameraModel& cam, float u, float v, float plane_z_cm) {
         fix.distance_cm = rel.norm();
         fix.bearing_deg = std::atan2(rel.y(), rel.x()) / kDegToRad;
         fix.hit = true;
+    } else {
+        fix.bearing_deg = std::atan2(d.y(), d.x()) / kDegToRad;  // the ray's own direction
     }
     return fix;
 }
 
 FloorFix locate_sphere_edge(const CameraModel& cam, float u, float v, float radius_cm, bool bottom) {
-    const float f = focal_px(cam);
-    const float cu = 0.5f * static_cast<float>(cam.width_px - 1);
-    const float cv = 0.5f * static_cast<float>(cam.height_px - 1);
-    const Eigen::Vector3f d = camera_axes(cam) * Eigen::Vector3f(1.0f, -(u - cu) / f, -(v - cv) / f);
+    return locate_sphere_edge(CameraRays(cam), u, v, radius_cm, bottom);
+}
+
+FloorFix locate_sphere_edge(const CameraRays& rays, float u, float v, float radius_cm, bool bottom) {
+    const CameraModel& cam = rays.cam;
+    const Eigen::Vector3f d = rays.axes * Eigen::Vector3f(1.0f, -(u - rays.cu) / rays.f, -(v - rays.cv) / rays.f);
     FloorFix fix;
     fix.bearing_deg = std::atan2(d.y(), d.x()) / kDegToRad;
     // In the vertical plane of the ray: lens at height h, ray depression a, sphere centre at

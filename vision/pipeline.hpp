@@ -6,10 +6,12 @@
 #include "vision/alife.hpp"
 #include "vision/classifiers.hpp"
 #include "vision/features.hpp"
+#include "vision/geometry.hpp"
 #include "vision/image.hpp"
 #include "vision/percept.hpp"
 #include "vision/regions.hpp"
 #include "vision/vision_config.hpp"
+#include "vision/wall_profile.hpp"
 
 namespace vision {
 
@@ -54,11 +56,9 @@ public:
     std::uint32_t bad_frames() const { return bad_frames_; }
 
 private:
-    void observe(int region, float plane_z_cm, bool use_bottom, ObjectObservation& o) const;
-    void observe_ball(int region, ObjectObservation& o) const;
-    void wall_profile(WallProfile& w) const;
-
     VisionConfig cfg_{};
+    CameraRays rays_{};          // cfg_.camera's constants for locate()
+    WallProfiler wall_{};
     LinearClassifier linear_;
     BruceClassifier bruce_;
     AlifeClassifier alife_;

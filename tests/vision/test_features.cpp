@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
@@ -216,6 +217,35 @@ TEST(Features, KnownShapes) {
     // Axis down-right on screen (-pi/4); the farthest points are the two ends, the upper-left
     // one comes first, so the direction points up-left: 3pi/4.
     EXPECT_NEAR(lf.phi, 3 * M_PI / 4, 0.05);
+}
+
+// Roundness keeps the contour's distances for its second pass when they fit the scratch, and
+// computes them again when not: both give the same bits.
+TEST(Features, RoundnessWithoutTheKeptDistancesIsTheSame) {
+    std::mt19937 rng(37);
+    static Map m;
+    static Finder f;
+    static vision::StaticFeatureScratch<160, 120> scratch;
+    vision::FeatureScratch no_keep = scratch.scratch();
+    no_keep.radius_cap = 0;
+    int tested = 0;
+    for (int it = 0; it < 300; ++it) {
+        const int w = 40 + static_cast<int>(rng() % 121), h = 30 + static_cast<int>(rng() % 91);
+        const cv::Mat img = random_shape(rng, w, h);
+        m.set_size(w, h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) m.at(x, y) = img.at<std::uint8_t>(y, x) ? 4 : 0;
+        ASSERT_TRUE(f.find(vision::view(m)));
+        const int k = f.largest(2, 2);
+        if (k < 0) continue;
+        vision::LineFeatures a, b;
+        ASSERT_TRUE(vision::region_features(f, k, scratch.scratch(), a, nullptr));
+        ASSERT_TRUE(vision::region_features(f, k, no_keep, b, nullptr));
+        ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << it;
+        EXPECT_GT(a.roundness, 0) << it;
+        ++tested;
+    }
+    EXPECT_GT(tested, 250);
 }
 
 TEST(Features, RegionLargerThanTheScratchIsRefused) {
