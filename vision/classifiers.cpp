@@ -1,6 +1,7 @@
 // Linear-threshold and Bruce LUT-AND classifiers.
 #include "vision/classifiers.hpp"
 
+#include "vision/simd_neon.hpp"
 #include "vision/simd_x86.hpp"
 
 namespace vision {
@@ -49,7 +50,11 @@ void BruceClassifier::configure(const Thresholds& t) {
 
 void BruceClassifier::classify(View<const Rgb8> rgb, View<const Huv8> huv,
                                View<std::uint8_t> out) {
-    classify_portable(rgb, huv, out, simd_ ? simd::bruce_avx512(lut_, rgb, huv, out) : 0);
+    int done = 0;
+    if (isa_ == Isa::avx512 && isa_available(Isa::avx512)) done = simd::bruce_avx512(lut_, rgb, huv, out);
+    else if (isa_ == Isa::neon && simd::have_neon_tbl()) done = simd::bruce_neon(lut_, rgb, huv, out);
+    last_ = done > 0 ? isa_ : Isa::portable;
+    classify_portable(rgb, huv, out, done);
 }
 
 void BruceClassifier::classify_portable(View<const Rgb8> rgb, View<const Huv8> huv,

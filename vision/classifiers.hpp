@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "vision/classifier.hpp"
+#include "vision/simd.hpp"
 
 namespace vision {
 
@@ -37,12 +38,15 @@ public:
     void configure(const Thresholds& t) override;
     void classify(View<const Rgb8> rgb, View<const Huv8> huv, View<std::uint8_t> out) override;
 
-    // The table lookups alone, for columns from_x.. (classify() uses AVX-512 VBMI permutes as
-    // the lookup where the CPU has them; tests compare both).
+    // The table lookups alone, for columns from_x.. (classify() does the lookup with AVX-512
+    // VBMI byte permutes or arm64 NEON TBL when chosen and present; tests compare them).
     void classify_portable(View<const Rgb8> rgb, View<const Huv8> huv, View<std::uint8_t> out,
                            int from_x = 0) const;
-    // false: never use the vector lookups (tests, and CPUs where they are slower).
-    void set_simd(bool on) { simd_ = on; }
+    // The vector path classify() tries (best_isa() unless set; portable: the tables alone), and
+    // the one the last classify() really ran (portable where this CPU lacks the chosen one).
+    void set_isa(Isa isa) { isa_ = isa; }
+    Isa isa() const { return isa_; }
+    Isa last_isa() const { return last_; }
 
     std::uint8_t classify_pixel(Rgb8 p, Huv8 q) const {
         const std::uint8_t rgb = static_cast<std::uint8_t>(lut_[kR][p.r] & lut_[kG][p.g] & lut_[kB][p.b]);
@@ -51,8 +55,9 @@ public:
     }
 
 private:
-    std::uint8_t lut_[kNumChannels][256] = {};
-    bool simd_ = true;
+    alignas(64) std::uint8_t lut_[kNumChannels][256] = {};
+    Isa isa_ = best_isa();
+    Isa last_ = Isa::portable;
 };
 
 }  // namespace vision

@@ -1,6 +1,8 @@
-// Integer HUV conversion: the portable reference, and the dispatch to the AVX2 version.
+// Integer HUV conversion: the portable reference, and the dispatch to the vector kernels
+// (AVX-512 / AVX2 in simd_x86.cpp, NEON in simd_neon.cpp).
 #include "vision/huv.hpp"
 
+#include "vision/simd_neon.hpp"
 #include "vision/simd_x86.hpp"
 
 #include <cstdint>
@@ -51,18 +53,26 @@ inline Huv8 convert(int r, int g, int b) {
 
 Huv8 rgb_to_huv(Rgb8 p) { return convert(p.r, p.g, p.b); }
 
-bool rgb_to_huv(View<const Rgb8> src, View<Huv8> dst) {
+bool rgb_to_huv(View<const Rgb8> src, View<Huv8> dst, Isa isa, Isa* used) {
     if (src.width != dst.width || src.height != dst.height) return false;
-    // AVX-512 takes blocks of 32, AVX2 the next blocks of 16, the portable code the rest.
-    int done = simd::huv_avx512(src, dst);
-    if (done < src.width) {
+    int done = 0;
+    if (isa == Isa::avx512 && isa_available(Isa::avx512)) {
+        // AVX-512 takes blocks of 32, AVX2 the next block of 16, the portable code the rest.
+        done = simd::huv_avx512(src, dst);
         const View<const Rgb8> s2{src.data + done, src.width - done, src.height, src.stride};
         const View<Huv8> d2{dst.data + done, dst.width - done, dst.height, dst.stride};
-        done += simd::huv_avx2(s2, d2);
+        if (done < src.width) done += simd::huv_avx2(s2, d2);
+    } else if (isa == Isa::avx2 && isa_available(Isa::avx2)) {
+        done = simd::huv_avx2(src, dst);
+    } else if (isa == Isa::neon && isa_available(Isa::neon)) {
+        done = simd::huv_neon(src, dst);
     }
+    if (used) *used = done > 0 ? isa : Isa::portable;
     rgb_to_huv_portable(src, dst, done);
     return true;
 }
+
+bool rgb_to_huv(View<const Rgb8> src, View<Huv8> dst) { return rgb_to_huv(src, dst, best_isa()); }
 
 void rgb_to_huv_portable(View<const Rgb8> src, View<Huv8> dst, int from_x) {
     for (int y = 0; y < src.height; ++y) {

@@ -2,6 +2,7 @@
 #pragma once
 #include "vision/classifier.hpp"
 #include "vision/image.hpp"
+#include "vision/simd.hpp"
 
 namespace vision {
 
@@ -11,11 +12,14 @@ namespace vision {
 //    (BT.601 Cb/Cr coefficients scaled by 256; each row sums to 0, so grey maps to 128).
 Huv8 rgb_to_huv(Rgb8 p);
 
-// Whole image; sizes of src and dst must agree (false otherwise, dst untouched).
-// Uses AVX2 where the CPU has it (identical results).
+// Whole image; sizes of src and dst must agree (false otherwise, dst untouched). Runs the
+// vector path `isa` when this build and CPU have it (AVX-512 rows finish their last 16-pixel
+// block with AVX2), else the portable code (identical results); *used says which ran.
+bool rgb_to_huv(View<const Rgb8> src, View<Huv8> dst, Isa isa, Isa* used = nullptr);
+// The same on best_isa().
 bool rgb_to_huv(View<const Rgb8> src, View<Huv8> dst);
 
-// The portable code alone, for columns from_x.. of every row (tests compare it with AVX2).
+// The portable code alone, for columns from_x.. of every row (tests compare the vector paths with it).
 void rgb_to_huv_portable(View<const Rgb8> src, View<Huv8> dst, int from_x = 0);
 
 }  // namespace vision

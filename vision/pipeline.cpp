@@ -16,11 +16,15 @@ bool Pipeline::init(const VisionConfig& cfg, const char** error) {
     else if (cfg.alife_steps_per_frame < 1) err = "vision: alife_steps_per_frame must be >= 1";
     for (int k = 0; k < kMaxClasses && !err; ++k)
         if (cfg.min_area_px[k] < 0) err = "vision: min_area_px must be >= 0";
+    if (!err && !cfg.simd_auto && !isa_available(cfg.simd))
+        err = "vision: the chosen simd path is not available in this build or on this CPU";
     if (err) {
         if (error) *error = err;
         return false;
     }
     cfg_ = cfg;
+    isa_ = cfg.simd_auto ? best_isa() : cfg.simd;
+    bruce_.set_isa(isa_);
     rays_ = CameraRays(cfg.camera);
     wall_.configure(rays_, cfg.resize_factor, cfg.line_height_cm, cfg.camera.width_px / cfg.resize_factor,
                     cfg.camera.height_px / cfg.resize_factor);
@@ -50,13 +54,14 @@ bool Pipeline::resize(View<const Rgb8> capture) {
     }
     work_huv_.set_size(w, h);
     map_.set_size(w, h);
-    return resize_box(capture, f, view(work_rgb_));
+    return resize_box(capture, f, view(work_rgb_), isa_, &used_.resize);
 }
 
-void Pipeline::convert() { rgb_to_huv(work_rgb(), view(work_huv_)); }
+void Pipeline::convert() { rgb_to_huv(work_rgb(), view(work_huv_), isa_, &used_.huv); }
 
 void Pipeline::classify_pixels() {
     active_->classify(work_rgb(), work_huv(), view(map_));
+    used_.classify = active_ == &bruce_ ? bruce_.last_isa() : Isa::portable;
 }
 
 bool Pipeline::classify(View<const Rgb8> capture) {

@@ -54,6 +54,9 @@ public:
     const VisionConfig& config() const { return cfg_; }
     PixelClassifier& classifier() { return *active_; }
     std::uint32_t bad_frames() const { return bad_frames_; }
+    // The vector path this pipeline runs (chosen at init) and what the last frame's stages ran.
+    Isa isa() const { return isa_; }
+    IsaUsed isa_used() const { return used_; }
 
 private:
     VisionConfig cfg_{};
@@ -70,6 +73,8 @@ private:
     StaticFeatureScratch<kMaxWorkW, kMaxWorkH> scratch_{};
     std::uint32_t bad_frames_ = 0;
     bool frame_ok_ = false;
+    Isa isa_ = Isa::portable;
+    IsaUsed used_{};
 };
 
 }  // namespace vision

@@ -1,6 +1,8 @@
-// Box down-sampling: a fast path for the 2x2 case the firmware runs, a general loop otherwise.
+// Box down-sampling: a fast path for the 2x2 case the firmware runs (vector kernels in
+// simd_x86.cpp / simd_neon.cpp, the portable loop here), a general loop otherwise.
 #include "vision/resize.hpp"
 
+#include "vision/simd_neon.hpp"
 #include "vision/simd_x86.hpp"
 
 #include <cstdint>
@@ -48,17 +50,26 @@ void resize_n(View<const Rgb8> src, int f, View<Rgb8> dst) {
 
 }  // namespace
 
-bool resize_box(View<const Rgb8> src, int factor, View<Rgb8> dst) {
+bool resize_box(View<const Rgb8> src, int factor, View<Rgb8> dst, Isa isa, Isa* used) {
     if (factor < 1 || dst.width != src.width / factor || dst.height != src.height / factor)
         return false;
+    Isa ran = Isa::portable;
     if (factor == 2) {
-        int done = simd::resize2_avx512(src, dst);
-        if (done == 0) done = simd::resize2_avx2(src, dst);
+        int done = 0;
+        if (isa == Isa::avx512 && isa_available(Isa::avx512)) done = simd::resize2_avx512(src, dst);
+        if (isa == Isa::avx2 && isa_available(Isa::avx2)) done = simd::resize2_avx2(src, dst);
+        if (isa == Isa::neon && isa_available(Isa::neon)) done = simd::resize2_neon(src, dst);
+        if (done > 0) ran = isa;
         resize2_portable(src, dst, done);
     } else {
         resize_n(src, factor, dst);
     }
+    if (used) *used = ran;
     return true;
+}
+
+bool resize_box(View<const Rgb8> src, int factor, View<Rgb8> dst) {
+    return resize_box(src, factor, dst, best_isa());
 }
 
 }  // namespace vision

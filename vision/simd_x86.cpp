@@ -1,5 +1,6 @@
-// AVX2 resize and HUV: RGB is de-interleaved 16 pixels at a time with byte shuffles, worked on
-// as planes, and interleaved again. Hue uses float division, which is exact here (see huv.cpp).
+// AVX2 and AVX-512 resize and HUV, AVX-512 VBMI Bruce lookup: RGB is de-interleaved with byte
+// shuffles (AVX2) or permutes (AVX-512), worked on as planes, and interleaved again. Hue uses
+// float division, which is exact here (see docs/vision.md, "RGB -> HUV").
 #include "vision/simd_x86.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -13,15 +14,9 @@
 namespace vision {
 namespace simd {
 
-namespace {
-bool g_enabled = true;
-}  // namespace
-
-void set_enabled(bool on) { g_enabled = on; }
-
 bool have_avx2() {
     static const bool ok = __builtin_cpu_supports("avx2");
-    return ok && g_enabled;
+    return ok;
 }
 
 namespace {
@@ -171,8 +166,9 @@ VISION_AVX2 int huv_avx2(View<const Rgb8> src, View<Huv8> dst) {
 #define VISION_VBMI __attribute__((target("avx2,avx512f,avx512bw,avx512vl,avx512vbmi")))
 
 bool have_avx512vbmi() {
-    static const bool ok = __builtin_cpu_supports("avx512vbmi") && __builtin_cpu_supports("avx512bw");
-    return ok && g_enabled;
+    static const bool ok = __builtin_cpu_supports("avx512vbmi") && __builtin_cpu_supports("avx512bw") &&
+                           __builtin_cpu_supports("avx512vl");
+    return ok;
 }
 
 namespace {
@@ -368,7 +364,6 @@ VISION_VBMI int bruce_avx512(const std::uint8_t (*lut)[256], View<const Rgb8> rg
 
 namespace vision {
 namespace simd {
-void set_enabled(bool) {}
 bool have_avx2() { return false; }
 int resize2_avx2(View<const Rgb8>, View<Rgb8>) { return 0; }
 int huv_avx2(View<const Rgb8>, View<Huv8>) { return 0; }

@@ -5,6 +5,7 @@
 
 #include "vision/camera_model.hpp"
 #include "vision/classifier.hpp"
+#include "vision/simd.hpp"
 
 namespace vision {
 
@@ -28,6 +29,11 @@ struct VisionConfig {
     CameraModel camera;                // intrinsics refer to the capture size
     float ball_radius_cm = 9.5f;       // ball centre height (a size-3 football, as hal/sim's)
     float line_height_cm = 20.0f;      // height of the purple wall line's centre
+    // Vector path of resize, HUV and Bruce's lookup (vision/simd.hpp): the best this CPU has, or
+    // the one named (Pipeline::init refuses one this build or CPU lacks). Not an INI key: tests,
+    // benchmarks and tools choose it.
+    bool simd_auto = true;
+    Isa simd = Isa::portable;          // used when !simd_auto
     // Artificial Life classifier
     std::uint64_t alife_seed = 1;
     int alife_agents = 2500;

@@ -20,7 +20,7 @@
 #include "vision/pipeline.hpp"
 #include "vision/regions.hpp"
 #include "vision/resize.hpp"
-#include "vision/simd_x86.hpp"
+#include "vision/simd.hpp"
 
 namespace {
 
@@ -148,10 +148,12 @@ void BM_features_80x60(benchmark::State& st) {
 }
 BENCHMARK(BM_features_80x60);
 
-void e2e(benchmark::State& st, ClassifierKind kind) {
+void e2e(benchmark::State& st, ClassifierKind kind, bool portable = false) {
     static Pipeline p;
     VisionConfig cfg;
     cfg.classifier = kind;
+    cfg.simd_auto = !portable;
+    cfg.simd = Isa::portable;
     p.init(cfg);
     Percept out;
     int i = 0;
@@ -165,12 +167,8 @@ void e2e(benchmark::State& st, ClassifierKind kind) {
 void BM_e2e_linear_160x120(benchmark::State& st) { e2e(st, ClassifierKind::linear); }
 void BM_e2e_bruce_160x120(benchmark::State& st) { e2e(st, ClassifierKind::bruce); }
 void BM_e2e_alife_160x120(benchmark::State& st) { e2e(st, ClassifierKind::alife); }
-// The same with the vector paths switched off: what a CPU without AVX2 / AVX-512 VBMI runs.
-void BM_e2e_bruce_portable_160x120(benchmark::State& st) {
-    simd::set_enabled(false);
-    e2e(st, ClassifierKind::bruce);
-    simd::set_enabled(true);
-}
+// The same on the portable code (that pipeline's choice): what a CPU without vector paths runs.
+void BM_e2e_bruce_portable_160x120(benchmark::State& st) { e2e(st, ClassifierKind::bruce, true); }
 BENCHMARK(BM_e2e_linear_160x120);
 BENCHMARK(BM_e2e_bruce_160x120);
 BENCHMARK(BM_e2e_alife_160x120);

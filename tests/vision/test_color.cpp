@@ -1,5 +1,6 @@
 // Resize against a double reference and OpenCV INTER_AREA; HUV against a float reference and
-// OpenCV; linear and Bruce classifiers give identical maps for the same thresholds.
+// OpenCV; linear and Bruce classifiers give identical maps for the same thresholds. The vector
+// paths against the portable code: tests/vision/test_vector_paths.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +11,6 @@
 #include "vision/classifiers.hpp"
 #include "vision/huv.hpp"
 #include "vision/resize.hpp"
-#include "vision/simd_x86.hpp"
 #include "vision/vision_config.hpp"
 
 namespace {
@@ -57,31 +57,6 @@ TEST(Huv, EveryRgbColourWithinOneLevelOfTheFloatReference) {
     EXPECT_EQ(worst_h, 0);
     // U, V: integer coefficients (-43, -85, 128 vs -43.2, -84.8, 128) and rounding: < 1 level.
     EXPECT_LT(worst_uv, 1.0);
-}
-
-TEST(Huv, FastPathEqualsPortableCodeOnEveryColour) {
-    // All 2^24 colours as one 4096 x 4096 image; rows of 4096 exercise the 16-pixel blocks,
-    // a width of 4095 the scalar tail.
-    std::vector<Rgb8> all(1u << 24);
-    for (std::uint32_t i = 0; i < all.size(); ++i)
-        all[i] = Rgb8{static_cast<std::uint8_t>(i >> 16), static_cast<std::uint8_t>(i >> 8), static_cast<std::uint8_t>(i)};
-    std::vector<Huv8> fast(all.size()), avx2(all.size()), slow(all.size());
-    for (int w : {4096, 4095, 4080}) {
-        const vision::View<const Rgb8> src{all.data(), w, 4096, 4096};
-        ASSERT_TRUE(vision::rgb_to_huv(src, vision::View<Huv8>{fast.data(), w, 4096, 4096}));
-        vision::rgb_to_huv_portable(src, vision::View<Huv8>{slow.data(), w, 4096, 4096});
-        const vision::View<Huv8> a2{avx2.data(), w, 4096, 4096};
-        vision::rgb_to_huv_portable(src, a2, vision::simd::huv_avx2(src, a2));
-        for (std::uint32_t i = 0; i < all.size(); ++i) {
-            if (static_cast<int>(i % 4096) >= w) continue;
-            ASSERT_EQ(fast[i].h, slow[i].h) << i;
-            ASSERT_EQ(fast[i].u, slow[i].u) << i;
-            ASSERT_EQ(fast[i].v, slow[i].v) << i;
-            ASSERT_EQ(avx2[i].h, slow[i].h) << i;
-            ASSERT_EQ(avx2[i].u, slow[i].u) << i;
-            ASSERT_EQ(avx2[i].v, slow[i].v) << i;
-        }
-    }
 }
 
 TEST(Huv, GreyHasHueZeroAndNeutralChroma) {
@@ -149,32 +124,6 @@ TEST(Resize, BoxMeanRoundedHalfUpForFactorsOneToFive) {
                 ASSERT_EQ(q.r, static_cast<int>(std::floor(s[0] / (f * f) + 0.5))) << f;
                 ASSERT_EQ(q.g, static_cast<int>(std::floor(s[1] / (f * f) + 0.5))) << f;
                 ASSERT_EQ(q.b, static_cast<int>(std::floor(s[2] / (f * f) + 0.5))) << f;
-            }
-    }
-}
-
-TEST(Resize, FastPathEqualsPortableCode) {
-    std::mt19937 rng(7);
-    static Image<Rgb8, 640, 480> src;
-    static Image<Rgb8, 320, 240> a, b, c;
-    for (int w : {160, 638, 100, 34}) {
-        fill_random(src, w, 480, rng);
-        a.set_size(w / 2, 240);
-        b.set_size(w / 2, 240);
-        ASSERT_TRUE(vision::resize_box(vision::view(static_cast<const decltype(src)&>(src)), 2, vision::view(a)));
-        vision::resize2_portable(vision::view(static_cast<const decltype(src)&>(src)), vision::view(b));
-        // The AVX2 variant too (resize_box prefers AVX-512 where present).
-        c.set_size(w / 2, 240);
-        const auto cs = vision::view(static_cast<const decltype(src)&>(src));
-        vision::resize2_portable(cs, vision::view(c), vision::simd::resize2_avx2(cs, vision::view(c)));
-        for (int y = 0; y < 240; ++y)
-            for (int x = 0; x < w / 2; ++x) {
-                ASSERT_EQ(a.at(x, y).r, b.at(x, y).r) << w << " " << x << "," << y;
-                ASSERT_EQ(a.at(x, y).g, b.at(x, y).g);
-                ASSERT_EQ(a.at(x, y).b, b.at(x, y).b);
-                ASSERT_EQ(c.at(x, y).r, b.at(x, y).r) << w << " " << x << "," << y;
-                ASSERT_EQ(c.at(x, y).g, b.at(x, y).g);
-                ASSERT_EQ(c.at(x, y).b, b.at(x, y).b);
             }
     }
 }
@@ -251,32 +200,6 @@ TEST(Classifiers, LinearAndBruceGiveIdenticalMaps) {
             }
     }
     EXPECT_GT(nonzero, 10000);  // the comparison is not between two empty maps
-}
-
-TEST(Classifiers, BruceVectorLookupEqualsTableLookup) {
-    std::mt19937 rng(8);
-    static Image<Rgb8, 160, 120> rgb;
-    static Image<Huv8, 160, 120> huv;
-    static Image<std::uint8_t, 160, 120> a, b;
-    vision::BruceClassifier bru;
-    long nonzero = 0;
-    for (int it = 0; it < 200; ++it) {
-        const int w = 1 + static_cast<int>(rng() % 160);
-        fill_random(rgb, w, 120, rng);
-        huv.set_size(w, 120);
-        a.set_size(w, 120);
-        b.set_size(w, 120);
-        ASSERT_TRUE(vision::rgb_to_huv(rgb_view(rgb), vision::view(huv)));
-        bru.configure(random_thresholds(rng));
-        bru.classify(rgb_view(rgb), vision::view(static_cast<const decltype(huv)&>(huv)), vision::view(a));
-        bru.classify_portable(rgb_view(rgb), vision::view(static_cast<const decltype(huv)&>(huv)), vision::view(b));
-        for (int y = 0; y < 120; ++y)
-            for (int x = 0; x < w; ++x) {
-                ASSERT_EQ(a.at(x, y), b.at(x, y)) << it << " w " << w << " at " << x << "," << y;
-                nonzero += a.at(x, y) != 0;
-            }
-    }
-    EXPECT_GT(nonzero, 10000);
 }
 
 TEST(Classifiers, DefaultThresholdsSeparateTheFieldColours) {
