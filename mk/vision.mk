@@ -39,7 +39,10 @@ $(VX_DIR)/gtest/%.o: $(VX_GTEST_SRC)/src/%.cc
 $(VX_GTEST): $(VX_DIR)/gtest/gtest-all.o $(VX_DIR)/gtest/gtest_main.o
 	$(Q)rm -f $@ && $(AR) rcs $@ $^
 
+# The cross compiler does not search /usr/include: GoogleTest's headers from its sources.
+ifneq ($(ARCH),$(HOST_ARCH))
 $(BUILD)/obj/tests/vision/%.o: CPPFLAGS += -I$(VX_GTEST_SRC)/include
+endif
 
 $(VX_TEST_BIN): $(call obj,$(VX_TEST_SRC)) $(call lib,hal_sim) $(call lib,hal) $(call lib,vision) $(VX_GTEST)
 	@mkdir -p $(@D)
@@ -52,3 +55,29 @@ vision-cross-run: $(VX_TEST_BIN)
 	@echo "== vision tests on $(ARCH) under $(firstword $(VX_QEMU_$(ARCH)))"
 	@$(VX_QEMU_$(ARCH)) $(VX_TEST_BIN) --gtest_filter='VectorPaths.TheDefault*' 2>&1 | grep '^\[ vector' || true
 	@sh tests/run_tests.sh $(BUILD) $(VX_TEST_BIN).qemu
+
+VISION_ACCEPTED := tests/bench/vision_accepted.txt
+bench-check: check-deps
+	@$(MAKE) --no-print-directory $(BUILD)/bench/bench_vision
+	@sh tests/bench/vision_bench_check.sh $(BUILD)/bench/bench_vision $(VISION_ACCEPTED)
+
+# Instructions per frame under qemu: every executed instruction is one logged block with
+# -singlestep -d exec,nochain; per frame = (count(N frames) - count(0 frames)) / N.
+VX_INSN_FRAMES ?= 32
+vision-insn:
+	@test -n "$(VX_QEMU_$(ARCH))" || { echo "vision-insn: set ARCH=arm64 or ARCH=armhf"; exit 2; }
+	@$(MAKE) --no-print-directory ARCH=$(ARCH) BUILD=build/$(ARCH)$(if $(filter 1,$(NEON)),-neon)-vision vision-insn-run
+
+$(VX_INSN_BIN): $(call obj,tests/bench/insn/vision_insn.cpp) $(call lib,vision)
+	@mkdir -p $(@D)
+	@echo "  LD      $@"
+	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ -lpthread
+
+vision-insn-run: $(VX_INSN_BIN)
+	@$(VX_QEMU_$(ARCH)) $(VX_INSN_BIN) --write $(VX_DIR)/frames.raw
+	@for path in portable best; do \
+	  count() { $(VX_QEMU_$(ARCH)) -singlestep -d exec,nochain -D /dev/stdout $(VX_INSN_BIN) $(VX_DIR)/frames.raw $$1 $$path | grep -c '^Trace'; }; \
+	  n0=$$(count 0); n1=$$(count $(VX_INSN_FRAMES)); \
+	  echo "bench: vision.insn_per_frame.$(ARCH)$(if $(filter 1,$(NEON)),_neon).$$path $$(( (n1 - n0) / $(VX_INSN_FRAMES) )) insn"; \
+	  $(VX_QEMU_$(ARCH)) $(VX_INSN_BIN) $(VX_DIR)/frames.raw $(VX_INSN_FRAMES) $$path; \
+	done

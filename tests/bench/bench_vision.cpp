@@ -16,10 +16,13 @@
 #include "tests/vision/synth.hpp"
 #include "vision/classifiers.hpp"
 #include "vision/features.hpp"
+#include "vision/geometry.hpp"
 #include "vision/huv.hpp"
+#include "vision/objects.hpp"
 #include "vision/pipeline.hpp"
 #include "vision/regions.hpp"
 #include "vision/resize.hpp"
+#include "vision/wall_profile.hpp"
 #include "vision/simd.hpp"
 
 namespace {
@@ -147,6 +150,45 @@ void BM_features_80x60(benchmark::State& st) {
     }
 }
 BENCHMARK(BM_features_80x60);
+
+// The work images' regions, once, for the stages after regions (geometry, wall profile).
+struct RegionSet {
+    StaticRegionFinder<4800, 512, 60> f[kFrames];
+    RegionSet() {
+        for (int k = 0; k < kFrames; ++k) f[k].find(view(work().map[k]));
+    }
+};
+const RegionSet& region_set() {
+    static RegionSet* r = new RegionSet();
+    return *r;
+}
+
+// Objects chosen and located on the floor (ball, goal, line).
+void BM_geometry_80x60(benchmark::State& st) {
+    const VisionConfig cfg;
+    const CameraRays rays(cfg.camera);
+    int i = 0;
+    for (auto _ : st) {
+        Percept out;
+        benchmark::DoNotOptimize(observe_objects(region_set().f[i++ % kFrames], cfg, rays, 60, out));
+        benchmark::DoNotOptimize(out);
+    }
+}
+BENCHMARK(BM_geometry_80x60);
+
+void BM_wall_profile_80x60(benchmark::State& st) {
+    const VisionConfig cfg;
+    static WallProfiler w;
+    w.configure(CameraRays(cfg.camera), 2, cfg.line_height_cm, 80, 60);
+    WallProfile out;
+    int i = 0;
+    for (auto _ : st) {
+        w.profile(region_set().f[i++ % kFrames], kLineIndex, cfg.min_area_px[kLineIndex], 80, 60, out);
+        benchmark::DoNotOptimize(out);
+    }
+    st.counters["points"] = out.n;
+}
+BENCHMARK(BM_wall_profile_80x60);
 
 void e2e(benchmark::State& st, ClassifierKind kind, bool portable = false) {
     static Pipeline p;
@@ -426,6 +468,8 @@ int main(int argc, char** argv) {
         {"BM_classify_alife_80x60", "vision.classify.80x60.alife"},
         {"BM_regions_80x60", "vision.regions.80x60"},
         {"BM_features_80x60", "vision.features.80x60"},
+        {"BM_geometry_80x60", "vision.geometry.80x60"},
+        {"BM_wall_profile_80x60", "vision.wall_profile.80x60"},
         {"BM_e2e_linear_160x120", "vision.e2e.160x120.linear"},
         {"BM_e2e_bruce_160x120", "vision.e2e.160x120.bruce"},
         {"BM_e2e_alife_160x120", "vision.e2e.160x120.alife"},
@@ -450,6 +494,21 @@ int main(int argc, char** argv) {
     }
     const double ours = get("BM_e2e_bruce_160x120"), cv160 = get("BM_opencv_e2e_160x120");
     if (ours > 0 && cv160 > 0) std::printf("bench: vision.opencv_ratio.160x120 %.1f x\n", cv160 / ours);
+    // Each stage of the default pipeline (Bruce) and the whole, as a same-run ratio: OpenCV's
+    // whole pipeline over the stage (what make bench-check compares with its accepted table).
+    const Line stages[] = {
+        {"BM_resize_160x120", "resize"},     {"BM_huv_80x60", "huv"},
+        {"BM_classify_bruce_80x60", "classify"}, {"BM_regions_80x60", "regions"},
+        {"BM_features_80x60", "features"},   {"BM_geometry_80x60", "geometry"},
+        {"BM_wall_profile_80x60", "wall_profile"}, {"BM_e2e_bruce_160x120", "whole"},
+        {"BM_e2e_bruce_portable_160x120", "whole_portable"},
+    };
+    for (const Line& l : stages) {
+        const double v = get(l.bench);
+        if (v <= 0 || cv160 <= 0) continue;
+        std::printf("bench: vision.stage.%s %.3f us\n", l.name, v);
+        std::printf("bench: vision.stage_ratio.%s %.1f x\n", l.name, cv160 / v);
+    }
     const double c160 = get("BM_classify_regions_bruce_160x120"), c640 = get("BM_classify_regions_bruce_640x480");
     const double o160 = get("BM_opencv_noresize_160x120"), o640 = get("BM_opencv_noresize_640x480");
     if (c160 > 0) std::printf("bench: vision.ns_per_px.160x120 %.2f ns\n", c160 * 1000 / (160 * 120));
