@@ -6,10 +6,12 @@
 #include "vision/alife.hpp"
 #include "vision/classifiers.hpp"
 #include "vision/features.hpp"
+#include "vision/geometry.hpp"
 #include "vision/image.hpp"
 #include "vision/percept.hpp"
 #include "vision/regions.hpp"
 #include "vision/vision_config.hpp"
+#include "vision/wall_profile.hpp"
 
 namespace vision {
 
@@ -52,13 +54,14 @@ public:
     const VisionConfig& config() const { return cfg_; }
     PixelClassifier& classifier() { return *active_; }
     std::uint32_t bad_frames() const { return bad_frames_; }
+    // The vector path this pipeline runs (chosen at init) and what the last frame's stages ran.
+    Isa isa() const { return isa_; }
+    IsaUsed isa_used() const { return used_; }
 
 private:
-    void observe(int region, float plane_z_cm, bool use_bottom, ObjectObservation& o) const;
-    void observe_ball(int region, ObjectObservation& o) const;
-    void wall_profile(WallProfile& w) const;
-
     VisionConfig cfg_{};
+    CameraRays rays_{};          // cfg_.camera's constants for locate()
+    WallProfiler wall_{};
     LinearClassifier linear_;
     BruceClassifier bruce_;
     AlifeClassifier alife_;
@@ -70,6 +73,8 @@ private:
     StaticFeatureScratch<kMaxWorkW, kMaxWorkH> scratch_{};
     std::uint32_t bad_frames_ = 0;
     bool frame_ok_ = false;
+    Isa isa_ = Isa::portable;
+    IsaUsed used_{};
 };
 
 }  // namespace vision
