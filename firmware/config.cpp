@@ -282,6 +282,13 @@ const Key kKeys[] = {
     F64("sim", "shot_noise_dn", sim.camera.shot_noise_dn, 0, 10, "shot-noise variance per DN of signal"),
     I64("sim", "step_us", sim.world.step_us, 100, 20000, "physics step"),
     I64("sim", "stuck_after_us", sim.world.robot.stuck_after_us, 0, 60000000, "blocked this long: the robot is stuck"),
+    // [recorder] the flight recorder (docs/recorder.md)
+    BOOL("recorder", "enabled", recorder.enabled, "write the flight recorder's log"),
+    TEXT("recorder", "dir", recorder.dir, "directory of the log files (created if missing)"),
+    I64("recorder", "file_bytes", recorder.file_bytes, 1 << 18, 1LL << 40, "a log file rotates before this size"),
+    I64("recorder", "ring_bytes", recorder.ring_bytes, 1 << 16, 4 << 20, "ring buffer between the stages and the disk"),
+    I64("recorder", "frame_every", recorder.frame_every, 0, 1000000, "record the camera frame every N cycles; 0 = never"),
+    I64("recorder", "drain_bytes", recorder.drain_bytes, 4096, 4 << 20, "most bytes written to disk per cycle"),
 };
 
 #undef FIELD

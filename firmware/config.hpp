@@ -51,6 +51,17 @@ struct RobotConfig {
     bool emulated() const { return port == "emulator"; }
 };
 
+// The flight recorder (docs/recorder.md): off unless enabled; one binary record a cycle, a frame
+// every frame_every cycles, files DIR/soccer-<UTC start>-NNN.log rotated at file_bytes.
+struct RecorderConfig {
+    bool enabled = false;
+    std::string dir = "log";
+    std::int64_t file_bytes = 64 << 20;   // a file is closed and the next begun before this size
+    std::int64_t ring_bytes = 4 << 20;    // of the fixed ring (hal::log::Recorder::kRingCapacity at most)
+    std::int64_t frame_every = 17;        // a 160 x 120 frame every N cycles; 0 = none
+    std::int64_t drain_bytes = 256 << 10; // most bytes the telemetry stage writes in one cycle
+};
+
 struct BehaviorsSection {
     behaviors::BehaviorConfig params;
     std::string avoid_model = "models/avoid-thesis.j48";  // Weka J48 text, read at start-up
@@ -63,6 +74,7 @@ struct Config {
     vision::VisionConfig vision;
     BehaviorsSection behaviors;
     hal::sim::SimConfig sim;
+    RecorderConfig recorder;
     // The one camera model, copied into vision and the simulated camera so they always agree.
     void apply_camera_model() {
         vision.camera = camera.model;

@@ -3,10 +3,13 @@
 
 #include <cstdio>
 
+#include "firmware/recorder.hpp"
+
 namespace fw {
 
 StageResult stage_capture(Blackboard& bb) {
     const hal::CaptureStatus s = bb.camera->capture(bb.frame, bb.clock->now_us());
+    bb.capture_status = s;
     if (s == hal::CaptureStatus::ok) return StageResult::ok;
     ++bb.faults.capture[static_cast<int>(s)];
     return StageResult::fault;
@@ -44,6 +47,7 @@ StageResult stage_actuate(Blackboard& bb) {
     // then the setpoint goes out in the same cycle.
     hal::BaseStatus s = bb.base->poll(bb.base_state, now);
     if (s == hal::BaseStatus::ok) s = bb.base->command(bb.sent, now);
+    bb.base_status = s;
     if (s == hal::BaseStatus::ok) return StageResult::ok;
     if (s == hal::BaseStatus::link_down)
         ++bb.faults.base_link_down;
@@ -52,16 +56,26 @@ StageResult stage_actuate(Blackboard& bb) {
     return StageResult::fault;
 }
 
+// Kept for the status line out of the telemetry stage's budget: the drain gets the rest.
+constexpr Micros kStatusLineUs = 100;
+
 StageResult stage_telemetry(Blackboard& bb) {
     bb.telemetry.t_us = bb.clock->now_us();
-    ++bb.telemetry.lines;
-    if (bb.telemetry.print) {
+    const std::uint64_t cycle = bb.executive ? bb.executive->trace().cycle : bb.telemetry.lines;
+    if (bb.recorder && bb.recorder->active()) {
+        const std::size_t self = bb.executive ? bb.executive->trace().running : 0;
+        const Micros budget = static_cast<Micros>(kCycle[self < kCycleStages ? self : kCycleStages - 1].budget_us);
+        bb.recorder->on_cycle(bb, bb.recorder->meter_now(), budget - kStatusLineUs);
+    }
+    if (bb.telemetry.print && bb.telemetry.every > 0 && cycle % static_cast<std::uint64_t>(bb.telemetry.every) == 0) {
+        ++bb.telemetry.lines;
         const vision::Percept& p = bb.percept;
-        std::printf("t=%8.3f s  %-16s v=%5d mm/s w=%4d deg/s  ball %s%6.1f deg %6.1f cm  goal %s%6.1f deg %6.1f cm  line %s\n",
-                    static_cast<double>(bb.telemetry.t_us) * 1e-6, behaviors::behaviour_name(bb.command.active),
-                    bb.command.trans_mm_s, bb.command.rot_deg_s, p.ball.seen ? "+" : "-", p.ball.bearing_deg,
-                    p.ball.distance_cm, p.goal.seen ? "+" : "-", p.goal.bearing_deg, p.goal.distance_cm,
-                    p.line_seen ? "+" : "-");
+        std::fprintf(stderr,
+                     "t=%8.3f s  %-16s v=%5d mm/s w=%4d deg/s  ball %s%6.1f deg %6.1f cm  goal %s%6.1f deg %6.1f cm  line %s\n",
+                     static_cast<double>(bb.telemetry.t_us) * 1e-6, behaviors::behaviour_name(bb.command.active),
+                     bb.command.trans_mm_s, bb.command.rot_deg_s, p.ball.seen ? "+" : "-", p.ball.bearing_deg,
+                     p.ball.distance_cm, p.goal.seen ? "+" : "-", p.goal.bearing_deg, p.goal.distance_cm,
+                     p.line_seen ? "+" : "-");
     }
     return StageResult::ok;
 }

@@ -25,8 +25,11 @@ struct FaultCounts {
 struct Telemetry {
     Micros t_us = 0;
     std::uint64_t lines = 0;
-    bool print = false;  // print a status line each time the stage runs
+    bool print = false;        // print status lines (on stderr)...
+    std::int64_t every = 17;   // ...every this many cycles ([loop] telemetry_every)
 };
+
+class FlightRecorder;
 
 struct Blackboard {
     hal::Clock* clock = nullptr;        // schedule clock: stages stamp their outputs with it
@@ -41,8 +44,12 @@ struct Blackboard {
     behaviors::MotionCommand command;   // arbitrate -> actuate
     hal::BaseState base_state;          // actuate (poll) -> arbitrate (stall bits, odometry), telemetry
     hal::BaseCommand sent;              // what actuate last commanded
+    hal::CaptureStatus capture_status = hal::CaptureStatus::ok;  // capture: this cycle's outcome
+    hal::BaseStatus base_status = hal::BaseStatus::ok;           // actuate: this cycle's outcome
     FaultCounts faults;
     Telemetry telemetry;
+    const ExecutiveCore* executive = nullptr;  // the cycle's trace and stats, for telemetry
+    FlightRecorder* recorder = nullptr;        // null unless [recorder] enabled
 };
 
 StageResult stage_capture(Blackboard& bb);
@@ -57,15 +64,17 @@ void safe_state(Blackboard& bb);
 // The cycle, in order. Budgets are what each stage may take on the onboard computer (a few times
 // what it takes on the x86 dev machine; docs/architecture.md has the measured figures); they add
 // up to 8.0 ms of the 58,824 us period. capture covers a V4L2 dequeue + copy or, in the
-// simulated field, the physics up to now and the ray-cast render.
+// simulated field, the physics up to now and the ray-cast render. telemetry runs every cycle,
+// also after a fault (the recorder's record of that cycle), and prints its status line every
+// [loop] telemetry_every cycles.
 inline constexpr Stage<Blackboard> kCycle[] = {
-    // name        function          budget  every  required  inputs                      outputs
+    // name        function          budget  every  required  inputs                      outputs                     after fault
     {"capture",   stage_capture,     5000,   1,     true,     "camera",                   "frame"},
     {"classify",  stage_classify,    500,    1,     true,     "frame",                    "class map"},
     {"segment",   stage_segment,     500,    1,     true,     "class map",                "percept"},
     {"arbitrate", stage_arbitrate,   500,    1,     true,     "percept, base state",      "motion command"},
     {"actuate",   stage_actuate,     1000,   1,     true,     "motion command",           "base command, base state"},
-    {"telemetry", stage_telemetry,   500,    17,    false,    "percept, command, state",  "status line"},
+    {"telemetry", stage_telemetry,   500,    1,     false,    "percept, command, state",  "log records, status line", true},
 };
 inline constexpr std::size_t kCycleStages = sizeof(kCycle) / sizeof(kCycle[0]);
 

@@ -24,6 +24,7 @@ struct Stage {
     bool required;               // a required stage's fault puts the robot in the safe state
     const char* inputs;          // documentation, printed with --stats
     const char* outputs;
+    bool after_fault = false;    // still runs after a required stage's fault ended the cycle's work
 };
 
 // Fixed log2 histogram of durations: bucket 0 holds 0 us, bucket k holds [2^(k-1), 2^k) us, the
@@ -68,6 +69,18 @@ struct LoopStats {
 
 constexpr std::size_t kMaxStages = 8;
 
+// The cycle under way (or the last one run), for the stages that report on it (telemetry):
+// its number, deadline and wake-up time, and per stage whether it ran, faulted and for how long.
+struct CycleTrace {
+    std::uint64_t cycle = 0;
+    Micros deadline_us = 0;
+    Micros wake_us = 0;
+    std::uint32_t ran = 0;      // bit i: stage i ran (the running stage's bit is set after it)
+    std::uint32_t faulted = 0;  // bit i: stage i returned a fault
+    std::size_t running = 0;    // the stage now running
+    Micros stage_us[kMaxStages] = {};  // the newest duration of each stage (kept when it did not run)
+};
+
 // Core bookkeeping shared by every Executive<Ctx>: schedule arithmetic and stats.
 class ExecutiveCore {
 public:
@@ -81,6 +94,7 @@ public:
     const StageStats& stage_stats(std::size_t i) const { return stages_[i]; }
     Micros next_deadline_us() const { return deadline_us_; }
     bool canary_intact() const { return canary_ == kCanary; }
+    const CycleTrace& trace() const { return trace_; }
 
     // After a cycle's work ended at end_us: count a miss and slips, and move the deadline on by
     // whole periods so the phase never drifts.
@@ -94,6 +108,7 @@ protected:
     bool started_ = false;
     LoopStats loop_;
     StageStats stages_[kMaxStages];
+    CycleTrace trace_;
     std::uint32_t canary_ = kCanary;  // right after the fixed array: an overrun write shows here
 };
 
@@ -147,6 +162,10 @@ void Executive<Ctx>::run_cycle(Ctx& ctx) {
     loop_.latency.add(wake_us - deadline_us_);
     const Micros end_of_period_us = deadline_us_ + period_us_;
     const std::uint64_t cycle = loop_.cycles++;
+    trace_.cycle = cycle;
+    trace_.deadline_us = deadline_us_;
+    trace_.wake_us = wake_us;
+    trace_.ran = trace_.faulted = 0;
 
     Micros work_us = 0;
     bool aborted = false;
@@ -154,7 +173,7 @@ void Executive<Ctx>::run_cycle(Ctx& ctx) {
         const Stage<Ctx>& s = table_[i];
         StageStats& st = stages_[i];
         if (s.rate_divider > 1 && cycle % s.rate_divider != 0) continue;
-        if (aborted) {
+        if (aborted && !s.after_fault) {
             ++st.skipped;
             continue;
         }
@@ -162,9 +181,13 @@ void Executive<Ctx>::run_cycle(Ctx& ctx) {
             ++st.shed;
             continue;
         }
+        trace_.running = i;
         const Micros t0 = meter_.now_us();
         const StageResult r = s.fn(ctx);
         const Micros dt = meter_.now_us() - t0;
+        trace_.stage_us[i] = dt;
+        trace_.ran |= 1u << i;
+        if (r == StageResult::fault) trace_.faulted |= 1u << i;
         work_us += dt;
         st.time.add(dt);
         if (dt > static_cast<Micros>(s.budget_us)) ++st.overruns;

@@ -19,6 +19,11 @@ bool Firmware::init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, 
     bb_.base_state = hal::BaseState{};  // a re-init must not see the last run's odometry
     bb_.faults = FaultCounts{};
     bb_.telemetry = Telemetry{};
+    bb_.telemetry.every = cfg_.loop.telemetry_every;
+    bb_.capture_status = hal::CaptureStatus::ok;
+    bb_.base_status = hal::BaseStatus::ok;
+    bb_.recorder = nullptr;
+    recorder_.close();  // a re-init ends the last run's log
 
     const char* verr = nullptr;
     if (!bb_.vision.init(cfg_.vision, &verr)) {
@@ -38,6 +43,11 @@ bool Firmware::init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, 
         error = "invalid cycle table or period";
         return false;
     }
+    bb_.executive = ex_;
+    if (cfg_.recorder.enabled) {
+        if (!recorder_.init(cfg_, *ex_, kCycle, kCycleStages, schedule, meter, error)) return false;
+        bb_.recorder = &recorder_;
+    }
     return true;
 }
 
@@ -48,6 +58,7 @@ void Firmware::stop() {
         ex_->enter_safe_state(bb_);
     else
         safe_state(bb_);
+    recorder_.close();
 }
 
 }  // namespace fw

@@ -8,6 +8,7 @@
 #include "firmware/config.hpp"
 #include "firmware/cycle.hpp"
 #include "firmware/executive.hpp"
+#include "firmware/recorder.hpp"
 
 namespace fw {
 
@@ -21,7 +22,7 @@ public:
               hal::RobotBase& base, std::string& error);
     void run(std::uint64_t cycles, const volatile std::sig_atomic_t* stop);
     void run_cycle() { ex_->run_cycle(bb_); }
-    // Motors to zero; called on exit and by the executive on any required-stage fault.
+    // Motors to zero and the flight recorder closed (drained, end record); called on exit.
     void stop();
 
     Executive<Blackboard>& executive() { return *ex_; }
@@ -29,12 +30,14 @@ public:
     Blackboard& blackboard() { return bb_; }
     const Blackboard& blackboard() const { return bb_; }
     const Config& config() const { return cfg_; }
+    FlightRecorder& recorder() { return recorder_; }  // active() only with [recorder] enabled
 
 private:
     Config cfg_;
     Blackboard bb_;
     alignas(Executive<Blackboard>) unsigned char ex_storage_[sizeof(Executive<Blackboard>)];
     Executive<Blackboard>* ex_ = nullptr;
+    FlightRecorder recorder_;
 };
 
 }  // namespace fw
