@@ -30,7 +30,7 @@ bool Reader::open(const char* path) {
         std::snprintf(error_, sizeof error_, "%s: cannot open: %s", path, std::strerror(errno));
         return false;
     }
-    buf_.assign(kMaxPayload, 0);
+    if (!buf_) buf_.reset(new std::uint8_t[kMaxPayload]);
     pos_ = offset_ = skipped_ = 0;
     if (fseeko(f_, 0, SEEK_END) == 0) size_ = static_cast<std::uint64_t>(ftello(f_));
     error_[0] = '\0';
@@ -54,9 +54,9 @@ ReadStatus Reader::read_at(std::uint64_t pos, bool keep) {
     if (h.magic != kRecordMagic) return ReadStatus::bad_magic;
     if (h.version == 0 || h.version > kFormatVersion) return ReadStatus::bad_version;
     if (h.length > kMaxPayload) return ReadStatus::bad_length;
-    if (std::fread(buf_.data(), 1, h.length, f_) < h.length)
+    if (std::fread(buf_.get(), 1, h.length, f_) < h.length)
         return std::ferror(f_) ? ReadStatus::io_error : ReadStatus::torn;
-    if (record_crc(h, buf_.data(), h.length) != h.crc) return ReadStatus::bad_crc;
+    if (record_crc(h, buf_.get(), h.length) != h.crc) return ReadStatus::bad_crc;
     if (keep) {
         hdr_ = h;
         pos_ = pos + sizeof h + h.length;

@@ -1,12 +1,12 @@
 // Reads a flight-recorder log (hal/log/format.hpp) record by record: CRC check, torn-tail and
 // damage detection with byte offsets, and resynchronisation past a damaged record. Onboard-usable
-// (the replay frame source reads logs with it): the one payload buffer is allocated in open(),
-// reading records allocates nothing.
+// (the replay frame source reads logs with it): the one payload buffer is allocated by the
+// first open(), reading records allocates nothing.
 #pragma once
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <vector>
+#include <memory>
 
 #include "hal/log/format.hpp"
 
@@ -45,7 +45,7 @@ public:
 
     const RecordHeader& header() const { return hdr_; }
     RecordType type() const { return static_cast<RecordType>(hdr_.type); }
-    const std::uint8_t* payload() const { return buf_.data(); }
+    const std::uint8_t* payload() const { return buf_.get(); }
     std::uint32_t length() const { return hdr_.length; }
     std::uint64_t offset() const { return offset_; }        // start of the record (or of the damage)
     std::uint64_t file_size() const { return size_; }
@@ -60,14 +60,14 @@ public:
     template <class T>
     bool get(T& out) const {
         if (hdr_.length < sizeof(T)) return false;
-        std::memcpy(&out, buf_.data(), sizeof(T));
+        std::memcpy(&out, buf_.get(), sizeof(T));
         return true;
     }
 
 private:
     ReadStatus read_at(std::uint64_t pos, bool keep);
     std::FILE* f_ = nullptr;
-    std::vector<std::uint8_t> buf_;
+    std::unique_ptr<std::uint8_t[]> buf_;  // kMaxPayload bytes, from the first open()
     RecordHeader hdr_{};
     std::uint64_t pos_ = 0, offset_ = 0, size_ = 0, skipped_ = 0;
     char path_[256] = {};
