@@ -289,6 +289,9 @@ const Key kKeys[] = {
     I64("recorder", "ring_bytes", recorder.ring_bytes, 1 << 16, 4 << 20, "ring buffer between the stages and the disk"),
     I64("recorder", "frame_every", recorder.frame_every, 0, 1000000, "record the camera frame every N cycles; 0 = never"),
     I64("recorder", "drain_bytes", recorder.drain_bytes, 4096, 4 << 20, "most bytes written to disk per cycle"),
+    I64("recorder", "flush_every", recorder.flush_every, 1, 1000,
+        "write to disk every N cycles (a kill -9 loses at most these records)..."),
+    I64("recorder", "flush_bytes", recorder.flush_bytes, 512, 4 << 20, "...or as soon as this many bytes wait"),
 };
 
 #undef FIELD

@@ -60,6 +60,8 @@ struct RecorderConfig {
     std::int64_t ring_bytes = 4 << 20;    // of the fixed ring (hal::log::Recorder::kRingCapacity at most)
     std::int64_t frame_every = 17;        // a 160 x 120 frame every N cycles; 0 = none
     std::int64_t drain_bytes = 256 << 10; // most bytes the telemetry stage writes in one cycle
+    std::int64_t flush_every = 17;        // write every N cycles, or...
+    std::int64_t flush_bytes = 32 << 10;  // ...as soon as this much waits
 };
 
 struct BehaviorsSection {

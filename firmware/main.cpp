@@ -33,7 +33,7 @@ void usage(std::FILE* out) {
                  "  --realtime      real monotonic clock instead of the simulated one\n"
                  "  --stats         print the cycle table before running\n"
                  "  --print-config  print every key with its value and range, then exit\n"
-                 "  --status        print a status line once a second (the telemetry stage)\n");
+                 "  --status        status lines on stderr every [loop] telemetry_every cycles (17: once a second)\n");
 }
 
 // Real-time set-up, once, before the first cycle (as cyclictest does): lock memory, ask for
@@ -62,6 +62,8 @@ bool parse_count(const char* s, std::int64_t& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    static char stderr_buf[4096];  // status lines: line-buffered, and no allocation at the first one
+    std::setvbuf(stderr, stderr_buf, _IOLBF, sizeof stderr_buf);
     const option long_opts[] = {{"config", required_argument, nullptr, 'c'},
                                 {"cycles", required_argument, nullptr, 'n'},
                                 {"realtime", no_argument, nullptr, 'r'},
@@ -141,10 +143,19 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     std::printf("soccer: %s clock, period %lld us, %lld cycles\n", cfg.loop.realtime ? "real" : "simulated",
                 static_cast<long long>(cfg.loop.period_us), static_cast<long long>(cfg.loop.cycles));
+    if (firmware.recorder().active()) std::printf("soccer: recording to %s\n", firmware.recorder().path());
     firmware.run(static_cast<std::uint64_t>(cfg.loop.cycles), &g_stop);
+    const hal::log::RecorderCounts rc = firmware.recorder().counts();
+    const bool recorded = firmware.recorder().active();
     firmware.stop();
     hal_set.shutdown(schedule, 500000);
     fw::print_stats(firmware.executive(), stdout);
+    if (recorded)
+        std::printf("recorder: %llu records, %llu dropped (%llu bytes), %u files, %llu bytes written, ring high water %zu%s%s\n",
+                    static_cast<unsigned long long>(rc.records), static_cast<unsigned long long>(rc.dropped_records),
+                    static_cast<unsigned long long>(rc.dropped_bytes), rc.files,
+                    static_cast<unsigned long long>(firmware.recorder().counts().bytes_written), rc.ring_high_water,
+                    firmware.recorder().error()[0] ? "; " : "", firmware.recorder().error());
     if (const hal::v4l2::V4l2Camera* cam = hal_set.v4l2_camera()) {
         char buf[512];
         std::printf("v4l2: %s\n", cam->format_counters(buf, sizeof buf));

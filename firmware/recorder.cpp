@@ -107,6 +107,8 @@ bool FlightRecorder::init(const Config& cfg, const ExecutiveCore& ex, const Stag
     s.ring_bytes = static_cast<std::size_t>(cfg.recorder.ring_bytes);
     s.file_bytes = static_cast<std::uint64_t>(cfg.recorder.file_bytes);
     s.drain_bytes = static_cast<std::size_t>(cfg.recorder.drain_bytes);
+    s.flush_every = static_cast<int>(cfg.recorder.flush_every);
+    s.flush_bytes = static_cast<std::size_t>(cfg.recorder.flush_bytes);
     if (!sink_.init(cfg.recorder.dir.c_str(), prefix, err, sizeof err) ||
         !rec_.init(s, fh, config_text_.data(), config_text_.size(), sink_, meter, err, sizeof err)) {
         error = err;

@@ -3,7 +3,7 @@
 // so any tool (or a Python script with struct.unpack) can read a log from this file alone.
 //
 // A log file is a sequence of records. Every record is a 16-byte RecordHeader followed by
-// `length` payload bytes; the CRC-32 in the header covers the header's first 12 bytes and the
+// `length` payload bytes; the CRC-32C in the header covers the header's first 12 bytes and the
 // payload, so a flipped bit anywhere in a record (type and length included) is caught. The first
 // record of every file is a FileHeader (a rotated file starts with its own), so each file can be
 // read alone. All integers and floats are little-endian IEEE (every target we build for: x86_64,
@@ -41,13 +41,17 @@ struct RecordHeader {
     std::uint16_t version;  // kFormatVersion of the writer
     std::uint16_t type;     // RecordType
     std::uint32_t length;   // payload bytes after this header
-    std::uint32_t crc;      // crc32() of the header's first 12 bytes, then of the payload
+    std::uint32_t crc;      // crc32c() of the header's first 12 bytes, then of the payload
 };
 static_assert(sizeof(RecordHeader) == 16, "RecordHeader layout");
 
-// CRC-32 as zlib's crc32() and Ethernet (reflected polynomial 0xEDB88320, initial and final
-// xor 0xFFFFFFFF). Chainable: crc32(crc32(0, a, n), b, m) == crc32(0, a+b, n+m).
-std::uint32_t crc32(std::uint32_t crc, const void* data, std::size_t n);
+// CRC-32C (Castagnoli, reflected polynomial 0x82F63B78, initial and final xor 0xFFFFFFFF: the
+// CRC of iSCSI, ext4 and Btrfs; check value 0xE3069283 for "123456789"). Hardware instructions
+// where the CPU has them (x86 SSE4.2, ARMv8 CRC), tables elsewhere: the same values.
+// Chainable: crc32c(crc32c(0, a, n), b, m) == crc32c(0, a+b, n+m).
+std::uint32_t crc32c(std::uint32_t crc, const void* data, std::size_t n);
+std::uint32_t crc32c_portable(std::uint32_t crc, const void* data, std::size_t n);  // tables only
+bool crc32c_hardware();  // whether crc32c() uses the CPU's instructions here
 // The CRC a record header must carry for its payload.
 std::uint32_t record_crc(const RecordHeader& h, const void* payload, std::size_t n);
 // Same for a payload in two parts (a fixed struct, then pixels).

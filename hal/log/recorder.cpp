@@ -111,6 +111,7 @@ bool Recorder::init(const RecorderSettings& s, const FileHeader& header, const c
     mark_head_ = mark_n_ = 0;
     file_index_ = 0;
     blocked_drains_ = 0;
+    idle_drains_ = 0;
     cycle_ = 0;
     stage_ = nullptr;
     stage_len_ = stage_off_ = 0;
@@ -119,8 +120,8 @@ bool Recorder::init(const RecorderSettings& s, const FileHeader& header, const c
         std::snprintf(error, n, "recorder: ring of %zu bytes: must be 4096 to %zu", s.ring_bytes, kRingCapacity);
         return false;
     }
-    if (s.drain_bytes == 0) {
-        std::snprintf(error, n, "recorder: drain_bytes must be positive");
+    if (s.drain_bytes == 0 || s.flush_every < 1) {
+        std::snprintf(error, n, "recorder: drain_bytes and flush_every must be positive");
         return false;
     }
     ring_size_ = s.ring_bytes;
@@ -265,6 +266,8 @@ long Recorder::write_some(std::size_t limit, bool nowait) {
 
 void Recorder::drain(Micros budget_us) {
     if (!active_) return;
+    if (++idle_drains_ < set_.flush_every && used() < set_.flush_bytes && mark_n_ == 0) return;
+    idle_drains_ = 0;
     const Micros t0 = meter_->now_us();
     std::size_t written = 0;
     bool first = true;

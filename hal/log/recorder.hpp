@@ -53,6 +53,12 @@ struct RecorderSettings {
     std::size_t ring_bytes = 4u << 20;      // <= Recorder::kRingCapacity
     std::uint64_t file_bytes = 64u << 20;   // rotate before a file would grow beyond this
     std::size_t drain_bytes = 256u << 10;   // most bytes one drain() writes
+    // A drain writes only when flush_every drains have passed since the last write, or
+    // flush_bytes are waiting: a write costs a few microseconds plus ~1 ns a byte, so records go
+    // out in batches. What a kill -9 can lose is what waits in the ring: at most flush_every
+    // cycles' records (or flush_bytes).
+    int flush_every = 17;
+    std::size_t flush_bytes = 32u << 10;
 };
 
 struct RecorderCounts {
@@ -88,9 +94,9 @@ public:
     bool fits(std::size_t n, std::size_t also = 0) const;
     // One record of payload a (+ b): false when it does not fit (counted as dropped).
     bool append(RecordType type, const void* a, std::size_t na, const void* b = nullptr, std::size_t nb = 0);
-    // Writes waiting bytes until the ring is empty, drain_bytes are written, the sink would
-    // block, or budget_us has passed on the meter clock (checked before each write; the first
-    // write always goes).
+    // When a write is due (see flush_every): writes waiting bytes until the ring is empty,
+    // drain_bytes are written, the sink would block, or budget_us has passed on the meter
+    // clock (checked before each write; the first write always goes).
     void drain(Micros budget_us);
     // A record the caller could not even offer (it knew it would not fit): counted as dropped.
     void count_dropped(std::size_t payload) {
@@ -134,6 +140,7 @@ private:
     std::size_t mark_head_ = 0, mark_n_ = 0;
     std::uint32_t file_index_ = 0;
     int blocked_drains_ = 0;             // drains in a row that only met EAGAIN
+    int idle_drains_ = 0;                // drains since the last one that wrote
 
     // Bytes written outside the ring: the file header record (built once, patched per file) or
     // the end record; the ring waits until they are out.

@@ -34,13 +34,14 @@ public:
         rmdir(path_.c_str());
     }
     const std::string& path() const { return path_; }
-    // Regular files in it, sorted by name (full paths).
-    std::vector<std::string> files() const {
+    // Files in it, sorted by name (full paths).
+    std::vector<std::string> files() const { return list(path_); }
+    static std::vector<std::string> list(const std::string& dir) {
         std::vector<std::string> out;
-        DIR* d = opendir(path_.c_str());
+        DIR* d = opendir(dir.c_str());
         if (!d) return out;
         while (dirent* e = readdir(d))
-            if (e->d_name[0] != '.') out.push_back(path_ + "/" + e->d_name);
+            if (e->d_name[0] != '.') out.push_back(dir + "/" + e->d_name);
         closedir(d);
         std::sort(out.begin(), out.end());
         return out;

@@ -63,7 +63,7 @@ TEST(FirmwareLog, RecordsWhatTheBlackboardHeldEachCycle) {
         const vision::CaptureImage& im = bb.frame.image;
         want.push_back({static_cast<std::uint64_t>(i), bb.command, bb.percept.ball.bearing_deg, bb.percept.goal.distance_cm,
                         bb.base_state.x_mm, bb.base_state.theta_rad,
-                        crc32(0, im.px, static_cast<std::size_t>(im.width) * im.height * 3), bb.frame.t_capture_us});
+                        crc32c(0, im.px, static_cast<std::size_t>(im.width) * im.height * 3), bb.frame.t_capture_us});
     }
     r.firmware.stop();
     const auto files = dir.files();
@@ -127,7 +127,7 @@ TEST(FirmwareLog, RecordsWhatTheBlackboardHeldEachCycle) {
             EXPECT_EQ(f.cycle % 5, 0u);
             EXPECT_EQ(f.width, 160);
             EXPECT_EQ(f.height, 120);
-            EXPECT_EQ(crc32(0, rgb, 160 * 120 * 3), want[f.cycle].frame_crc) << f.cycle;
+            EXPECT_EQ(crc32c(0, rgb, 160 * 120 * 3), want[f.cycle].frame_crc) << f.cycle;
             EXPECT_EQ(f.capture_us, want[f.cycle].capture_us);
             ++frames;
         } else {
@@ -247,7 +247,7 @@ TEST(FirmwareLog, RecorderKeysAreCheckedByTheConfigReader) {
     std::string err;
     ASSERT_TRUE(fw::load_config_text("t.ini",
                                      "[recorder]\nenabled = true\ndir = /tmp/x\nfile_bytes = 1000000\n"
-                                     "ring_bytes = 100000\nframe_every = 3\ndrain_bytes = 8192\n",
+                                     "ring_bytes = 100000\nframe_every = 3\ndrain_bytes = 8192\nflush_every = 2\nflush_bytes = 1024\n",
                                      cfg, err))
         << err;
     EXPECT_TRUE(cfg.recorder.enabled);
@@ -256,6 +256,8 @@ TEST(FirmwareLog, RecorderKeysAreCheckedByTheConfigReader) {
     EXPECT_EQ(cfg.recorder.ring_bytes, 100000);
     EXPECT_EQ(cfg.recorder.frame_every, 3);
     EXPECT_EQ(cfg.recorder.drain_bytes, 8192);
+    EXPECT_EQ(cfg.recorder.flush_every, 2);
+    EXPECT_EQ(cfg.recorder.flush_bytes, 1024);
     fw::Config c2;
     EXPECT_FALSE(fw::load_config_text("t.ini", "[recorder]\nring_bytes = 99999999\n", c2, err));
     EXPECT_NE(err.find("t.ini:2: [recorder] ring_bytes"), std::string::npos) << err;

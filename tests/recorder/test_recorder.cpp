@@ -39,7 +39,14 @@ Recorder& recorder() {
     return r;
 }
 
-bool start(Recorder& r, Sink& sink, hal::Clock& meter, RecorderSettings s = RecorderSettings{}) {
+// Settings whose every drain writes (flush_every 1), unless a test says otherwise.
+RecorderSettings every_drain() {
+    RecorderSettings s;
+    s.flush_every = 1;
+    return s;
+}
+
+bool start(Recorder& r, Sink& sink, hal::Clock& meter, RecorderSettings s = every_drain()) {
     char err[256];
     const bool ok = r.init(s, test_header(), kConfig, sizeof kConfig - 1, sink, meter, err, sizeof err);
     EXPECT_TRUE(ok) << err;
@@ -72,10 +79,19 @@ Appended make_record(std::mt19937& rng, RecordType t, std::uint64_t cycle, int w
     return a;
 }
 
-TEST(Crc32, MatchesTheStandardCheckValue) {
-    EXPECT_EQ(crc32(0, "123456789", 9), 0xCBF43926u);
-    EXPECT_EQ(crc32(crc32(0, "1234", 4), "56789", 5), 0xCBF43926u);
-    EXPECT_EQ(crc32(0, "", 0), 0u);
+TEST(Crc32c, MatchesTheStandardCheckValueInHardwareAndTables) {
+    EXPECT_EQ(crc32c(0, "123456789", 9), 0xE3069283u);
+    EXPECT_EQ(crc32c_portable(0, "123456789", 9), 0xE3069283u);
+    EXPECT_EQ(crc32c(crc32c(0, "1234", 4), "56789", 5), 0xE3069283u);
+    EXPECT_EQ(crc32c(0, "", 0), 0u);
+    // Every length and alignment agrees between the two paths.
+    std::mt19937 rng(9);
+    std::vector<std::uint8_t> b(300);
+    for (auto& x : b) x = static_cast<std::uint8_t>(rng());
+    for (std::size_t off = 0; off < 9; ++off)
+        for (std::size_t n = 0; off + n <= b.size(); n += 7)
+            ASSERT_EQ(crc32c(0, b.data() + off, n), crc32c_portable(0, b.data() + off, n)) << off << " " << n;
+    std::printf("crc32c: %s\n", crc32c_hardware() ? "CPU instructions" : "tables");
 }
 
 TEST(Sha256, MatchesFips180Vectors) {
@@ -255,7 +271,7 @@ TEST(Recorder, RingFullIsCountedAndTheStageNeverWaits) {
     sink.block = true;  // the disk takes nothing
     hal::SimClock meter;
     Recorder& r = recorder();
-    RecorderSettings s;
+    RecorderSettings s = every_drain();
     s.ring_bytes = 64 << 10;
     ASSERT_TRUE(start(r, sink, meter, s));
     std::mt19937 rng(1);
@@ -300,7 +316,7 @@ TEST(Recorder, SlowDiskIsBoundedByTheDrainBudget) {
     sink.cost_us = 1000;          // every write takes 1 ms
     sink.accept_per_call = 4096;  // and takes 4 KiB
     Recorder& r = recorder();
-    RecorderSettings s;
+    RecorderSettings s = every_drain();
     s.ring_bytes = 256 << 10;
     ASSERT_TRUE(start(r, sink, meter, s));
     std::mt19937 rng(2);
@@ -325,7 +341,7 @@ TEST(Recorder, DrainWritesAtMostDrainBytes) {
     MemSink sink;
     hal::SimClock meter;
     Recorder& r = recorder();
-    RecorderSettings s;
+    RecorderSettings s = every_drain();
     s.drain_bytes = 5000;
     ASSERT_TRUE(start(r, sink, meter, s));
     std::mt19937 rng(4);
@@ -343,7 +359,7 @@ TEST(Recorder, RotatesBySizeAtRecordBoundariesEachFileWithItsHeader) {
     MemSink sink;
     hal::SimClock meter;
     Recorder& r = recorder();
-    RecorderSettings s;
+    RecorderSettings s = every_drain();
     s.file_bytes = 150 << 10;
     ASSERT_TRUE(start(r, sink, meter, s));
     std::mt19937 rng(5);
@@ -388,12 +404,38 @@ TEST(Recorder, RotatesBySizeAtRecordBoundariesEachFileWithItsHeader) {
     EXPECT_EQ(k, sent.size());
 }
 
+TEST(Recorder, FlushEveryBatchesTheWrites) {
+    MemSink sink;
+    hal::SimClock meter;
+    Recorder& r = recorder();
+    RecorderSettings s;
+    s.flush_every = 4;
+    s.flush_bytes = 20000;
+    ASSERT_TRUE(start(r, sink, meter, s));
+    std::mt19937 rng(6);
+    for (std::uint64_t c = 0; c < 40; ++c) {
+        const Appended a = make_record(rng, RecordType::cycle, c);
+        r.append(a.type, a.payload.data(), a.payload.size());
+        r.drain(1000000);
+        EXPECT_EQ(r.used(), (c + 1) % 4 == 0 ? 0u : ((c + 1) % 4) * (sizeof(RecordHeader) + sizeof(CycleRecord))) << c;
+    }
+    EXPECT_EQ(sink.calls, 11);  // every 4th drain: the file header and the ring the first time, then the ring
+    // flush_bytes waiting go out at once.
+    const Appended f = make_record(rng, RecordType::frame, 40, 64, 64);  // 12 KiB
+    r.append(f.type, f.payload.data(), f.payload.size());
+    r.drain(1000000);
+    EXPECT_GT(r.used(), 0u);
+    r.append(f.type, f.payload.data(), f.payload.size());
+    r.drain(1000000);
+    EXPECT_EQ(r.used(), 0u);
+}
+
 TEST(Recorder, RefusesSettingsItCannotHonour) {
     MemSink sink;
     hal::SimClock meter;
     Recorder& r = recorder();
     char err[256];
-    RecorderSettings s;
+    RecorderSettings s = every_drain();
     s.ring_bytes = Recorder::kRingCapacity + 1;
     EXPECT_FALSE(r.init(s, test_header(), kConfig, 10, sink, meter, err, sizeof err));
     EXPECT_NE(std::string(err).find("ring"), std::string::npos);
