@@ -67,6 +67,24 @@ double front_wall_distance(const hal::sim::WorldConfig& w, const hal::sim::Pose2
     return d;
 }
 
+// The field's ground truth after cycle c, into the flight recorder's log (experiments --record).
+void record_truth(Firmware& firmware, std::uint64_t c, const hal::sim::TrueState& t) {
+    hal::log::TruthRecord r{};
+    r.cycle = c;
+    r.t_us = t.t_us;
+    r.robot_x_cm = t.robot.x_cm;
+    r.robot_y_cm = t.robot.y_cm;
+    r.robot_theta_rad = t.robot.theta_rad;
+    r.ball_x_cm = t.ball_x_cm;
+    r.ball_y_cm = t.ball_y_cm;
+    r.goals = t.goals;
+    r.ball_held = t.ball_held;
+    r.ball_in_play = t.ball_in_play;
+    r.blocked = t.blocked;
+    r.stuck = t.stuck;
+    firmware.recorder().record_truth(r);
+}
+
 }  // namespace
 
 void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) {
@@ -82,6 +100,10 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
     if (spec.read_noise_dn >= 0) cfg.sim.camera.read_noise_dn = spec.read_noise_dn;
     if (spec.latency_us >= 0) cfg.sim.camera.latency_us = spec.latency_us;
     if (spec.render_scale > 0) cfg.sim.camera.render_scale = spec.render_scale;
+    if (spec.record_dir) {
+        cfg.recorder.enabled = true;
+        cfg.recorder.dir = spec.record_dir;
+    }
     cfg.apply_camera_model();
 
     hal::sim::InitialPoses poses;
@@ -121,6 +143,7 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
     for (std::uint64_t c = 0; c < max_cycles; ++c) {
         firmware.run_cycle();
         const hal::sim::TrueState& t = world.truth();
+        if (spec.record_dir) record_truth(firmware, c, t);
         const behaviors::Behaviour active = firmware.blackboard().command.active;
         out.behaviour_s[static_cast<int>(active)] += period_s;
         out.cycles = c + 1;

@@ -23,6 +23,7 @@ struct TrialSpec {
     std::int64_t timeout_us = 120000000;
     int render_scale = 0;             // simulated camera's rays per pixel block; 0 keeps the config's
     bool trace = false;               // one line per cycle on stderr (truth, percept, command)
+    const char* record_dir = nullptr; // flight recorder on, log in this directory, the truth in it
 };
 
 struct PathPoint {

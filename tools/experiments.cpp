@@ -45,6 +45,7 @@ struct Options {
     int only = 0;        // run just this trial of the set (1-based)
     bool trace = false;
     bool touches = false;  // list every lost avoiding situation (where and doing what)
+    const char* record = nullptr;  // flight-recorder log directory (with --only)
 };
 
 void usage(std::FILE* f) {
@@ -62,7 +63,9 @@ void usage(std::FILE* f) {
                  "  --only K        run only trial K of the set (same seed as in the whole set)\n"
                  "  --trace         one line per cycle on stderr: truth, percept, command (use with --only)\n"
                  "  --touches       list every avoiding situation lost: time, the part that touched, the\n"
-                 "                  winning behaviour and its command, the robot's pose\n");
+                 "                  winning behaviour and its command, the robot's pose\n"
+                 "  --record DIR    with --only K: the flight recorder's log of that trial in DIR, the\n"
+                 "                  ground truth in it each cycle (read it with logtool, docs/recorder.md)\n");
 }
 
 // splitmix64: a small, well-mixed deterministic source for the random configurations.
@@ -93,6 +96,7 @@ std::vector<fw::TrialSpec> make_specs(const Options& o) {
         t.read_noise_dn = o.noise;
         t.latency_us = o.latency_ms >= 0 ? static_cast<std::int64_t>(o.latency_ms * 1000) : -1;
         t.trace = o.trace;
+        t.record_dir = o.record;
         t.render_scale = o.render_scale;
         if (o.only == 0 || o.only == i + 1) v.push_back(t);
     }
@@ -218,7 +222,7 @@ int main(int argc, char** argv) {
                            {"jobs", required_argument, nullptr, 'j'},  {"config", required_argument, nullptr, 'c'},
                            {"out", required_argument, nullptr, 'o'},   {"no-pictures", no_argument, nullptr, 'P'},
                            {"no-progress", no_argument, nullptr, 'Q'},
-                           {"only", required_argument, nullptr, 'O'},  {"render-scale", required_argument, nullptr, 'R'},  {"trace", no_argument, nullptr, 'T'}, {"touches", no_argument, nullptr, 'W'}, {"help", no_argument, nullptr, 'h'},
+                           {"only", required_argument, nullptr, 'O'},  {"render-scale", required_argument, nullptr, 'R'},  {"trace", no_argument, nullptr, 'T'}, {"touches", no_argument, nullptr, 'W'}, {"record", required_argument, nullptr, 'D'}, {"help", no_argument, nullptr, 'h'},
                            {nullptr, 0, nullptr, 0}};
     int c;
     while ((c = getopt_long(argc, argv, "j:h", opts, nullptr)) != -1) {
@@ -258,6 +262,7 @@ int main(int argc, char** argv) {
                 break;
             case 'T': o.trace = true; break;
             case 'W': o.touches = true; break;
+            case 'D': o.record = optarg; break;
             case 'R':
                 o.render_scale = static_cast<int>(std::strtol(optarg, &end, 10));
                 if (*end || (o.render_scale != 1 && o.render_scale != 2)) { std::fprintf(stderr, "experiments: --render-scale \"%s\": need 1 or 2\n", optarg); return 2; }
@@ -265,6 +270,10 @@ int main(int argc, char** argv) {
             case 'h': usage(stdout); return 0;
             default: usage(stderr); return 2;
         }
+    }
+    if (o.record && o.only == 0) {
+        std::fprintf(stderr, "experiments: --record needs --only K (one trial's log)\n");
+        return 2;
     }
     fw::Config cfg;
     std::string err;
