@@ -7,7 +7,8 @@
 //   bench: recorder.share_of_loop_pct                   cycle_us over the loop's work (goal < 2 %)
 //   bench: recorder.frame_every_cycle_us                the same with a frame every cycle
 //   bench: recorder.no_frames_cycle_us                  ...and with no frames (frame_every 0)
-// Each figure is the median over rounds of the round's mean (less its top 1 %: preemptions). Google Benchmark is not used: the
+// Each figure is the median over pairs of rounds of the round's mean (less its top 1 %:
+// preemptions); the ratio and the share are taken within each pair. Google Benchmark is not used: the
 // unit of work is a firmware cycle, whose parts the executive times itself.
 #include <unistd.h>
 
@@ -95,33 +96,40 @@ int main() {
     fw::Config noframes = on;
     noframes.recorder.frame_every = 0;
 
-    constexpr int kRounds = 9, kCycles = 340;  // 340 = 20 frames at frame_every 17
-    std::vector<double> tel_off, tel_on, tel_every, tel_noframes, work_off, work_on;
+    // Short rounds, off and on back to back: the machine's load changes over seconds, so a pair
+    // sees the same machine; the ratio is taken per pair, then the median over the pairs.
+    constexpr int kRounds = 31, kCycles = 170;  // 170 = 10 frames at frame_every 17
+    std::vector<double> tel_off, tel_on, tel_every, tel_noframes, work_off, work_on, ratio, share;
     for (int r = 0; r < kRounds; ++r) {
         Round a, b, c, d;
-        if (!run_round(rig, off, kCycles, a) || !run_round(rig, on, kCycles, b) || !run_round(rig, every, kCycles, c) ||
-            !run_round(rig, noframes, kCycles, d))
+        // Alternate which goes first, so neither always runs on a cache the other warmed.
+        const bool on_first = r % 2;
+        if ((on_first && !run_round(rig, on, kCycles, b)) || !run_round(rig, off, kCycles, a) ||
+            (!on_first && !run_round(rig, on, kCycles, b)))
             return 2;
-        tel_noframes.push_back(d.telemetry_us);
+        if (r % 3 == 0) {  // the variants, on a third of the rounds
+            if (!run_round(rig, every, kCycles, c) || !run_round(rig, noframes, kCycles, d)) return 2;
+            tel_every.push_back(c.telemetry_us);
+            tel_noframes.push_back(d.telemetry_us);
+        }
         tel_off.push_back(a.telemetry_us);
         work_off.push_back(a.work_us);
         tel_on.push_back(b.telemetry_us);
         work_on.push_back(b.work_us);
-        tel_every.push_back(c.telemetry_us);
+        ratio.push_back(b.work_us / a.work_us);
+        share.push_back(100.0 * (b.telemetry_us - a.telemetry_us) / a.work_us);
         // The logs are not kept: rounds would fill the disk's cache with them.
         for (const std::string& f : logtest::ScratchDir::list(on.recorder.dir)) std::remove(f.c_str());
     }
-    const double cycle_us = median(tel_on), loop_off = median(work_off), loop_on = median(work_on);
-    std::printf("recorder bench: %d rounds x %d cycles each of off / on / frame every cycle / no frames, medians of round means\n",
-                kRounds, kCycles);
+    std::printf("recorder bench: %d pairs of rounds (%d cycles) off / on, medians over the pairs\n", kRounds, kCycles);
     std::printf("bench: recorder.telemetry_off_us %.2f us\n", median(tel_off));
-    std::printf("bench: recorder.cycle_us %.2f us\n", cycle_us);
+    std::printf("bench: recorder.cycle_us %.2f us\n", median(tel_on));
     std::printf("bench: recorder.frame_every_cycle_us %.2f us\n", median(tel_every));
     std::printf("bench: recorder.no_frames_cycle_us %.2f us\n", median(tel_noframes));
-    std::printf("bench: recorder.loop_off_us %.1f us\n", loop_off);
-    std::printf("bench: recorder.loop_on_us %.1f us\n", loop_on);
-    std::printf("bench: recorder.loop_on_over_off %.3f x\n", loop_on / loop_off);
-    std::printf("bench: recorder.share_of_loop_pct %.2f %%\n", 100.0 * (cycle_us - median(tel_off)) / loop_off);
+    std::printf("bench: recorder.loop_off_us %.1f us\n", median(work_off));
+    std::printf("bench: recorder.loop_on_us %.1f us\n", median(work_on));
+    std::printf("bench: recorder.loop_on_over_off %.3f x\n", median(ratio));
+    std::printf("bench: recorder.share_of_loop_pct %.2f %%\n", median(share));
     rmdir(on.recorder.dir.c_str());
     return 0;
 }

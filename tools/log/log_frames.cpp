@@ -87,9 +87,10 @@ cv::Mat frame_picture(const FrameRecord& f, const std::uint8_t* rgb, const Cycle
                       c->goal.bearing_deg, c->goal.distance_cm, c->line_features.line_seen ? "+" : "-");
         text(out, line, 6, big.rows + 58);
     }
-    text(out, "camera + recorded objects", 6, 16);
-    text(out, pipeline ? "perception (recomputed with the log's config)" : "perception: config not readable",
-         big.cols + 14, 16);
+    text(out, "left: the camera, the recorded objects", big.cols + 14, big.rows + 18);
+    text(out, pipeline ? "right: the perception image (recomputed with" : "right: no perception image (the log's",
+         big.cols + 14, big.rows + 38);
+    text(out, pipeline ? "the log's own configuration)" : "configuration does not load here)", big.cols + 14, big.rows + 58);
     return out;
 }
 
