@@ -2,6 +2,11 @@
 # The version the log's file header carries: `git describe` of the checkout when there is one.
 SOCCER_VERSION := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
 $(BUILD)/obj/firmware/recorder.o: CPPFLAGS += -DSOCCER_VERSION='"$(SOCCER_VERSION)"'
+# Rebuilt when the version changes: a stamp file rewritten only then.
+SOCCER_VERSION_STAMP := $(BUILD)/soccer-version
+$(shell mkdir -p $(BUILD) && (echo '$(SOCCER_VERSION)' | cmp -s - $(SOCCER_VERSION_STAMP) || \
+        echo '$(SOCCER_VERSION)' > $(SOCCER_VERSION_STAMP)))
+$(BUILD)/obj/firmware/recorder.o: $(SOCCER_VERSION_STAMP)
 
 # The figures of docs/recorder.md, from one recorded trial of the simulated field.
 .PHONY: recorder-figures

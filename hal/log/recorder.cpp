@@ -321,9 +321,13 @@ void Recorder::close(std::uint64_t cycles, Micros timeout_us) {
         return;
     }
     const Micros t0 = meter_->now_us();
-    while (active_ && pending() && meter_->now_us() - t0 < timeout_us) {
+    int stalls = 0;  // drains in a row that wrote nothing (a sink that takes nothing at all)
+    while (active_ && pending() && meter_->now_us() - t0 < timeout_us && stalls < 1000) {
         blocked_drains_ = kForceAfterBlockedDrains;  // shutting down: waiting is allowed now
+        idle_drains_ = set_.flush_every;
+        const std::uint64_t before = counts_.bytes_written;
         drain(timeout_us);
+        stalls = counts_.bytes_written == before ? stalls + 1 : 0;
     }
     if (active_ && !pending()) {
         stage_end(kEndClosed, file_records_, cycles);
