@@ -52,6 +52,68 @@ LogSighting to_log(const behaviors::Sighting& s) {
     return l;
 }
 
+void put_percept(CycleRecord& c, const vision::Percept& p) {
+    c.ball = to_log(p.ball);
+    c.goal = to_log(p.goal);
+    c.line = to_log(p.line);
+    const vision::LineFeatures& f = p.line_features;
+    c.line_features = LogLineFeatures{f.roundness, f.compactness, f.convexity, f.phi,    f.cont_length, f.mean_length,
+                                      f.sr_row2,   f.sr_col2,     f.ic_row,    f.ic_col, f.ic_radius,   p.line_seen,
+                                      {}};
+    c.run_overflows = p.run_overflows;
+    c.region_overflows = p.region_overflows;
+}
+
+void put_control(CycleRecord& c, const Blackboard& bb) {
+    const behaviors::Memory& m = bb.controller.memory();
+    c.memory.ball = to_log(m.ball);
+    c.memory.goal = to_log(m.goal);
+    c.memory.wall_last_seen_us = m.wall.last_seen_us;
+    c.memory.wall_tilt_deg = m.wall.tilt_deg;
+    c.memory.wall_bottom_row = m.wall.bottom_row;
+    c.memory.wall_bearing_deg = m.wall.bearing_deg;
+    c.memory.wall_seen_now = m.wall.seen_now;
+    c.memory.wall_bearing_known = m.wall.bearing_known;
+    c.memory.ball_held = m.ball_held;
+    c.memory.held_since_us = m.held_since_us;
+    c.memory.held_last_us = m.held_last_us;
+
+    const behaviors::ArbiterReport& a = bb.controller.report();
+    c.arbiter.t_us = a.t_us;
+    c.arbiter.winner = static_cast<std::uint8_t>(a.winner);
+    c.arbiter.active = a.active;
+    c.arbiter.inhibited = a.inhibited;
+    c.arbiter.suppressed = a.suppressed;
+    c.arbiter.tree_class = a.tree_class;
+    c.arbiter.via = a.via;
+    c.arbiter.flags = static_cast<std::uint8_t>((a.shot_long ? kArbShotLong : 0) | (a.stall_escape ? kArbStallEscape : 0) |
+                                                (a.guarded ? kArbGuarded : 0) | (a.filtered ? kArbFiltered : 0));
+    c.arbiter.clearance_cm = a.clearance_cm;
+
+    c.command.t_us = bb.command.t_us;
+    c.command.trans_mm_s = bb.command.trans_mm_s;
+    c.command.rot_deg_s = bb.command.rot_deg_s;
+    c.command.sent_trans_mm_s = bb.sent.trans_mm_s;
+    c.command.sent_rot_deg_s = bb.sent.rot_deg_s;
+    c.command.active = static_cast<std::uint8_t>(bb.command.active);
+}
+
+void put_base(CycleRecord& c, const Blackboard& bb) {
+    const hal::BaseState& b = bb.base_state;
+    c.base.t_us = b.t_us;
+    c.base.x_mm = b.x_mm;
+    c.base.y_mm = b.y_mm;
+    c.base.theta_rad = b.theta_rad;
+    c.base.left_mm_s = b.left_mm_s;
+    c.base.right_mm_s = b.right_mm_s;
+    c.base.battery_v = b.battery_v;
+    c.base.flags = static_cast<std::uint8_t>((b.left_stall ? kBaseLeftStall : 0) | (b.right_stall ? kBaseRightStall : 0) |
+                                             (b.motors_enabled ? kBaseMotorsEnabled : 0) | (b.link_ok ? kBaseLinkOk : 0));
+    c.base.front_bumpers = b.front_bumpers;
+    c.base.rear_bumpers = b.rear_bumpers;
+    c.base.status = static_cast<std::uint8_t>(bb.base_status);
+}
+
 // The whole configuration as the INI text --print-config writes (it loads back).
 std::string config_as_text(const Config& cfg) {
     char* buf = nullptr;
@@ -140,62 +202,9 @@ void FlightRecorder::fill_cycle(const Blackboard& bb) {
     last_safe_states_ = ls.safe_states;
     last_misses_ = ls.deadline_misses;
 
-    const vision::Percept& p = bb.percept;
-    c.ball = to_log(p.ball);
-    c.goal = to_log(p.goal);
-    c.line = to_log(p.line);
-    const vision::LineFeatures& f = p.line_features;
-    c.line_features = LogLineFeatures{f.roundness, f.compactness, f.convexity, f.phi,    f.cont_length, f.mean_length,
-                                      f.sr_row2,   f.sr_col2,     f.ic_row,    f.ic_col, f.ic_radius,   p.line_seen,
-                                      {}};
-    c.run_overflows = p.run_overflows;
-    c.region_overflows = p.region_overflows;
-
-    const behaviors::Memory& m = bb.controller.memory();
-    c.memory.ball = to_log(m.ball);
-    c.memory.goal = to_log(m.goal);
-    c.memory.wall_last_seen_us = m.wall.last_seen_us;
-    c.memory.wall_tilt_deg = m.wall.tilt_deg;
-    c.memory.wall_bottom_row = m.wall.bottom_row;
-    c.memory.wall_bearing_deg = m.wall.bearing_deg;
-    c.memory.wall_seen_now = m.wall.seen_now;
-    c.memory.wall_bearing_known = m.wall.bearing_known;
-    c.memory.ball_held = m.ball_held;
-    c.memory.held_since_us = m.held_since_us;
-    c.memory.held_last_us = m.held_last_us;
-
-    const behaviors::ArbiterReport& a = bb.controller.report();
-    c.arbiter.t_us = a.t_us;
-    c.arbiter.winner = static_cast<std::uint8_t>(a.winner);
-    c.arbiter.active = a.active;
-    c.arbiter.inhibited = a.inhibited;
-    c.arbiter.suppressed = a.suppressed;
-    c.arbiter.tree_class = a.tree_class;
-    c.arbiter.via = a.via;
-    c.arbiter.flags = static_cast<std::uint8_t>((a.shot_long ? kArbShotLong : 0) | (a.stall_escape ? kArbStallEscape : 0) |
-                                                (a.guarded ? kArbGuarded : 0) | (a.filtered ? kArbFiltered : 0));
-    c.arbiter.clearance_cm = a.clearance_cm;
-
-    c.command.t_us = bb.command.t_us;
-    c.command.trans_mm_s = bb.command.trans_mm_s;
-    c.command.rot_deg_s = bb.command.rot_deg_s;
-    c.command.sent_trans_mm_s = bb.sent.trans_mm_s;
-    c.command.sent_rot_deg_s = bb.sent.rot_deg_s;
-    c.command.active = static_cast<std::uint8_t>(bb.command.active);
-
-    const hal::BaseState& b = bb.base_state;
-    c.base.t_us = b.t_us;
-    c.base.x_mm = b.x_mm;
-    c.base.y_mm = b.y_mm;
-    c.base.theta_rad = b.theta_rad;
-    c.base.left_mm_s = b.left_mm_s;
-    c.base.right_mm_s = b.right_mm_s;
-    c.base.battery_v = b.battery_v;
-    c.base.flags = static_cast<std::uint8_t>((b.left_stall ? kBaseLeftStall : 0) | (b.right_stall ? kBaseRightStall : 0) |
-                                             (b.motors_enabled ? kBaseMotorsEnabled : 0) | (b.link_ok ? kBaseLinkOk : 0));
-    c.base.front_bumpers = b.front_bumpers;
-    c.base.rear_bumpers = b.rear_bumpers;
-    c.base.status = static_cast<std::uint8_t>(bb.base_status);
+    put_percept(c, bb.percept);
+    put_control(c, bb);
+    put_base(c, bb);
 
     c.safe_states = ls.safe_states;
     c.deadline_misses = ls.deadline_misses;
