@@ -51,7 +51,7 @@ TEST(CrashSafety, KillDashNineAtRandomPointsLeavesEveryWrittenRecordReadable) {
     ASSERT_EQ(access(soccer_path().c_str(), X_OK), 0) << soccer_path() << " not built";
     constexpr int kKills = 24;
     std::mt19937 rng(20261219);
-    int torn_tails = 0, kills = 0, with_cycles = 0;
+    int torn_tails = 0, kills = 0, with_cycles = 0, rotated = 0;
     std::uint64_t records = 0;
     const auto t_start = std::chrono::steady_clock::now();
     for (int k = 0; k < kKills; ++k) {
@@ -60,14 +60,15 @@ TEST(CrashSafety, KillDashNineAtRandomPointsLeavesEveryWrittenRecordReadable) {
         logtest::ScratchDir dir;
         const std::string cfg = dir.path() + "/rec.ini";
         {
-            // A fast clock and a frame every cycle, drained 16 KiB a cycle: the disk always
-            // lags, so the kill lands between the writes of a record as often as not; files
-            // rotate every few hundred kilobytes, so it also lands around a rotation.
+            // 100 Hz and a frame every cycle, drained 24 KiB a cycle: the disk always lags, so
+            // the kill lands between the writes of a record as often as not; files rotate every
+            // 256 KiB, so it also lands around a rotation. (--realtime may get
+            // SCHED_FIFO as root: the loop sleeps most of each 10 ms period, even under ASan.)
             std::ofstream f(cfg);
-            f << "[loop]\nperiod_us = 2000\n[behaviors]\navoid_model = models/avoid-sim.j48\n"
+            f << "[loop]\nperiod_us = 10000\n[behaviors]\navoid_model = models/avoid-sim.j48\n"
               << "[sim]\nrender_scale = 2\n"
               << "[recorder]\nenabled = true\ndir = " << dir.path() << "/log\nframe_every = 1\n"
-              << "drain_bytes = 16384\nfile_bytes = 400000\n";
+              << "drain_bytes = 24576\nfile_bytes = 262144\n";
         }
         const pid_t pid = start(cfg);
         ASSERT_GT(pid, 0);
@@ -76,7 +77,7 @@ TEST(CrashSafety, KillDashNineAtRandomPointsLeavesEveryWrittenRecordReadable) {
         const std::string logdir = dir.path() + "/log";
         for (int w = 0; w < 400 && access(logdir.c_str(), F_OK) != 0; ++w)
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(0, 300000)(rng)));
+        std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(0, 400000)(rng)));
         ASSERT_EQ(kill(pid, SIGKILL), 0);
         int st = 0;
         ASSERT_EQ(waitpid(pid, &st, 0), pid);
@@ -93,6 +94,7 @@ TEST(CrashSafety, KillDashNineAtRandomPointsLeavesEveryWrittenRecordReadable) {
             std::sort(files.begin(), files.end());
         }
         ASSERT_FALSE(files.empty());
+        if (files.size() > 1) ++rotated;
         std::uint64_t last_cycle = 0;
         bool any_cycle = false;
         for (std::size_t i = 0; i < files.size(); ++i) {
@@ -136,9 +138,9 @@ TEST(CrashSafety, KillDashNineAtRandomPointsLeavesEveryWrittenRecordReadable) {
     EXPECT_GE(with_cycles, kills / 2);  // a kill in the first header leaves no cycle: fine, but not mostly
     // The disk lags on purpose: most kills leave a record half written, and each was caught.
     EXPECT_GE(torn_tails, 1);
-    std::printf("crash safety: %d kills (%d after cycles were recorded), %d torn tails detected and skipped, "
-                "%llu intact records read\n",
-                kills, with_cycles, torn_tails, static_cast<unsigned long long>(records));
+    std::printf("crash safety: %d kills (%d after cycles were recorded, %d after a rotation), %d torn tails detected "
+                "and skipped, %llu intact records read\n",
+                kills, with_cycles, rotated, torn_tails, static_cast<unsigned long long>(records));
 }
 
 }  // namespace
