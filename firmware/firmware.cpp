@@ -45,6 +45,11 @@ bool Firmware::attach(hal::Clock& schedule, hal::Clock& meter, hal::FrameSource&
     bb_.base_state = hal::BaseState{};  // a re-init must not see the last run's odometry
     bb_.faults = FaultCounts{};
     bb_.telemetry = Telemetry{};
+    bb_.telemetry.every = cfg_.loop.telemetry_every;
+    bb_.capture_status = hal::CaptureStatus::ok;
+    bb_.base_status = hal::BaseStatus::ok;
+    bb_.recorder = nullptr;
+    recorder_.close();  // a re-init ends the last run's log
 
     if (ex_) ex_->~Executive<Blackboard>();
     ex_ = new (ex_storage_) Executive<Blackboard>(kCycle, kCycleStages, cfg_.loop.period_us, schedule, meter,
@@ -52,6 +57,11 @@ bool Firmware::attach(hal::Clock& schedule, hal::Clock& meter, hal::FrameSource&
     if (!ex_->valid()) {
         error = "invalid cycle table or period";
         return false;
+    }
+    bb_.executive = ex_;
+    if (cfg_.recorder.enabled) {
+        if (!recorder_.init(cfg_, *ex_, kCycle, kCycleStages, schedule, meter, error)) return false;
+        bb_.recorder = &recorder_;
     }
     return true;
 }
@@ -63,6 +73,7 @@ void Firmware::stop() {
         ex_->enter_safe_state(bb_);
     else
         safe_state(bb_);
+    recorder_.close();
 }
 
 }  // namespace fw

@@ -3,5 +3,5 @@
 #include "version.h"  // generated into build/<arch>/gen/ by mk/version.mk
 
 namespace fw {
-const char* firmware_version() { return SOCCER_VERSION; }
+const char* firmware_version() { return "soccer 1 (git " SOCCER_VERSION ")"; }
 }  // namespace fw

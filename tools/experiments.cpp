@@ -49,6 +49,7 @@ struct Options {
     int shard_k = 0, shard_n = 1;  // --shard K/N: only the trials at 0-based positions i with i % N == K
     const char* results = nullptr;  // --results FILE: one row per trial
     expt::Format results_format = expt::Format::csv;
+    const char* record = nullptr;  // flight-recorder log directory (with --only)
 };
 
 void usage(std::FILE* f) {
@@ -67,6 +68,8 @@ void usage(std::FILE* f) {
                  "  --trace         one line per cycle on stderr: truth, percept, command (use with --only)\n"
                  "  --touches       list every avoiding situation lost: time, the part that touched, the\n"
                  "                  winning behaviour and its command, the robot's pose\n"
+                 "  --record DIR    with --only K: the flight recorder's log of that trial in DIR, the\n"
+                 "                  ground truth in it each cycle (read it with logtool, docs/recorder.md)\n"
                  "  --shard K/N     run only trials 1+K, 1+K+N, 1+K+2N, ... (0 <= K < N), each exactly as in\n"
                  "                  the whole run; merge the shards' --results files with `experiments report`\n"
                  "  --results FILE  write one row per trial to FILE (CSV with a header row)\n"
@@ -104,6 +107,7 @@ std::vector<fw::TrialSpec> make_specs(const Options& o) {
         t.read_noise_dn = o.noise;
         t.latency_us = o.latency_ms >= 0 ? static_cast<std::int64_t>(o.latency_ms * 1000) : -1;
         t.trace = o.trace;
+        t.record_dir = o.record;
         t.render_scale = o.render_scale;
         if ((o.only == 0 || o.only == i + 1) && i % o.shard_n == o.shard_k) v.push_back(t);
     }
@@ -189,7 +193,7 @@ int run_main(int argc, char** argv) {
                            {"jobs", required_argument, nullptr, 'j'},  {"config", required_argument, nullptr, 'c'},
                            {"out", required_argument, nullptr, 'o'},   {"no-pictures", no_argument, nullptr, 'P'},
                            {"no-progress", no_argument, nullptr, 'Q'},
-                           {"only", required_argument, nullptr, 'O'},  {"render-scale", required_argument, nullptr, 'R'},  {"trace", no_argument, nullptr, 'T'}, {"touches", no_argument, nullptr, 'W'}, {"help", no_argument, nullptr, 'h'},
+                           {"only", required_argument, nullptr, 'O'},  {"render-scale", required_argument, nullptr, 'R'},  {"trace", no_argument, nullptr, 'T'}, {"touches", no_argument, nullptr, 'W'}, {"record", required_argument, nullptr, 'D'}, {"help", no_argument, nullptr, 'h'},
                            {"shard", required_argument, nullptr, 'S'}, {"results", required_argument, nullptr, 'F'},
                            {"results-format", required_argument, nullptr, 'X'},
                            {nullptr, 0, nullptr, 0}};
@@ -231,6 +235,7 @@ int run_main(int argc, char** argv) {
                 break;
             case 'T': o.trace = true; break;
             case 'W': o.touches = true; break;
+            case 'D': o.record = optarg; break;
             case 'R':
                 o.render_scale = static_cast<int>(std::strtol(optarg, &end, 10));
                 if (*end || (o.render_scale != 1 && o.render_scale != 2)) { std::fprintf(stderr, "experiments: --render-scale \"%s\": need 1 or 2\n", optarg); return 2; }
@@ -253,6 +258,10 @@ int run_main(int argc, char** argv) {
             case 'h': usage(stdout); return 0;
             default: usage(stderr); return 2;
         }
+    }
+    if (o.record && o.only == 0) {
+        std::fprintf(stderr, "experiments: --record needs --only K (one trial's log)\n");
+        return 2;
     }
     fw::Config cfg;
     std::string err;
