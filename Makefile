@@ -49,12 +49,13 @@ endif
 
 # ---- modules: one static library per room --------------------------------------------------------
 # Order matters for static linking: a library comes before what it uses.
-MODULES := firmware hal_hil hal_p2os hal_sim hal_v4l2 hal behaviors vision
+MODULES := firmware hal_hil hal_p2os hal_sim hal_v4l2 hal_replay hal behaviors vision
 SRC_firmware  := $(filter-out firmware/main.cpp,$(wildcard firmware/*.cpp))
 SRC_hal_hil   := $(wildcard hal/hil/*.cpp)
 SRC_hal_p2os  := $(wildcard hal/p2os/*.cpp)
 SRC_hal_sim   := $(wildcard hal/sim/*.cpp)
 SRC_hal_v4l2  := $(wildcard hal/v4l2/*.cpp)
+SRC_hal_replay := $(wildcard hal/replay/*.cpp)
 SRC_hal       := $(wildcard hal/*.cpp)
 SRC_behaviors := $(wildcard behaviors/*.cpp)
 SRC_vision    := $(wildcard vision/*.cpp)

@@ -46,8 +46,8 @@ const Key kKeys[] = {
     BOOL("loop", "realtime", loop.realtime, "true: real monotonic clock; false: simulated clock"),
     I64("loop", "telemetry_every", loop.telemetry_every, 1, 100000, "telemetry stage rate divider"),
     // [camera] frame source and the camera's model and mount
-    CHOICE("camera", "source", camera.source, "sim|sim-odometry|v4l2",
-           "frame source: simulated field, field rendered from the real base's odometry, or a V4L2 grabber"),
+    CHOICE("camera", "source", camera.source, "sim|sim-odometry|v4l2|replay:PATH",
+           "frame source: simulated field, field rendered from the real base's odometry, a V4L2 grabber, or recorded frames"),
     TEXT("camera", "device", camera.device, "v4l2: the capture device"),
     I32("camera", "input", camera.input, -1, 63, "v4l2: grabber input index, -1 = leave"),
     CHOICE("camera", "standard", camera.standard, "none|ntsc|pal", "v4l2: TV standard of an analog grabber"),
@@ -68,7 +68,7 @@ const Key kKeys[] = {
     F64("camera", "ball_y_cm", camera.ball_y_cm, -60, 60, "sim-odometry: virtual ball at rest, y"),
     // [robot] the base
     TEXT("robot", "port", robot.port,
-         "sim, emulator (real driver, in-process emulator on a pty), or the Pioneer's serial device, e.g. /dev/ttyS0"),
+         "sim, emulator (real driver, in-process emulator on a pty), none (no base), or the Pioneer's serial device, e.g. /dev/ttyS0"),
     I64("robot", "baud", robot.baud, 9600, 115200, "9600, 19200, 38400, 57600 or 115200"),
     I64("robot", "link_timeout_us", robot.link_timeout_us, 100000, 10000000, "no SIP this long: safe state"),
     BOOL("robot", "use_vel2", robot.use_vel2, "VEL2 wheel speeds instead of VEL + RVEL"),
@@ -417,6 +417,21 @@ bool set_value(Parse& p, const Key& k, const char* value) {
 
 int on_key(void* user, const char* section, const char* name, const char* value) {
     Parse& p = *static_cast<Parse*>(user);
+    // [camera] source=replay:PATH is source=replay plus replay_path=PATH in one value.
+    if (std::strcmp(section, "camera") == 0 && std::strcmp(name, "source") == 0 &&
+        std::strncmp(value, "replay:", 7) == 0) {
+        if (!p.seen.insert("camera.source").second) {
+            p.fail("[camera] source given twice");
+            return 0;
+        }
+        if (!value[7]) {
+            p.fail("[camera] source = \"replay:\": no path after replay:");
+            return 0;
+        }
+        p.cfg->camera.source = CameraSource::replay;
+        p.cfg->camera.replay_path = value + 7;
+        return 1;
+    }
     if (std::strcmp(section, "vision") == 0) {
         // The vision layer owns its keys (vision/config_text.hpp); this reader only routes them.
         if (!p.seen.insert(std::string("vision.") + name).second) {

@@ -22,7 +22,9 @@ struct LoopConfig {
 // sim: the simulated field's camera (the simulated robot's view, or the emulated robot's with
 // [robot] port=emulator). sim_odometry: hardware in the loop, the field rendered from the serial
 // base's odometry placed at the start pose below, with a virtual ball (hal/hil/).
-enum class CameraSource : std::int32_t { sim = 0, sim_odometry = 1, v4l2 = 2 };
+// replay: recorded frames (hal/replay: a directory of PPM files, PNG and video in a development
+// build, a recorder log), written source=replay:PATH.
+enum class CameraSource : std::int32_t { sim = 0, sim_odometry = 1, v4l2 = 2, replay = 3 };
 struct CameraConfig {
     CameraSource source = CameraSource::sim;
     vision::CameraModel model;
@@ -38,17 +40,20 @@ struct CameraConfig {
     // centre facing the goal, the ball 60 cm ahead.
     double start_x_cm = 0, start_y_cm = 0, start_theta_deg = 0;
     double ball_x_cm = 60, ball_y_cm = 0;
+    std::string replay_path;              // source=replay: what to play (docs/replay.md)
 };
 
 struct RobotConfig {
     // "sim"; "emulator" (the real serial driver against an in-process Pioneer emulator on a
-    // pty, rehearsal); or the serial device of the Pioneer (P2OS), e.g. /dev/ttyS0.
+    // pty, rehearsal); "none" (no base: commands kept, not sent); or the serial device of the
+    // Pioneer (P2OS), e.g. /dev/ttyS0.
     std::string port = "sim";
     std::int64_t baud = 9600;
     std::int64_t link_timeout_us = 500000;  // no SIP for this long: safe state, reconnect
     bool use_vel2 = false;             // VEL2 wheel speeds instead of VEL + RVEL
     bool simulated() const { return port == "sim"; }
     bool emulated() const { return port == "emulator"; }
+    bool absent() const { return port == "none"; }
 };
 
 struct BehaviorsSection {

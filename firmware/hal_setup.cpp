@@ -26,6 +26,8 @@ void HalSet::clear() {
     camera_ = nullptr;
     base_ = nullptr;
     v4l2_.reset();
+    replay_.reset();
+    null_base_.reset();
     odo_camera_.reset();
     sim_base_.reset();
     sim_camera_.reset();
@@ -43,6 +45,11 @@ bool HalSet::init(const Config& cfg_in, hal::Micros now_us, std::string& error) 
     char buf[256];
     if (const char* e = hal::sim::check_config(cfg.sim, buf, sizeof buf)) {
         error = std::string("[sim]: ") + e;
+        return false;
+    }
+    if (cfg.camera.source == CameraSource::replay || cfg.robot.absent()) {
+        if (init_replay(cfg, now_us, error)) return true;
+        clear();
         return false;
     }
     const bool odometry_camera = cfg.camera.source == CameraSource::sim_odometry;

@@ -11,7 +11,9 @@
 #include "hal/hil/odometry_camera.hpp"
 #include "hal/hil/stepped_base.hpp"
 #include "hal/p2os/driver.hpp"
+#include "hal/null_base.hpp"
 #include "hal/p2os/emulator.hpp"
+#include "hal/replay/replay_source.hpp"
 #include "hal/robot_base.hpp"
 #include "hal/sim/sim_base.hpp"
 #include "hal/sim/sim_camera.hpp"
@@ -28,6 +30,8 @@ namespace fw {
 //                               from odometry + virtual ball: the HIL set-up rehearsed (real clock)
 //   /dev/...   x sim-odometry   real Pioneer on a bare floor (real clock)
 //   /dev/...   x v4l2           real Pioneer, real camera through the frame grabber: the robot
+//   sim | none x replay:PATH    recorded frames; the simulated base, or none (commands kept, not
+//                               sent; firmware/hal_replay.cpp)
 // Refused: v4l2 with a simulated or emulated base (the camera would not see that robot's field),
 // a real base with source=sim (the simulated robot's view is not the real robot's),
 // port=sim with sim-odometry, a serial base on the simulated clock, a device path that is absent.
@@ -45,6 +49,8 @@ public:
     hal::hil::SteppedBase* serial_base() { return stepped_.get(); }
     hal::hil::OdometryCamera* odometry_camera() { return odo_camera_.get(); }
     hal::v4l2::V4l2Camera* v4l2_camera() { return v4l2_.get(); }
+    hal::replay::ReplaySource* replay() { return replay_.get(); }  // source=replay only
+    hal::NullBase* null_base() { return null_base_.get(); }         // port=none only
     hal::Micros started_us() const { return started_us_; }  // now_us given to the last init()
     // Orderly exit: the P2OS driver's ENABLE 0 then CLOSE (polled, the emulator stepped, up to
     // timeout on clock).
@@ -55,6 +61,7 @@ public:
 
 private:
     bool init_serial(const Config& cfg, hal::Micros now_us, std::string& error);
+    bool init_replay(const Config& cfg, hal::Micros now_us, std::string& error);  // hal_replay.cpp
 
     // Built at start-up (init-time allocation); nothing here allocates once cycles run.
     // Declaration order is teardown order reversed: the driver goes before the emulator it talks to.
@@ -66,6 +73,8 @@ private:
     std::unique_ptr<hal::sim::SimBase> sim_base_;
     std::unique_ptr<hal::hil::OdometryCamera> odo_camera_;
     std::unique_ptr<hal::v4l2::V4l2Camera> v4l2_;
+    std::unique_ptr<hal::replay::ReplaySource> replay_;
+    std::unique_ptr<hal::NullBase> null_base_;
     hal::FrameSource* camera_ = nullptr;
     hal::RobotBase* base_ = nullptr;
     hal::Micros started_us_ = 0;

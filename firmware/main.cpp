@@ -127,6 +127,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     firmware.blackboard().telemetry.print = print_status;
+    if (hal::replay::ReplaySource* rp = hal_set.replay()) rp->set_end_flag(&g_stop);  // ends with the recording
     if (show_table) {
         std::printf("%-10s %9s %6s %-9s %-24s %s\n", "STAGE", "BUDGET_US", "EVERY", "REQUIRED", "INPUTS", "OUTPUTS");
         for (std::size_t i = 0; i < fw::kCycleStages; ++i) {
@@ -149,6 +150,18 @@ int main(int argc, char** argv) {
         char buf[512];
         std::printf("v4l2: %s\n", cam->format_counters(buf, sizeof buf));
     }
+    if (const hal::replay::ReplaySource* rp = hal_set.replay()) {
+        const hal::replay::ReplayCounters& c = rp->counters();
+        std::printf("replay: %s, delivered %llu, repeated %llu, skipped %llu, read errors %llu%s%s\n",
+                    rp->reader().describe().c_str(), static_cast<unsigned long long>(c.delivered),
+                    static_cast<unsigned long long>(c.repeated), static_cast<unsigned long long>(c.skipped),
+                    static_cast<unsigned long long>(c.read_errors), rp->reader().error()[0] ? ": " : "",
+                    rp->reader().error());
+    }
+    if (const hal::NullBase* nb = hal_set.null_base())
+        std::printf("base: none, commands %llu kept (not sent), %llu of them moving, last v=%d mm/s w=%d deg/s\n",
+                    static_cast<unsigned long long>(nb->commands()), static_cast<unsigned long long>(nb->moving()),
+                    nb->last().trans_mm_s, nb->last().rot_deg_s);
     if (const hal::p2os::P2osDriver* d = hal_set.p2os()) {
         const hal::p2os::DriverCounters& c = d->counters();
         std::printf("p2os: %s at %d baud, connects %llu, link losses %llu, sips %llu, bad checksums %llu, "
