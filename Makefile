@@ -36,7 +36,7 @@ CPPFLAGS := -I. -isystem /usr/include/eigen3 -MMD -MP
 CXXFLAGS := -std=c++17 $(OPT) -Wall -Wextra -Wshadow -Wno-psabi $(SANFLAGS)
 LDFLAGS  := $(SANFLAGS)
 OPENCV_CFLAGS := -isystem /usr/include/opencv4
-OPENCV_LIBS   := -lopencv_ml -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
+OPENCV_LIBS   := -lopencv_ml -lopencv_highgui -lopencv_videoio -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
 INIH_LIBS     := -linih
 GTEST_LIBS    := -lgtest_main -lgtest -lpthread
 BENCH_LIBS    := -lbenchmark -lpthread

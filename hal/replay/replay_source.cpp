@@ -4,7 +4,7 @@
 namespace hal::replay {
 
 ReplaySource::ReplaySource(std::unique_ptr<FrameReader> reader, Micros period_us)
-    : reader_(std::move(reader)), period_us_(period_us > 0 ? period_us : 58824) {}
+    : reader_(std::move(reader)), period_us_(period_us > 0 ? period_us : 58824), hold_us_(period_us_) {}
 
 bool ReplaySource::read_next() {
     have_next_ = reader_->next(next_);
@@ -36,13 +36,14 @@ CaptureStatus ReplaySource::capture(CameraFrame& out, Micros now_us) {
     bool advanced = false;
     while (have_next_ && key(next_) + offset_us_ <= now_us) {
         if (advanced) ++counters_.skipped;
+        if (have_cur_ && key(next_) > key(cur_)) hold_us_ = key(next_) - key(cur_);
         cur_ = next_;  // 57.6 KB copy, no allocation
         have_cur_ = advanced = true;
         read_next();
     }
     if (!have_cur_) return CaptureStatus::timeout;
-    if (!advanced && !have_next_ && cur_.index == last_index_) {
-        // The last frame was played and nothing follows: the recording is over.
+    if (!have_next_ && now_us - (key(cur_) + offset_us_) >= hold_us_) {
+        // The last frame has had its time and nothing follows: the recording is over.
         finished_ = true;
         if (end_flag_) *end_flag_ = 1;
         return CaptureStatus::device_lost;

@@ -46,6 +46,7 @@ private:
     bool key_cycle_ = false;     // paced by the recording's cycle times (else one a cycle)
     Micros offset_us_ = 0;       // firmware time = recording's pacing time + offset
     Micros capture_offset_us_ = 0;  // ... and for its capture times
+    Micros hold_us_ = 0;         // the recording's frame spacing: how long the last one stays
     std::uint32_t sequence_ = 0;
     std::int64_t last_index_ = -1;
     volatile std::sig_atomic_t* end_flag_ = nullptr;
