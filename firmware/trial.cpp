@@ -93,7 +93,9 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
     hal::MonotonicClock meter;
     std::string err;
     if (!hal_set.init(cfg, clock.now_us(), err) ||
-        !firmware.init(cfg, clock, meter, hal_set.camera(), hal_set.base(), err)) {
+        !firmware.init(cfg, clock, meter,
+                       spec.camera_hook ? *spec.camera_hook(hal_set.camera(), spec.camera_ctx) : hal_set.camera(),
+                       hal_set.base(), err)) {
         std::snprintf(out.error, sizeof out.error, "%s", err.c_str());
         return;
     }

@@ -6,6 +6,7 @@
 
 #include "behaviors/motion.hpp"
 #include "firmware/config.hpp"
+#include "hal/frame_source.hpp"
 #include "hal/sim/cells.hpp"
 
 namespace fw {
@@ -23,6 +24,11 @@ struct TrialSpec {
     std::int64_t timeout_us = 120000000;
     int render_scale = 0;             // simulated camera's rays per pixel block; 0 keeps the config's
     bool trace = false;               // one line per cycle on stderr (truth, percept, command)
+    // The firmware's camera in place of the simulated one, given the simulated camera (which
+    // still moves the field): e.g. its frames through the V4L2 grabber and a fake device
+    // (tests/v4l2, tools/sim_v4l2). Null: the simulated camera itself.
+    hal::FrameSource* (*camera_hook)(hal::FrameSource& sim_camera, void* ctx) = nullptr;
+    void* camera_ctx = nullptr;
 };
 
 struct PathPoint {

@@ -438,6 +438,10 @@ void FakeDriver::fill(std::uint8_t* dst, std::uint32_t n) const {
     for (int y = 0; y < h; ++y) {
         std::uint8_t* row = dst + static_cast<std::size_t>(y) * static_cast<std::size_t>(bpl);
         std::memset(row, 0xEE, static_cast<std::size_t>(bpl));  // padding must never be read
+        if (scene != nullptr) {
+            fill_scene_row(row, y);
+            continue;
+        }
         for (int x = 0; x < w; ++x) {
             if (fmt_.pixelformat == V4L2_PIX_FMT_YUYV) {
                 row[2 * x] = pattern_y(n, x, y);
@@ -450,6 +454,34 @@ void FakeDriver::fill(std::uint8_t* dst, std::uint32_t n) const {
                 row[3 * x + 2] = bgr ? c.r : c.b;
             }
         }
+    }
+}
+
+void FakeDriver::fill_scene_row(std::uint8_t* row, int y) const {
+    const int w = static_cast<int>(fmt_.width), h = static_cast<int>(fmt_.height);
+    const int sy = y * scene->height / h;
+    auto at = [&](int x) { return scene->at(x * scene->width / w, sy); };
+    if (fmt_.pixelformat == V4L2_PIX_FMT_YUYV) {
+        // BT.601 studio range, chroma of the pair's mean, as a grabber's encoder makes it.
+        auto luma = [](vision::Rgb8 c) {
+            return static_cast<std::uint8_t>(16 + (65.481 * c.r + 128.553 * c.g + 24.966 * c.b) / 255.0 + 0.5);
+        };
+        for (int x = 0; x + 1 < w; x += 2) {
+            const vision::Rgb8 a = at(x), b = at(x + 1);
+            const double r = (a.r + b.r) / 2.0, g = (a.g + b.g) / 2.0, bl = (a.b + b.b) / 2.0;
+            row[2 * x] = luma(a);
+            row[2 * x + 2] = luma(b);
+            row[2 * x + 1] = static_cast<std::uint8_t>(128 + (-37.797 * r - 74.203 * g + 112.0 * bl) / 255.0 + 0.5);
+            row[2 * x + 3] = static_cast<std::uint8_t>(128 + (112.0 * r - 93.786 * g - 18.214 * bl) / 255.0 + 0.5);
+        }
+        return;
+    }
+    const bool bgr = fmt_.pixelformat == V4L2_PIX_FMT_BGR24;
+    for (int x = 0; x < w; ++x) {
+        const vision::Rgb8 c = at(x);
+        row[3 * x] = bgr ? c.b : c.r;
+        row[3 * x + 1] = c.g;
+        row[3 * x + 2] = bgr ? c.r : c.b;
     }
 }
 

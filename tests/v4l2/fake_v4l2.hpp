@@ -1,7 +1,8 @@
 // In-process fake V4L2 capture driver behind the grabber's syscall seam: one device node that
 // follows the kernel's rules (S_FMT adjusts, EBUSY once buffers exist, EAGAIN when nothing is
 // done, POLLERR when not streaming, sequence numbers, monotonic timestamps, ENODEV/POLLHUP after
-// an unplug) plus scripted faults. Frames carry a known pattern so conversion can be checked.
+// an unplug) plus scripted faults. Frames carry a known pattern so conversion can be checked, or
+// a given picture (the simulated field's render: a whole trial through the real V4L2 path).
 #pragma once
 #include <linux/videodev2.h>
 
@@ -82,6 +83,9 @@ public:
     std::function<void()> on_poll;
     // Timestamps carry TIMESTAMP_MONOTONIC (false: TIMESTAMP_UNKNOWN).
     bool monotonic_stamps = true;
+    // When set, frames show this picture (e.g. the simulated field's camera render), scaled to
+    // the negotiated size (nearest pixel) and packed in its format, instead of the pattern.
+    const vision::CaptureImage* scene = nullptr;
 
     hal::Micros mono_us = 1'000'000'000;  // the kernel's CLOCK_MONOTONIC
 
@@ -122,6 +126,7 @@ private:
     bool take_fault(unsigned long request, int& err);
     void adjust(v4l2_pix_format& p) const;
     void fill(std::uint8_t* dst, std::uint32_t n) const;
+    void fill_scene_row(std::uint8_t* row, int y) const;
     int do_ioctl(unsigned long request, void* arg);
 
     DeviceConfig cfg_;
