@@ -4,3 +4,8 @@
 # runs it under Xvfb and reads the screen back with xwd (docs/replay.md).
 DEB_PACKAGES += xvfb xauth x11-apps
 # ==== end replay / viewer ========================================================================
+
+# The fake device's frame feed (FAKE_V4L2_FEED) is part of the shim.
+$(V4L2_SHIM): tools/v4l2feed/feed.hpp
+# tests/v4l2 runs a trial through the shim (test_shim_trial.cpp).
+tests: $(V4L2_SHIM)

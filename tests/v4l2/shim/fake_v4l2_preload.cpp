@@ -7,6 +7,9 @@
 //   FAKE_V4L2_FORMATS  comma-separated fourccs the driver offers (default BGR3,YUYV)
 //   FAKE_V4L2_SIZES    e.g. 320x240,640x480: UVC-style discrete sizes (default: analog scaling)
 //   FAKE_V4L2_UNPLUG_S / FAKE_V4L2_REPLUG_S  seconds after the first open to unplug / replug
+//   FAKE_V4L2_FEED     a frame feed file (tools/v4l2feed/feed.hpp, written e.g. by tools/sim_v4l2
+//                      from the simulated field): frames show its picture, one each time a new
+//                      one is written (not on the timer), stamped with its exposure age
 // Limits: one open handle at a time; select() sees only the timer tick; no libv4l2 (its raw
 // syscalls bypass the shim).
 #include <dlfcn.h>
@@ -27,6 +30,7 @@
 
 // The shim is one shared object: the fake driver is compiled in.
 #include "tests/v4l2/fake_v4l2.cpp"
+#include "tools/v4l2feed/feed.hpp"
 
 namespace {
 
@@ -57,6 +61,10 @@ struct Shim {
     int real_fd = -1;  // the timerfd the program holds
     int fake_fd = -1;
     hal::Micros first_open_us = -1, unplug_us = -1, replug_us = -1;
+    std::string feed_path;                       // FAKE_V4L2_FEED
+    const v4l2feed::Frame* feed = nullptr;       // mapped at the first look after it exists
+    std::uint32_t feed_seen = 0;
+    vision::CaptureImage scene;
 };
 
 hal::Micros mono_us() {
@@ -92,6 +100,7 @@ Shim& shim() {
         dc.fixed_interval = dc.sizes.empty();
         if (const char* u = std::getenv("FAKE_V4L2_UNPLUG_S")) x.unplug_us = static_cast<hal::Micros>(std::atof(u) * 1e6);
         if (const char* r = std::getenv("FAKE_V4L2_REPLUG_S")) x.replug_us = static_cast<hal::Micros>(std::atof(r) * 1e6);
+        if (const char* fd = std::getenv("FAKE_V4L2_FEED")) x.feed_path = fd;
         x.drv = new fake_v4l2::FakeDriver(dc);
         return x;
     }();
@@ -100,6 +109,28 @@ Shim& shim() {
 
 bool is_fake_path(const char* p) { return p != nullptr && shim().path == p; }
 bool is_ours(int fd) { return fd >= 0 && fd == shim().real_fd; }
+
+// A new frame in the feed: captured now, stamped when it was exposed.
+void pump_feed(hal::Micros now) {
+    Shim& s = shim();
+    if (s.feed == nullptr) {
+        const int fd = ::open(s.feed_path.c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0) return;
+        void* p = ::mmap(nullptr, sizeof(v4l2feed::Frame), PROT_READ, MAP_SHARED, fd, 0);
+        ::close(fd);
+        if (p == MAP_FAILED) return;
+        s.feed = static_cast<const v4l2feed::Frame*>(p);
+    }
+    const v4l2feed::Frame& f = *s.feed;
+    if (std::memcmp(f.magic, v4l2feed::kMagic, sizeof f.magic) != 0 || f.sequence == s.feed_seen) return;
+    s.feed_seen = f.sequence;
+    s.scene.set_size(160, 120);
+    std::memcpy(s.scene.px, f.rgb, sizeof f.rgb);
+    s.drv->scene = &s.scene;
+    s.drv->mono_us = now - f.age_us;
+    s.drv->deliver();
+    s.drv->mono_us = now;
+}
 
 // The unplug script and the frames the timer has ticked since the last look.
 void pump() {
@@ -117,7 +148,12 @@ void pump() {
     }
     if (s.real_fd < 0) return;
     std::uint64_t ticks = 0;
-    if (read(s.real_fd, &ticks, sizeof ticks) != sizeof ticks) return;
+    const bool ticked = read(s.real_fd, &ticks, sizeof ticks) == sizeof ticks;
+    if (!s.feed_path.empty()) {
+        pump_feed(now);  // the feed, not the timer, says when a frame arrives
+        return;
+    }
+    if (!ticked) return;
     for (std::uint64_t i = 0; i < ticks && i < 64; ++i) {
         s.drv->mono_us = now;
         s.drv->deliver();

@@ -1,0 +1,77 @@
+// The same trial through the LD_PRELOAD shim: tools/sim_v4l2 renders the simulated field into a
+// frame feed, the fake device in the shim serves it through the real libc open/ioctl/mmap/poll,
+// and the printed row must be `experiments --only K`'s. The grabber's stamps carry the render's
+// age, so only the microseconds between the feed's write and the dequeue differ from the sim
+// source's capture time: the capture latency's effect is nil here, and the rows are equal.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+
+namespace {
+
+std::string build_dir() {  // build/<arch>/tests/test_v4l2 -> build/<arch>
+    char buf[4096];
+    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    std::string p(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
+    p = p.substr(0, p.rfind('/'));
+    return p.substr(0, p.rfind('/'));
+}
+
+std::string run(const std::string& cmd, int& status) {
+    std::string out;
+    std::FILE* f = popen((cmd + " 2>&1").c_str(), "r");
+    if (!f) return out;
+    char buf[4096];
+    std::size_t k;
+    while ((k = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, k);
+    status = pclose(f);
+    return out;
+}
+
+// The row of trial k ("14    (11,9,1) ...") in a program's output.
+std::string row(const std::string& out, int k) {
+    const std::string head = std::to_string(k) + " ";
+    std::size_t at = 0;
+    while (at < out.size()) {
+        const std::size_t end = out.find('\n', at);
+        const std::string line = out.substr(at, end == std::string::npos ? std::string::npos : end - at);
+        if (line.compare(0, head.size(), head) == 0 && line.find('(') != std::string::npos) return line;
+        if (end == std::string::npos) break;
+        at = end + 1;
+    }
+    return "";
+}
+
+TEST(V4l2ShimTrial, RowEqualsTheSimSources) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "the shim is not built with the sanitizer runtime, which must load first";
+#endif
+    const std::string b = build_dir();
+    const std::string shim = b + "/lib/libfakev4l2.so";
+    ASSERT_EQ(access(shim.c_str(), R_OK), 0) << shim << " missing: make v4l2-shim";
+    char feed[] = "/tmp/test_shim_trial_XXXXXX";
+    const int fd = mkstemp(feed);
+    ASSERT_GE(fd, 0);
+    close(fd);
+    for (int k : {3, 14}) {
+        int st1 = -1, st2 = -1;
+        const std::string via = run("LD_PRELOAD=" + shim + " FAKE_V4L2_FEED=" + feed + " " + b +
+                                        "/bin/sim_v4l2 --feed " + feed + " --only " + std::to_string(k),
+                                    st1);
+        const std::string sim = run(b + "/bin/experiments --thesis --config config/soccer.ini --no-pictures --only " +
+                                        std::to_string(k),
+                                    st2);
+        ASSERT_EQ(st1, 0) << via;
+        ASSERT_EQ(st2, 0) << sim;
+        EXPECT_NE(row(sim, k), "") << sim;
+        EXPECT_EQ(row(via, k), row(sim, k)) << via;
+        // Every frame came through the grabber: as many as the trial's cycles, none dropped.
+        EXPECT_NE(via.find(" dropped=0 "), std::string::npos) << via;
+        EXPECT_EQ(via.find("frames_ok=0 "), std::string::npos) << via;
+    }
+    unlink(feed);
+}
+
+}  // namespace
