@@ -259,6 +259,8 @@ const Key kKeys[] = {
     F32("behaviors", "wall_map_merge_cm", behaviors.params.wall_map.merge_cm, 0, 1000, "wall map: ...and this offset"),
     I64("behaviors", "wall_map_forget_us", behaviors.params.wall_map.forget_us, 0, 3600000000LL,
         "wall map: a wall not seen again for this long is dropped"),
+    // [viewer] the live view
+    TEXT("viewer", "socket", viewer.socket, "off, or a UNIX socket the telemetry stage serves its newest cycle on (tools/viewer --connect)"),
     // [sim] the simulated field (camera effects, robot and world)
     U64("sim", "seed", sim.world.seed, 0, 1e18, "world seed (slip, odometry noise)"),
     U64("sim", "camera_seed", sim.camera.seed, 0, 1e18, "camera noise seed"),

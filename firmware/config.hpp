@@ -61,6 +61,11 @@ struct BehaviorsSection {
     std::string avoid_model = "models/avoid-thesis.j48";  // Weka J48 text, read at start-up
 };
 
+// [viewer] the live view (firmware/live_view.hpp): off, or a UNIX socket path.
+struct ViewerConfig {
+    std::string socket = "off";
+};
+
 struct Config {
     LoopConfig loop;
     CameraConfig camera;
@@ -68,6 +73,7 @@ struct Config {
     vision::VisionConfig vision;
     BehaviorsSection behaviors;
     hal::sim::SimConfig sim;
+    ViewerConfig viewer;
     // The one camera model, copied into vision and the simulated camera so they always agree.
     void apply_camera_model() {
         vision.camera = camera.model;

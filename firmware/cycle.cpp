@@ -3,6 +3,8 @@
 
 #include <cstdio>
 
+#include "firmware/live_view.hpp"
+
 namespace fw {
 
 StageResult stage_capture(Blackboard& bb) {
@@ -55,6 +57,7 @@ StageResult stage_actuate(Blackboard& bb) {
 StageResult stage_telemetry(Blackboard& bb) {
     bb.telemetry.t_us = bb.clock->now_us();
     ++bb.telemetry.lines;
+    if (bb.live) serve_live(*bb.live, bb);
     if (bb.telemetry.print) {
         const vision::Percept& p = bb.percept;
         std::printf("t=%8.3f s  %-16s v=%5d mm/s w=%4d deg/s  ball %s%6.1f deg %6.1f cm  goal %s%6.1f deg %6.1f cm  line %s\n",

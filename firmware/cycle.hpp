@@ -28,6 +28,8 @@ struct Telemetry {
     bool print = false;  // print a status line each time the stage runs
 };
 
+class LiveServer;  // firmware/live_view.hpp: [viewer] socket
+
 struct Blackboard {
     hal::Clock* clock = nullptr;        // schedule clock: stages stamp their outputs with it
     hal::FrameSource* camera = nullptr;
@@ -43,6 +45,7 @@ struct Blackboard {
     hal::BaseCommand sent;              // what actuate last commanded
     FaultCounts faults;
     Telemetry telemetry;
+    LiveServer* live = nullptr;         // telemetry serves the live viewer when set
 };
 
 StageResult stage_capture(Blackboard& bb);

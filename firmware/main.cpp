@@ -18,6 +18,7 @@
 #include "firmware/executive.hpp"
 #include "firmware/firmware.hpp"
 #include "firmware/hal_setup.hpp"
+#include "firmware/live_view.hpp"
 #include "hal/clock.hpp"
 
 namespace {
@@ -128,6 +129,15 @@ int main(int argc, char** argv) {
     }
     firmware.blackboard().telemetry.print = print_status;
     if (hal::replay::ReplaySource* rp = hal_set.replay()) rp->set_end_flag(&g_stop);  // ends with the recording
+    static fw::LiveServer live;
+    if (cfg.viewer.socket != "off") {
+        if (!live.open(cfg.viewer.socket.c_str(), err)) {
+            std::fprintf(stderr, "soccer: %s\n", err.c_str());
+            return 2;
+        }
+        live.attach(firmware.executive());
+        firmware.blackboard().live = &live;
+    }
     if (show_table) {
         std::printf("%-10s %9s %6s %-9s %-24s %s\n", "STAGE", "BUDGET_US", "EVERY", "REQUIRED", "INPUTS", "OUTPUTS");
         for (std::size_t i = 0; i < fw::kCycleStages; ++i) {

@@ -1,0 +1,175 @@
+// viewer: the live viewer. One window with the camera frame, the perception image (ball red, goal
+// blue, line yellow), the objects' bearings and distances, the active behaviour and the command,
+// and each stage's time, from the simulated field, a replay or a recorder log (the firmware run
+// in this process), or a running firmware's live socket. Keys: space pause/run, n (or the right
+// arrow) one cycle, s save the window as PNG, q or Esc quit. docs/replay.md.
+#include <getopt.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <opencv2/highgui.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "firmware/config.hpp"
+#include "tools/replay/opencv_replay.hpp"
+#include "tools/viewer/sources.hpp"
+#include "tools/viewer/view.hpp"
+
+namespace {
+
+void usage(std::FILE* f) {
+    std::fprintf(f,
+                 "usage: viewer [--config FILE] [--only K | --replay PATH | --log FILE | --connect SOCKET]\n"
+                 "              [--cycles N] [--hold S] [--save FILE] [--fast] [--paused] [--headless]\n"
+                 "  (default)        the config's world, e.g. the simulated field (config/soccer.ini)\n"
+                 "  --only K         the simulated field placed as thesis trial K\n"
+                 "  --replay PATH    recorded frames (a directory of PNG/PPM, a video, a recorder log),\n"
+                 "                   [camera] source=replay:PATH with [robot] port=none\n"
+                 "  --log FILE       a recorder log (the same as --replay FILE)\n"
+                 "  --connect SOCK   a running firmware's live socket ([viewer] socket=SOCK)\n"
+                 "  --cycles N       stop after N cycles (then wait for q, or --hold)\n"
+                 "  --hold S         at the end keep the window S seconds, then exit\n"
+                 "  --save FILE      write the last picture as PNG on exit\n"
+                 "  --fast           do not pace at the loop rate\n"
+                 "  --paused         start paused (n steps)\n"
+                 "  --headless       no window: run, then --save (for scripts)\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const option opts[] = {{"config", required_argument, nullptr, 'c'}, {"only", required_argument, nullptr, 'k'},
+                           {"replay", required_argument, nullptr, 'r'}, {"log", required_argument, nullptr, 'l'},
+                           {"connect", required_argument, nullptr, 'C'}, {"cycles", required_argument, nullptr, 'n'},
+                           {"hold", required_argument, nullptr, 'H'},   {"save", required_argument, nullptr, 'S'},
+                           {"fast", no_argument, nullptr, 'f'},         {"paused", no_argument, nullptr, 'p'},
+                           {"headless", no_argument, nullptr, 'x'},     {"help", no_argument, nullptr, 'h'},
+                           {nullptr, 0, nullptr, 0}};
+    std::string config = "config/soccer.ini", replay, connect, save;
+    int trial = 0;
+    long cycles = 0;
+    double hold_s = -1;
+    bool fast = false, paused = false, headless = false;
+    int opt;
+    while ((opt = getopt_long(argc, argv, "c:k:r:l:C:n:H:S:fpxh", opts, nullptr)) != -1) {
+        switch (opt) {
+            case 'c': config = optarg; break;
+            case 'k': trial = std::atoi(optarg); break;
+            case 'r':
+            case 'l': replay = optarg; break;
+            case 'C': connect = optarg; break;
+            case 'n': cycles = std::atol(optarg); break;
+            case 'H': hold_s = std::atof(optarg); break;
+            case 'S': save = optarg; break;
+            case 'f': fast = true; break;
+            case 'p': paused = true; break;
+            case 'x': headless = true; break;
+            case 'h': usage(stdout); return 0;
+            default: usage(stderr); return 2;
+        }
+    }
+    if (optind < argc || trial < 0 || cycles < 0 || (headless && cycles == 0 && connect.empty() && replay.empty())) {
+        usage(stderr);
+        return 2;
+    }
+    fw::Config cfg;
+    std::string err;
+    if (!config.empty() && !fw::load_config(config.c_str(), cfg, err)) {
+        std::fprintf(stderr, "%s\n", err.c_str());
+        return 2;
+    }
+    tools::register_opencv_replay();  // PNG directories and videos: this is a development build
+    if (!replay.empty()) {
+        cfg.camera.source = fw::CameraSource::replay;
+        cfg.camera.replay_path = replay;
+        cfg.robot.port = "none";
+    }
+    cfg.loop.realtime = false;  // the viewer paces itself; the firmware runs on the simulated clock
+    std::unique_ptr<tools::CycleSource> src;
+    if (!connect.empty()) {
+        auto live = std::make_unique<tools::LiveSource>();
+        if (!live->init(cfg, connect, err)) {
+            std::fprintf(stderr, "viewer: %s\n", err.c_str());
+            return 1;
+        }
+        src = std::move(live);
+    } else {
+        auto in = std::make_unique<tools::InProcessSource>();
+        if (!in->init(cfg, trial, err)) {
+            std::fprintf(stderr, "viewer: %s\n", err.c_str());
+            return 1;
+        }
+        src = std::move(in);
+    }
+
+    const char* kWindow = "soccer viewer";
+    if (!headless) cv::namedWindow(kWindow, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);  // no Qt toolbar
+    auto state = std::make_unique<tools::ViewState>();
+    cv::Mat canvas;
+    long n = 0;
+    bool ended = false, step_once = false, announced = false;
+    auto end_time = std::chrono::steady_clock::time_point::max();
+    const int period_ms = static_cast<int>(src->period_us() / 1000);
+    for (;;) {
+        const auto t0 = std::chrono::steady_clock::now();
+        if (!ended && (!paused || step_once)) {
+            if (src->step(*state))
+                ++n;
+            else
+                ended = true;
+            if (cycles > 0 && n >= cycles) ended = true;
+            step_once = false;
+            if (ended && hold_s >= 0)
+                end_time = t0 + std::chrono::milliseconds(static_cast<long>(hold_s * 1000));
+        }
+        if (paused && !ended) state->status = "paused";
+        else if (state->status == "paused") state->status.clear();
+        tools::draw_view(*state, canvas);
+        if (headless) {
+            if (ended) break;
+            continue;
+        }
+        cv::imshow(kWindow, canvas);
+        if (ended && !announced) {  // scripts (the Xvfb test) wait for this before a screenshot
+            std::printf("viewer: holding the last cycle\n");
+            std::fflush(stdout);
+            announced = true;
+        }
+        const auto spent = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0);
+        const int wait = ended || paused ? 50 : fast ? 1 : std::max(1, period_ms - static_cast<int>(spent.count()));
+        const int key = cv::waitKey(wait);
+        if (key == 'q' || key == 27) break;
+        if (key == ' ') paused = !paused;
+        if (key == 'n' || key == 83 || key == 65363) {  // n, or the right arrow (two encodings)
+            paused = true;
+            step_once = true;
+        }
+        if (key == 's') {
+            char name[64];
+            std::snprintf(name, sizeof name, "viewer_%06llu.png", static_cast<unsigned long long>(state->cycle));
+            if (cv::imwrite(name, canvas))
+                std::printf("viewer: saved %s\n", name);
+            else
+                std::fprintf(stderr, "viewer: cannot write %s\n", name);
+        }
+        if (ended && std::chrono::steady_clock::now() >= end_time) break;
+    }
+    if (!save.empty() && !cv::imwrite(save, canvas)) {
+        std::fprintf(stderr, "viewer: cannot write %s\n", save.c_str());
+        return 1;
+    }
+    // The last cycle in words, for scripts and tests (the same figures the window shows).
+    const vision::Percept& p = state->percept;
+    std::printf("viewer: %ld cycles, cycle %llu: %s v=%d w=%d ball %s %.1f deg %.1f cm (%.1f,%.1f) goal %s %.1f deg "
+                "(%.1f,%.1f) line %s (%.1f,%.1f)\n",
+                n, static_cast<unsigned long long>(state->cycle), behaviors::behaviour_name(state->active),
+                state->trans_mm_s, state->rot_deg_s, p.ball.seen ? "+" : "-", p.ball.bearing_deg, p.ball.distance_cm,
+                p.ball.cx, p.ball.cy, p.goal.seen ? "+" : "-", p.goal.bearing_deg, p.goal.cx, p.goal.cy,
+                p.line_seen ? "+" : "-", p.line.cx, p.line.cy);
+    return 0;
+}
