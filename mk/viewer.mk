@@ -9,3 +9,7 @@ DEB_PACKAGES += xvfb xauth x11-apps
 $(V4L2_SHIM): tools/v4l2feed/feed.hpp
 # tests/v4l2 runs a trial through the shim (test_shim_trial.cpp).
 tests: $(V4L2_SHIM)
+# The replay's log reader compiles against hal/log when that module is in the tree: rebuild it
+# when hal/log appears (a missing header leaves no trace in the .d files).
+$(BUILD)/obj/hal/replay/log_reader.o $(BUILD)/obj/tests/replay/test_log_replay.o: \
+    $(wildcard hal/log/reader.hpp hal/log/format.hpp)

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <vector>
 
+#include "hal/replay/log_reader.hpp"
 #include "hal/replay/ppm.hpp"
 
 namespace hal::replay {
@@ -151,11 +152,13 @@ std::unique_ptr<FrameReader> open_reader(const std::string& path, std::string& e
         return nullptr;
     }
     if (S_ISDIR(sb.st_mode)) return open_dir(path, error);
+    if (std::unique_ptr<FrameReader> log = open_log(path, error)) return log;
+    if (!error.empty()) return nullptr;
     for (int i = 0; i < g_n_factories; ++i) {
         std::unique_ptr<FrameReader> r = g_factories[i](path, error);
         if (r || !error.empty()) return r;
     }
-    error = path + ": not a frame directory" +
+    error = path + ": not a frame directory nor a recorder log" +
             (g_n_factories ? std::string(" nor a file this build replays") :
                              std::string("; video files replay in a development build (tools/viewer)"));
     return nullptr;
