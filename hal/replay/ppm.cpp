@@ -82,6 +82,17 @@ bool read_ppm(const char* path, vision::CaptureImage& out, std::string& error) {
         out.set_size(vision::kCaptureWidth, vision::kCaptureHeight);
         const std::size_t row_bytes = static_cast<std::size_t>(w) * 3;
         bool short_read = false;
+        if (sx == 1 && sy == 1) {
+            // The capture size: the raster is the image's own layout (packed RGB rows).
+            static_assert(sizeof(vision::Rgb8) == 3, "packed RGB");
+            static_assert(vision::CaptureImage::kStride == vision::kCaptureWidth, "rows back to back");
+            if (std::fread(out.px, 1, row_bytes * vision::kCaptureHeight, f) != row_bytes * vision::kCaptureHeight) {
+                fail(error, path, std::ftell(f), "file ends inside the raster");
+                break;
+            }
+            ok = true;
+            break;
+        }
         for (int y = 0; y < vision::kCaptureHeight && !short_read; ++y) {
             if (std::fread(g_row, 1, row_bytes * sy, f) != row_bytes * sy) {
                 short_read = true;
