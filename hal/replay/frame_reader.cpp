@@ -31,6 +31,14 @@ bool ppm_decoder(const char* path, vision::CaptureImage& out, std::string& error
     return read_ppm(path, out, error);
 }
 
+// The onboard decoder is always the first entry, whoever registers first.
+void builtin_decoders() {
+    if (g_n_decoders > 0) return;
+    std::strcpy(g_decoders[0].ext, "ppm");
+    g_decoders[0].fn = ppm_decoder;
+    g_n_decoders = 1;
+}
+
 std::string lower_ext(const std::string& name) {
     const std::size_t dot = name.rfind('.');
     if (dot == std::string::npos) return {};
@@ -120,6 +128,7 @@ std::unique_ptr<FrameReader> open_dir(const std::string& dir, std::string& error
 }  // namespace
 
 void register_decoder(const char* ext, ImageDecoder d) {
+    builtin_decoders();
     for (int i = 0; i < g_n_decoders; ++i)
         if (std::strcmp(g_decoders[i].ext, ext) == 0) {
             g_decoders[i].fn = d;
@@ -131,7 +140,7 @@ void register_decoder(const char* ext, ImageDecoder d) {
 }
 
 ImageDecoder find_decoder(const char* ext) {
-    if (g_n_decoders == 0) register_decoder("ppm", ppm_decoder);
+    builtin_decoders();
     for (int i = 0; i < g_n_decoders; ++i)
         if (std::strcmp(g_decoders[i].ext, ext) == 0) return g_decoders[i].fn;
     return nullptr;
@@ -145,7 +154,7 @@ void register_reader(ReaderFactory f) {
 
 std::unique_ptr<FrameReader> open_reader(const std::string& path, std::string& error) {
     error.clear();
-    find_decoder("ppm");  // the onboard decoder is always there
+    builtin_decoders();
     struct stat sb;
     if (stat(path.c_str(), &sb) != 0) {
         error = path + ": no such file or directory";
