@@ -64,7 +64,9 @@ public:
     bool next(ReplayFrame& out) override {
         if (at_ >= files_.size()) return false;
         const std::string& name = files_[at_];
-        path_ = dir_ + "/" + name;  // capacity reserved at open: no allocation per frame
+        path_.assign(dir_);  // capacity reserved at open: no allocation per frame
+        path_ += '/';
+        path_ += name;
         if (!dec_[at_](path_.c_str(), out.image, err_)) return false;
         out.index = static_cast<std::int64_t>(at_);
         out.cycle = static_cast<std::int64_t>(at_);

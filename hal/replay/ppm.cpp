@@ -1,5 +1,9 @@
-// P6 reader and writer: header "P6 <w> <h> 255" with comments, then w*h*3 bytes RGB.
+// P6 reader and writer: header "P6 <w> <h> 255" with comments, then w*h*3 bytes RGB. The reader
+// uses open/read into a static buffer (no stdio, no heap: it runs in the capture stage).
 #include "hal/replay/ppm.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cerrno>
@@ -11,16 +15,13 @@ namespace hal::replay {
 namespace {
 
 constexpr int kMaxW = 640, kMaxH = 480;
-unsigned char g_row[kMaxW * 3 * 4];  // up to 4 source rows of the widest frame
+constexpr std::size_t kMaxFile = static_cast<std::size_t>(kMaxW) * kMaxH * 3 + 4096;
+unsigned char g_file[kMaxFile + 1];  // the whole file; one byte more tells "too large"
 
 struct In {
-    std::FILE* f;
-    long pos = 0;
-    int get() {
-        const int c = std::fgetc(f);
-        if (c != EOF) ++pos;
-        return c;
-    }
+    const unsigned char* p;
+    std::size_t n, pos = 0;
+    int get() { return pos < n ? p[pos++] : EOF; }
 };
 
 // Whitespace and '#' comments, then an unsigned decimal; -1 when there is none.
@@ -43,9 +44,9 @@ long header_number(In& in) {
     return v;
 }
 
-bool fail(std::string& error, const char* path, long byte, const char* what) {
+bool fail(std::string& error, const char* path, std::size_t byte, const char* what) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, ": byte %ld: ", byte);
+    std::snprintf(buf, sizeof buf, ": byte %zu: ", byte);
     error = std::string(path) + buf + what;
     return false;
 }
@@ -53,74 +54,62 @@ bool fail(std::string& error, const char* path, long byte, const char* what) {
 }  // namespace
 
 bool read_ppm(const char* path, vision::CaptureImage& out, std::string& error) {
-    std::FILE* f = std::fopen(path, "rb");
-    if (!f) {
+    const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
         error = std::string(path) + ": " + std::strerror(errno);
         return false;
     }
-    In in{f};
-    bool ok = false;
-    do {
-        if (in.get() != 'P' || in.get() != '6') {
-            fail(error, path, 0, "not a binary PPM (P6)");
-            break;
+    std::size_t n = 0;
+    for (;;) {
+        const ssize_t r = ::read(fd, g_file + n, sizeof g_file - n);
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) {
+            const int e = errno;
+            ::close(fd);
+            error = std::string(path) + ": read: " + std::strerror(e);
+            return false;
         }
-        const long w = header_number(in), h = header_number(in), maxval = header_number(in);
-        if (w <= 0 || h <= 0 || maxval < 0) {
-            fail(error, path, in.pos, "bad PPM header (want P6 WIDTH HEIGHT 255)");
-            break;
+        if (r == 0 || (n += static_cast<std::size_t>(r)) == sizeof g_file) break;
+    }
+    ::close(fd);
+    if (n > kMaxFile) return fail(error, path, kMaxFile, "larger than a 640x480 PPM");
+    In in{g_file, n};
+    if (in.get() != 'P' || in.get() != '6') return fail(error, path, 0, "not a binary PPM (P6)");
+    const long w = header_number(in), h = header_number(in), maxval = header_number(in);
+    if (w <= 0 || h <= 0 || maxval < 0) return fail(error, path, in.pos, "bad PPM header (want P6 WIDTH HEIGHT 255)");
+    if (maxval != 255) return fail(error, path, in.pos, "maxval is not 255 (16-bit PPM is not read)");
+    const int sx = static_cast<int>(w / vision::kCaptureWidth), sy = static_cast<int>(h / vision::kCaptureHeight);
+    if (w % vision::kCaptureWidth || h % vision::kCaptureHeight || w > kMaxW || h > kMaxH)
+        return fail(error, path, in.pos, "size is not 160x120 or an integer multiple up to 640x480");
+    const std::size_t row_bytes = static_cast<std::size_t>(w) * 3;
+    if (n - in.pos < row_bytes * static_cast<std::size_t>(h)) return fail(error, path, n, "file ends inside the raster");
+    const unsigned char* raster = g_file + in.pos;
+    out.set_size(vision::kCaptureWidth, vision::kCaptureHeight);
+    if (sx == 1 && sy == 1) {
+        // The capture size: the raster is the image's own layout (packed RGB rows).
+        static_assert(sizeof(vision::Rgb8) == 3, "packed RGB");
+        static_assert(vision::CaptureImage::kStride == vision::kCaptureWidth, "rows back to back");
+        std::memcpy(out.px, raster, row_bytes * vision::kCaptureHeight);
+        return true;
+    }
+    const unsigned cells = static_cast<unsigned>(sx * sy);
+    for (int y = 0; y < vision::kCaptureHeight; ++y) {
+        const unsigned char* rows = raster + static_cast<std::size_t>(y) * sy * row_bytes;
+        vision::Rgb8* dst = out.row(y);
+        for (int x = 0; x < vision::kCaptureWidth; ++x) {
+            unsigned r = 0, g = 0, b = 0;
+            for (int j = 0; j < sy; ++j)
+                for (int i = 0; i < sx; ++i) {
+                    const unsigned char* p = rows + j * row_bytes + static_cast<std::size_t>(x * sx + i) * 3;
+                    r += p[0];
+                    g += p[1];
+                    b += p[2];
+                }
+            dst[x] = vision::Rgb8{static_cast<std::uint8_t>((r + cells / 2) / cells), static_cast<std::uint8_t>((g + cells / 2) / cells),
+                                  static_cast<std::uint8_t>((b + cells / 2) / cells)};
         }
-        if (maxval != 255) {
-            fail(error, path, in.pos, "maxval is not 255 (16-bit PPM is not read)");
-            break;
-        }
-        const int sx = static_cast<int>(w / vision::kCaptureWidth), sy = static_cast<int>(h / vision::kCaptureHeight);
-        if (w % vision::kCaptureWidth || h % vision::kCaptureHeight || w > kMaxW || h > kMaxH || sy > 4) {
-            fail(error, path, in.pos, "size is not 160x120 or an integer multiple up to 640x480");
-            break;
-        }
-        out.set_size(vision::kCaptureWidth, vision::kCaptureHeight);
-        const std::size_t row_bytes = static_cast<std::size_t>(w) * 3;
-        bool short_read = false;
-        if (sx == 1 && sy == 1) {
-            // The capture size: the raster is the image's own layout (packed RGB rows).
-            static_assert(sizeof(vision::Rgb8) == 3, "packed RGB");
-            static_assert(vision::CaptureImage::kStride == vision::kCaptureWidth, "rows back to back");
-            if (std::fread(out.px, 1, row_bytes * vision::kCaptureHeight, f) != row_bytes * vision::kCaptureHeight) {
-                fail(error, path, std::ftell(f), "file ends inside the raster");
-                break;
-            }
-            ok = true;
-            break;
-        }
-        for (int y = 0; y < vision::kCaptureHeight && !short_read; ++y) {
-            if (std::fread(g_row, 1, row_bytes * sy, f) != row_bytes * sy) {
-                short_read = true;
-                break;
-            }
-            vision::Rgb8* dst = out.row(y);
-            for (int x = 0; x < vision::kCaptureWidth; ++x) {
-                unsigned r = 0, g = 0, b = 0;
-                for (int j = 0; j < sy; ++j)
-                    for (int i = 0; i < sx; ++i) {
-                        const unsigned char* p = g_row + j * row_bytes + static_cast<std::size_t>(x * sx + i) * 3;
-                        r += p[0];
-                        g += p[1];
-                        b += p[2];
-                    }
-                const unsigned n = static_cast<unsigned>(sx * sy);
-                dst[x] = vision::Rgb8{static_cast<std::uint8_t>((r + n / 2) / n), static_cast<std::uint8_t>((g + n / 2) / n),
-                                      static_cast<std::uint8_t>((b + n / 2) / n)};
-            }
-        }
-        if (short_read) {
-            fail(error, path, std::ftell(f), "file ends inside the raster");
-            break;
-        }
-        ok = true;
-    } while (false);
-    std::fclose(f);
-    return ok;
+    }
+    return true;
 }
 
 bool write_ppm(const char* path, const vision::CaptureImage& im, std::string& error) {

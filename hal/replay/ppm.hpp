@@ -8,8 +8,8 @@
 
 namespace hal::replay {
 
-// false with "PATH: byte N: what" in error. Reads into a caller-owned scratch of at most
-// 640 x 480 pixels (no allocation).
+// false with "PATH: byte N: what" in error. Reads the file into a static buffer of at most
+// 640 x 480 pixels, through open/read (no allocation unless it fails).
 bool read_ppm(const char* path, vision::CaptureImage& out, std::string& error);
 bool write_ppm(const char* path, const vision::CaptureImage& im, std::string& error);
 

@@ -76,7 +76,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"[camera]\ntilt_deg = -95\n", "test.ini:2: [camera] tilt_deg = \"-95\": out of range [-90, 45]"},
         BadCase{"[loop]\nrealtime = maybe\n",
                 "test.ini:2: [loop] realtime = \"maybe\": not a boolean (true/false, 1/0, yes/no, on/off)"},
-        BadCase{"[camera]\nsource = usb\n", "test.ini:2: [camera] source = \"usb\": not one of sim|sim-odometry|v4l2"},
+        BadCase{"[camera]\nsource = usb\n", "test.ini:2: [camera] source = \"usb\": not one of sim|sim-odometry|v4l2|replay:PATH"},
         BadCase{"[robot]\nbaud = 14400\n",
                 "test.ini:2: [robot] baud = \"14400\": not a supported baud rate (9600, 19200, 38400, 57600, 115200)"},
         BadCase{"[loop]\ncycles = 1\ncycles = 2\n", "test.ini:3: [loop] cycles given twice"},

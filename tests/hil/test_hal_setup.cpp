@@ -105,7 +105,7 @@ TEST(HilConfig, NewKeysAreReadAndCheckedWithFileAndLine) {
     EXPECT_TRUE(c.robot.emulated());
     fw::Config d;
     EXPECT_FALSE(fw::load_config_text("hil.ini", "[camera]\n\nsource = odometry\n", d, err));
-    EXPECT_EQ(err, "hil.ini:3: [camera] source = \"odometry\": not one of sim|sim-odometry|v4l2");
+    EXPECT_EQ(err, "hil.ini:3: [camera] source = \"odometry\": not one of sim|sim-odometry|v4l2|replay:PATH");
     fw::Config e;
     EXPECT_FALSE(fw::load_config_text("hil.ini", "[camera]\nstart_theta_deg = 200\n", e, err));
     EXPECT_EQ(err, "hil.ini:2: [camera] start_theta_deg = \"200\": out of range [-180, 180]");
