@@ -543,6 +543,8 @@ void print_config_reference(std::FILE* out, const Config& defaults) {
                     start = bar + 1;
                     ++i;
                 }
+                if (f == &c.camera.source && c.camera.source == CameraSource::replay)
+                    chosen = "replay:" + c.camera.replay_path;  // the form it is read back in
                 std::fprintf(out, "%s = %s   ; %s (%s)\n", k.name, chosen.c_str(), k.help, k.choices);
                 break;
             }

@@ -293,6 +293,23 @@ TEST(ReplayConfig, SourceReplayPathAndPortNone) {
     EXPECT_NE(err.find("twice"), std::string::npos) << err;
 }
 
+TEST(ReplayConfig, PrintedConfigReadsBackWithThePath) {
+    fw::Config c;
+    c.camera.source = fw::CameraSource::replay;
+    c.camera.replay_path = "/data/run 7";
+    c.robot.port = "none";
+    static char buf[65536] = {};
+    std::FILE* f = fmemopen(buf, sizeof buf, "w");
+    fw::print_config_reference(f, c);
+    std::fclose(f);
+    fw::Config back;
+    std::string err;
+    ASSERT_TRUE(fw::load_config_text("printed.ini", buf, back, err)) << err;
+    EXPECT_EQ(back.camera.source, fw::CameraSource::replay);
+    EXPECT_EQ(back.camera.replay_path, "/data/run 7");
+    EXPECT_EQ(back.robot.port, "none");
+}
+
 TEST(ReplayConfig, RefusedCombinationsSayWhy) {
     fw::HalSet hal;
     std::string err;
