@@ -67,32 +67,38 @@ TEST(LiveView, ServesTheNewestCycleWithoutBlocking) {
     rig.fwm->blackboard().live = live.get();
     const int c = connect_to(path);
     ASSERT_GE(c, 0);
-    // Telemetry runs every 17th cycle (0, 17, 34): three records in 35 cycles, none read yet.
-    for (int i = 0; i < 35; ++i) rig.fwm->run_cycle();
-    EXPECT_EQ(live->accepted(), 1u);
-    EXPECT_EQ(live->sent(), 3u);
+    // One record each time the telemetry stage runs (its rate divider in the cycle table),
+    // read here after every cycle: none lost, the last one the blackboard of that cycle.
     auto rec = std::make_unique<fw::LiveRecord>();
-    for (int k = 0; k < 3; ++k) {
-        pollfd p{c, POLLIN, 0};
-        ASSERT_EQ(poll(&p, 1, 1000), 1);
-        ASSERT_EQ(recv(c, rec.get(), sizeof *rec, 0), static_cast<ssize_t>(sizeof *rec));
+    int received = 0;
+    std::uint64_t served_before = 0;
+    for (int i = 0; i < 40; ++i) {
+        rig.fwm->run_cycle();
+        const bool served = live->sent() > served_before;
+        served_before = live->sent();
+        while (recv(c, rec.get(), sizeof *rec, MSG_DONTWAIT) == static_cast<ssize_t>(sizeof *rec)) ++received;
+        if (!served) continue;
+        const fw::Blackboard& bb = rig.fwm->blackboard();
+        ASSERT_EQ(rec->magic, fw::kLiveMagic);
+        EXPECT_EQ(rec->ball.seen, bb.percept.ball.seen);
+        EXPECT_FLOAT_EQ(rec->ball.bearing_deg, bb.percept.ball.bearing_deg);
+        EXPECT_FLOAT_EQ(rec->ball.distance_cm, bb.percept.ball.distance_cm);
+        EXPECT_EQ(rec->goal.seen, bb.percept.goal.seen);
+        EXPECT_EQ(rec->active, static_cast<std::uint8_t>(bb.command.active));
+        EXPECT_EQ(rec->trans_mm_s, bb.command.trans_mm_s);
+        EXPECT_EQ(rec->capture_us, bb.frame.t_capture_us);
+        ASSERT_EQ(rec->width, 160);
+        EXPECT_EQ(0, std::memcmp(rec->rgb + 3 * (60 * 160 + 80), &bb.frame.image.at(80, 60), 3));
     }
-    EXPECT_EQ(rec->magic, fw::kLiveMagic);
+    EXPECT_EQ(live->accepted(), 1u);
+    EXPECT_EQ(static_cast<std::uint64_t>(received), live->sent());
+    EXPECT_EQ(live->missed(), 0u);
+    EXPECT_GE(received, 2);
+    EXPECT_EQ(rec->ball.seen, 1);  // the default start: the ball ahead
     EXPECT_EQ(rec->stage_count, fw::kCycleStages);
     EXPECT_STREQ(rec->stage_name[0], "capture");
     EXPECT_EQ(rec->budget_us[0], fw::kCycle[0].budget_us);
-    EXPECT_NE(rec->stage_us[0], 0xFFFFFFFFu);  // capture ran in the served cycle
-    // The last record is the cycle just run: the blackboard as it is now.
-    const fw::Blackboard& bb = rig.fwm->blackboard();
-    EXPECT_EQ(rec->ball.seen, 1);
-    EXPECT_FLOAT_EQ(rec->ball.bearing_deg, bb.percept.ball.bearing_deg);
-    EXPECT_FLOAT_EQ(rec->ball.distance_cm, bb.percept.ball.distance_cm);
-    EXPECT_EQ(rec->goal.seen, bb.percept.goal.seen);
-    EXPECT_EQ(rec->active, static_cast<std::uint8_t>(bb.command.active));
-    EXPECT_EQ(rec->trans_mm_s, bb.command.trans_mm_s);
-    EXPECT_EQ(rec->capture_us, bb.frame.t_capture_us);
-    ASSERT_EQ(rec->width, 160);
-    EXPECT_EQ(0, std::memcmp(rec->rgb + 3 * (60 * 160 + 80), &bb.frame.image.at(80, 60), 3));
+    EXPECT_NE(rec->stage_us[0], 0xFFFFFFFFu);  // capture ran since the previous record
     // A client that never reads: the loop goes on, records are missed and counted.
     for (int i = 0; i < 17 * 200; ++i) rig.fwm->run_cycle();
     EXPECT_GT(live->missed(), 0u);
