@@ -36,7 +36,7 @@ CPPFLAGS := -I. -isystem /usr/include/eigen3 -MMD -MP
 CXXFLAGS := -std=c++17 $(OPT) -Wall -Wextra -Wshadow -Wno-psabi $(SANFLAGS)
 LDFLAGS  := $(SANFLAGS)
 OPENCV_CFLAGS := -isystem /usr/include/opencv4
-OPENCV_LIBS   := -lopencv_ml -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
+OPENCV_LIBS   := -lopencv_ml -lopencv_highgui -lopencv_videoio -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
 INIH_LIBS     := -linih
 GTEST_LIBS    := -lgtest_main -lgtest -lpthread
 BENCH_LIBS    := -lbenchmark -lpthread
@@ -49,13 +49,14 @@ endif
 
 # ---- modules: one static library per room --------------------------------------------------------
 # Order matters for static linking: a library comes before what it uses.
-MODULES := firmware hal_hil hal_p2os hal_sim hal_v4l2 hal_log hal behaviors vision util
+MODULES := firmware hal_hil hal_p2os hal_sim hal_v4l2 hal_log hal_replay hal behaviors vision util
 SRC_firmware  := $(filter-out firmware/main.cpp,$(wildcard firmware/*.cpp))
 SRC_hal_hil   := $(wildcard hal/hil/*.cpp)
 SRC_hal_p2os  := $(wildcard hal/p2os/*.cpp)
 SRC_hal_sim   := $(wildcard hal/sim/*.cpp)
 SRC_hal_v4l2  := $(wildcard hal/v4l2/*.cpp)
 SRC_hal_log   := $(wildcard hal/log/*.cpp)
+SRC_hal_replay := $(wildcard hal/replay/*.cpp)
 SRC_hal       := $(wildcard hal/*.cpp)
 SRC_behaviors := $(wildcard behaviors/*.cpp)
 SRC_vision    := $(wildcard vision/*.cpp)

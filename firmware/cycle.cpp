@@ -3,6 +3,7 @@
 
 #include <cstdio>
 
+#include "firmware/live_view.hpp"
 #include "firmware/recorder.hpp"
 
 namespace fw {
@@ -67,6 +68,7 @@ StageResult stage_telemetry(Blackboard& bb) {
         const Micros budget = static_cast<Micros>(kCycle[self < kCycleStages ? self : kCycleStages - 1].budget_us);
         bb.recorder->on_cycle(bb, bb.recorder->meter_now(), budget - kStatusLineUs);
     }
+    if (bb.live) serve_live(*bb.live, bb);
     if (bb.telemetry.print && bb.telemetry.every > 0 && cycle % static_cast<std::uint64_t>(bb.telemetry.every) == 0) {
         ++bb.telemetry.lines;
         const vision::Percept& p = bb.percept;

@@ -30,6 +30,7 @@ struct Telemetry {
 };
 
 class FlightRecorder;
+class LiveServer;  // firmware/live_view.hpp: [viewer] socket
 
 struct Blackboard {
     hal::Clock* clock = nullptr;        // schedule clock: stages stamp their outputs with it
@@ -50,6 +51,7 @@ struct Blackboard {
     Telemetry telemetry;
     const ExecutiveCore* executive = nullptr;  // the cycle's trace and stats, for telemetry
     FlightRecorder* recorder = nullptr;        // null unless [recorder] enabled
+    LiveServer* live = nullptr;         // telemetry serves the live viewer when set
 };
 
 StageResult stage_capture(Blackboard& bb);
