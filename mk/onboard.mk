@@ -1,0 +1,81 @@
+# ==== onboard: cross-tests under qemu-user, cross toolchains, load generator (owner: onboard) ====
+# `make cross-test ARCH=arm64` (or armhf) builds the core test areas for the target with the
+# Debian cross toolchain and runs them under qemu-user from the repository root; the last line is
+# the usual `tests: N passed, N failed`. `make cross-deps` (also part of `make deps`) installs the
+# toolchains, qemu-user and the target's inih. GoogleTest is built from /usr/src/googletest with
+# the cross compiler (the googletest package is architecture-independent source).
+DEB_PACKAGES += stress-ng googletest
+
+CROSS_ARCHES         := arm64 armhf
+CROSS_TRIPLET_arm64  := aarch64-linux-gnu
+CROSS_TRIPLET_armhf  := arm-linux-gnueabihf
+QEMU_arm64           := qemu-aarch64
+QEMU_armhf           := qemu-arm
+CROSS_DEB_PACKAGES   := qemu-user $(foreach a,$(CROSS_ARCHES),g++-$(CROSS_TRIPLET_$(a)) libinih-dev:$(a))
+
+# The areas that run on the target: executive and config (firmware), behaviours, P2OS (p2os and
+# the fuzz corpus replay), simulated field (sim), vision, the allocation check (alloc), the
+# grabber against its fake driver (v4l2), the onboard watchdog / timing / deployment units
+# (onboard). Left out: cli (runs the host's binaries by path), e2e (whole trials, minutes under
+# emulation), hil (real-time pty rehearsals whose timeouts assume a native CPU). Inside an
+# area, a file that includes OpenCV (an oracle test) is left out: the target has no OpenCV.
+CROSS_TEST_AREAS ?= firmware behaviors p2os fuzz sim vision alloc v4l2 onboard
+CROSS_TEST_AREAS := $(filter $(CROSS_TEST_AREAS),$(TEST_AREAS))
+cross_src = $(shell grep -L 'include *<opencv2/' $(wildcard tests/$(1)/*.cpp))
+
+CROSS_GTEST_SRC := /usr/src/googletest/googletest
+CROSS_GTEST     := $(BUILD)/gtest/libgtest.a $(BUILD)/gtest/libgtest_main.a
+CROSS_TEST_DIR  := $(BUILD)/cross-tests
+CROSS_TEST_BINS := $(foreach a,$(CROSS_TEST_AREAS),$(CROSS_TEST_DIR)/test_$(a))
+
+.PHONY: cross-test cross-test-bins cross-deps
+$(BUILD)/gtest/libgtest.a: $(CROSS_GTEST_SRC)/src/gtest-all.cc
+$(BUILD)/gtest/libgtest_main.a: $(CROSS_GTEST_SRC)/src/gtest_main.cc
+$(CROSS_GTEST):
+	@mkdir -p $(@D)
+	@echo "  CXX     $< ($(ARCH))"
+	$(Q)$(CXX) -std=c++17 -O1 -isystem $(CROSS_GTEST_SRC)/include -I$(CROSS_GTEST_SRC) -c $< -o $(@:.a=.o)
+	$(Q)rm -f $@ && $(AR) rcs $@ $(@:.a=.o)
+
+# Each area: the .elf built from its non-OpenCV files, and a two-line wrapper of the same name as
+# the host's test binary that runs it under qemu (so tests/run_tests.sh reports it as usual).
+define cross_test_rule
+$(CROSS_TEST_DIR)/test_$(1).elf: $(call obj,$(call cross_src,$(1))) $(LIBS) $(CROSS_GTEST)
+	@mkdir -p $$(@D)
+	@echo "  LD      $$@"
+	$(Q)$(CXX) $(LDFLAGS) -o $$@ $(call obj,$(call cross_src,$(1))) $(LIBS) $(INIH_LIBS) \
+	    $(BUILD)/gtest/libgtest_main.a $(BUILD)/gtest/libgtest.a -lpthread
+$(CROSS_TEST_DIR)/test_$(1): $(CROSS_TEST_DIR)/test_$(1).elf
+	@printf '#!/bin/sh\nexec $(QEMU_$(ARCH)) -L /usr/$(CROSS_TRIPLET_$(ARCH)) "$$$$0.elf" "$$$$@"\n' >$$@
+	@chmod +x $$@
+endef
+ifneq ($(filter $(ARCH),$(CROSS_ARCHES)),)
+ifneq ($(ARCH),$(HOST_ARCH))
+$(foreach a,$(CROSS_TEST_AREAS),$(eval $(call cross_test_rule,$(a))))
+# Test objects use the GoogleTest headers of the source they are linked with.
+$(BUILD)/obj/tests/%.o: CPPFLAGS += -isystem $(CROSS_GTEST_SRC)/include
+endif
+endif
+
+cross-test-bins: $(CROSS_TEST_BINS)
+
+cross-test:
+	@case " $(CROSS_ARCHES) " in *" $(ARCH) "*) ;; *) echo "cross-test: set ARCH=arm64 or ARCH=armhf"; exit 2;; esac
+	@command -v $(CXX) >/dev/null && command -v $(QEMU_$(ARCH)) >/dev/null || \
+	  { echo "cross-test: $(CXX) or $(QEMU_$(ARCH)) missing: run make cross-deps (as root)"; exit 2; }
+	@$(MAKE) --no-print-directory ARCH=$(ARCH) firmware cross-test-bins
+	@sh tests/run_tests.sh $(BUILD) $(CROSS_TEST_BINS)
+
+# Installs the cross toolchains, qemu-user and the targets' inih when missing (root, Debian).
+cross-deps:
+	@missing=""; for p in $(CROSS_DEB_PACKAGES) googletest; do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "cross-deps: installing$$missing"; \
+	  for a in $(CROSS_ARCHES); do dpkg --add-architecture $$a; done && apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >$(or $(TMPDIR),/tmp)/soccer-cross-deps.log 2>&1 || \
+	    { tail -20 $(or $(TMPDIR),/tmp)/soccer-cross-deps.log; echo "cross-deps: apt-get failed"; exit 1; }; \
+	fi
+deps: cross-deps
+# ==== end onboard ================================================================================
