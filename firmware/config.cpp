@@ -1,6 +1,7 @@
 // INI configuration: the key table (every setting once, with type, range and help) and the
 // inih-driven reader that turns any bad input into "FILE:LINE: message".
 #include "firmware/config.hpp"
+#include "firmware/config_paths.hpp"
 
 #include "vision/config_text.hpp"
 
@@ -72,6 +73,14 @@ const Key kKeys[] = {
     I64("robot", "baud", robot.baud, 9600, 115200, "9600, 19200, 38400, 57600 or 115200"),
     I64("robot", "link_timeout_us", robot.link_timeout_us, 100000, 10000000, "no SIP this long: safe state"),
     BOOL("robot", "use_vel2", robot.use_vel2, "VEL2 wheel speeds instead of VEL + RVEL"),
+    I64("robot", "stale_timeout_us", robot.stale_timeout_us, 100000, 10000000,
+        "link up but reports not advancing (SIP time repeating, odometry frozen while the wheels turn) this long: safe state"),
+    // [rt] real-time set-up and the software watchdog (real clock only)
+    I32("rt", "priority", rt.priority, 0, 99, "SCHED_FIFO priority; 0 = SCHED_OTHER"),
+    I32("rt", "cpu", rt.cpu, -1, 1023, "pin the loop to this CPU; -1 = any"),
+    BOOL("rt", "lock_memory", rt.lock_memory, "mlockall: no page faults in the loop"),
+    I32("rt", "watchdog_periods", rt.watchdog_periods, 0, 100,
+        "no completed cycle for this many periods: the watchdog stops the motors; 0 = off"),
     // [behaviors] the control system
     TEXT("behaviors", "avoid_model", behaviors.avoid_model, "avoid tree, Weka J48 text format"),
     I64("behaviors", "seed", behaviors.params.seed, 0, 1e15, "random turn side when nothing was seen"),
@@ -476,7 +485,10 @@ bool load_config(const char* path, Config& cfg, std::string& error) {
     }
     std::stringstream ss;
     ss << in.rdbuf();
-    return load_config_text(path, ss.str(), cfg, error);
+    const ConfigPaths defaults = take_paths(cfg);  // relative paths: from the file's directory
+    const bool ok = load_config_text(path, ss.str(), cfg, error);
+    resolve_paths(cfg, defaults, path);
+    return ok;
 }
 
 void print_config_reference(std::FILE* out, const Config& defaults) {

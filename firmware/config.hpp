@@ -6,6 +6,7 @@
 #include <string>
 
 #include "behaviors/config.hpp"
+#include "firmware/rt_setup.hpp"
 #include "hal/sim/config.hpp"
 #include "vision/camera_model.hpp"
 #include "vision/vision_config.hpp"
@@ -47,6 +48,7 @@ struct RobotConfig {
     std::int64_t baud = 9600;
     std::int64_t link_timeout_us = 500000;  // no SIP for this long: safe state, reconnect
     bool use_vel2 = false;             // VEL2 wheel speeds instead of VEL + RVEL
+    std::int64_t stale_timeout_us = 1000000;  // reports not advancing this long: safe state
     bool simulated() const { return port == "sim"; }
     bool emulated() const { return port == "emulator"; }
 };
@@ -60,6 +62,7 @@ struct Config {
     LoopConfig loop;
     CameraConfig camera;
     RobotConfig robot;
+    RtConfig rt;                       // real-time set-up and the software watchdog (--realtime)
     vision::VisionConfig vision;
     BehaviorsSection behaviors;
     hal::sim::SimConfig sim;

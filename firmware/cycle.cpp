@@ -43,6 +43,10 @@ StageResult stage_actuate(Blackboard& bb) {
     // Poll first: it reads the newest report and moves a serial link through its handshake;
     // then the setpoint goes out in the same cycle.
     hal::BaseStatus s = bb.base->poll(bb.base_state, now);
+    if (s == hal::BaseStatus::ok && bb.stale_base.update(bb.base_state, now)) {
+        ++bb.faults.base_stale;
+        return StageResult::fault;
+    }
     if (s == hal::BaseStatus::ok) s = bb.base->command(bb.sent, now);
     if (s == hal::BaseStatus::ok) return StageResult::ok;
     if (s == hal::BaseStatus::link_down)

@@ -7,6 +7,7 @@
 #include "behaviors/motion.hpp"
 #include "behaviors/subsumption.hpp"
 #include "firmware/executive.hpp"
+#include "firmware/stale_base.hpp"
 #include "hal/frame_source.hpp"
 #include "hal/robot_base.hpp"
 #include "vision/percept.hpp"
@@ -20,6 +21,7 @@ struct FaultCounts {
     std::uint64_t bad_frames = 0;   // frame the vision pipeline could not use
     std::uint64_t base_link_down = 0;
     std::uint64_t base_fault = 0;
+    std::uint64_t base_stale = 0;   // cycles refused: the link up, its reports not advancing
 };
 
 struct Telemetry {
@@ -41,6 +43,7 @@ struct Blackboard {
     behaviors::MotionCommand command;   // arbitrate -> actuate
     hal::BaseState base_state;          // actuate (poll) -> arbitrate (stall bits, odometry), telemetry
     hal::BaseCommand sent;              // what actuate last commanded
+    StaleBase stale_base;               // actuate: are the base's reports still advancing?
     FaultCounts faults;
     Telemetry telemetry;
 };

@@ -19,6 +19,8 @@ bool Firmware::init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, 
     bb_.base_state = hal::BaseState{};  // a re-init must not see the last run's odometry
     bb_.faults = FaultCounts{};
     bb_.telemetry = Telemetry{};
+    bb_.stale_base.set_timeout_us(cfg_.robot.stale_timeout_us);
+    bb_.stale_base.reset();
 
     const char* verr = nullptr;
     if (!bb_.vision.init(cfg_.vision, &verr)) {
@@ -41,7 +43,17 @@ bool Firmware::init(const Config& cfg, hal::Clock& schedule, hal::Clock& meter, 
     return true;
 }
 
-void Firmware::run(std::uint64_t cycles, const volatile std::sig_atomic_t* stop) { ex_->run(bb_, cycles, stop); }
+void Firmware::run(std::uint64_t cycles, const volatile std::sig_atomic_t* stop) {
+    if (!hook_) {
+        ex_->run(bb_, cycles, stop);
+        return;
+    }
+    for (std::uint64_t i = 0; cycles == 0 || i < cycles; ++i) {
+        if (stop && *stop) break;
+        ex_->run_cycle(bb_);
+        hook_(hook_arg_);
+    }
+}
 
 void Firmware::stop() {
     if (ex_)

@@ -21,6 +21,12 @@ public:
               hal::RobotBase& base, std::string& error);
     void run(std::uint64_t cycles, const volatile std::sig_atomic_t* stop);
     void run_cycle() { ex_->run_cycle(bb_); }
+    // Called by run() after every completed cycle (the software watchdog's re-arm, a timing
+    // report's sampler); null: none. Must not allocate.
+    void set_cycle_hook(void (*hook)(void*), void* arg) {
+        hook_ = hook;
+        hook_arg_ = arg;
+    }
     // Motors to zero; called on exit and by the executive on any required-stage fault.
     void stop();
 
@@ -35,6 +41,8 @@ private:
     Blackboard bb_;
     alignas(Executive<Blackboard>) unsigned char ex_storage_[sizeof(Executive<Blackboard>)];
     Executive<Blackboard>* ex_ = nullptr;
+    void (*hook_)(void*) = nullptr;
+    void* hook_arg_ = nullptr;
 };
 
 }  // namespace fw

@@ -14,16 +14,18 @@
 #include <string>
 
 #include "firmware/config.hpp"
+#include "firmware/config_paths.hpp"
 #include "firmware/cycle.hpp"
 #include "firmware/executive.hpp"
 #include "firmware/firmware.hpp"
 #include "firmware/hal_setup.hpp"
+#include "firmware/onboard.hpp"
+#include "firmware/signals.hpp"
 #include "hal/clock.hpp"
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+volatile std::sig_atomic_t g_stop = 0;  // the stop signal's number (firmware/signals.hpp)
 
 void usage(std::FILE* out) {
     std::fprintf(out,
@@ -33,22 +35,11 @@ void usage(std::FILE* out) {
                  "  --realtime      real monotonic clock instead of the simulated one\n"
                  "  --stats         print the cycle table before running\n"
                  "  --print-config  print every key with its value and range, then exit\n"
-                 "  --status        print a status line once a second (the telemetry stage)\n");
-}
-
-// Real-time set-up, once, before the first cycle (as cyclictest does): lock memory, ask for
-// SCHED_FIFO, touch the stack. Says plainly what was not permitted; never fails the run.
-void realtime_setup() {
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-        std::fprintf(stderr, "soccer: mlockall not permitted (%s): pages may fault in the loop\n",
-                     std::strerror(errno));
-    sched_param sp{};
-    sp.sched_priority = 80;
-    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
-        std::fprintf(stderr, "soccer: SCHED_FIFO not permitted (%s): running SCHED_OTHER\n",
-                     std::strerror(errno));
-    volatile unsigned char stack[64 * 1024];
-    for (std::size_t i = 0; i < sizeof stack; i += 4096) stack[i] = 0;
+                 "  --status        print a status line once a second (the telemetry stage)\n"
+                 "  --timing-report FILE.json  per-stage and loop timing (min/p50/p99/p99.9/max, wake-up\n"
+                 "                  latency) as a table at exit and as JSON (tools/timing_plot draws it)\n"
+                 "  --fast          simulated clock, cycles back to back (overrides realtime)\n"
+                 "  --load cpu|io|mem  run stress-ng beside the firmware (the report says so)\n");
 }
 
 bool parse_count(const char* s, std::int64_t& out) {
@@ -62,6 +53,7 @@ bool parse_count(const char* s, std::int64_t& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // status lines reach a pipe / the journal as they happen
     const option long_opts[] = {{"config", required_argument, nullptr, 'c'},
                                 {"cycles", required_argument, nullptr, 'n'},
                                 {"realtime", no_argument, nullptr, 'r'},
@@ -69,10 +61,16 @@ int main(int argc, char** argv) {
                                 {"print-config", no_argument, nullptr, 'p'},
                                 {"status", no_argument, nullptr, 'v'},
                                 {"help", no_argument, nullptr, 'h'},
+                                {"timing-report", required_argument, nullptr, 'T'},
+                                {"fast", no_argument, nullptr, 'F'},
+                                {"load", required_argument, nullptr, 'L'},
                                 {nullptr, 0, nullptr, 0}};
     const char* config_path = nullptr;
     std::int64_t cycles = -1;
     bool realtime = false, show_table = false, print_config = false, print_status = false;
+    fw::OnboardOptions onboard_opt;  // --timing-report, --load (firmware/onboard.hpp)
+    bool fast = false;
+    for (int i = 0; i < argc; ++i) onboard_opt.command += std::string(i ? " " : "") + argv[i];
     int opt;
     while ((opt = getopt_long(argc, argv, "c:n:rspvh", long_opts, nullptr)) != -1) {
         switch (opt) {
@@ -88,6 +86,9 @@ int main(int argc, char** argv) {
             case 'p': print_config = true; break;
             case 'v': print_status = true; break;
             case 'h': usage(stdout); return 0;
+            case 'T': onboard_opt.timing_report = optarg; break;
+            case 'F': fast = true; break;
+            case 'L': onboard_opt.load = optarg; break;
             default: usage(stderr); return 2;
         }
     }
@@ -105,12 +106,14 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
+    if (!config_path) fw::absolute_paths(cfg);  // no file: paths are from the current directory
     if (print_config) {
         fw::print_config_reference(stdout, cfg);
         return 0;
     }
     if (cycles >= 0) cfg.loop.cycles = cycles;
     if (realtime) cfg.loop.realtime = true;
+    if (fast) cfg.loop.realtime = false;
     // A simulated run needs an end: one simulated minute unless told otherwise.
     if (!cfg.loop.realtime && cfg.loop.cycles == 0) cfg.loop.cycles = (60000000 + cfg.loop.period_us / 2) / cfg.loop.period_us;
 
@@ -136,15 +139,24 @@ int main(int argc, char** argv) {
         }
     }
 
-    if (cfg.loop.realtime) realtime_setup();
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    fw::install_stop_signals(&g_stop);
+    static fw::Onboard onboard;  // real-time set-up and the software watchdog (real clock only)
+    if (!onboard.start(cfg, onboard_opt, hal_set, firmware, stderr, err)) {
+        std::fprintf(stderr, "soccer: %s\n", err.c_str());
+        return 2;
+    }
     std::printf("soccer: %s clock, period %lld us, %lld cycles\n", cfg.loop.realtime ? "real" : "simulated",
                 static_cast<long long>(cfg.loop.period_us), static_cast<long long>(cfg.loop.cycles));
     firmware.run(static_cast<std::uint64_t>(cfg.loop.cycles), &g_stop);
+    onboard.finish();
     firmware.stop();
+    if (g_stop) std::printf("soccer: %s: safe state, stopping\n", fw::stop_signal_name(g_stop));
     hal_set.shutdown(schedule, 500000);
     fw::print_stats(firmware.executive(), stdout);
+    if (!onboard.report(stdout, firmware, err)) {
+        std::fprintf(stderr, "soccer: %s\n", err.c_str());
+        return 2;
+    }
     if (const hal::v4l2::V4l2Camera* cam = hal_set.v4l2_camera()) {
         char buf[512];
         std::printf("v4l2: %s\n", cam->format_counters(buf, sizeof buf));

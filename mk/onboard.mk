@@ -16,12 +16,23 @@ CROSS_DEB_PACKAGES   := qemu-user $(foreach a,$(CROSS_ARCHES),g++-$(CROSS_TRIPLE
 # The areas that run on the target: executive and config (firmware), behaviours, P2OS (p2os and
 # the fuzz corpus replay), simulated field (sim), vision, the allocation check (alloc), the
 # grabber against its fake driver (v4l2), the onboard watchdog / timing / deployment units
-# (onboard). Left out: cli (runs the host's binaries by path), e2e (whole trials, minutes under
+# (onboard). Left out: alloc (10,000 whole-firmware cycles: minutes under emulation; the
+# vision and behaviours areas keep their own allocation checks), cli (runs the host's binaries by path), e2e (whole trials, minutes under
 # emulation), hil (real-time pty rehearsals whose timeouts assume a native CPU). Inside an
 # area, a file that includes OpenCV (an oracle test) is left out: the target has no OpenCV.
-CROSS_TEST_AREAS ?= firmware behaviors p2os fuzz sim vision alloc v4l2 onboard
+CROSS_TEST_AREAS ?= firmware behaviors p2os fuzz sim vision v4l2 onboard
 CROSS_TEST_AREAS := $(filter $(CROSS_TEST_AREAS),$(TEST_AREAS))
 cross_src = $(shell grep -L 'include *<opencv2/' $(wildcard tests/$(1)/*.cpp))
+
+# Tests left out under emulation, with the reason (CROSS_FULL=1 runs them too):
+#  - the exhaustive layout sweeps of the simulated field (Cells.*): minutes under qemu;
+#  - SimTrajectory.SeededRunsMatchTheRecordedHashes: its hashes are x86's; on arm64 and armhf the
+#    trajectories differ in the last bits (floating-point contraction and libm), see docs/build.md;
+#  - the watchdog's 3-period stall test: qemu's timing is not the target's (run it on the board).
+CROSS_FILTER_sim     := -Cells.EveryTriplet*:Cells.EveryThesis*:Cells.ThesisStart*:SimTrajectory.SeededRunsMatchTheRecordedHashes
+CROSS_FILTER_onboard := -Watchdog.StalledCapture*
+CROSS_FULL ?= 0
+cross_filter = $(if $(filter 1,$(CROSS_FULL)),,$(if $(CROSS_FILTER_$(1)),--gtest_filter=$(CROSS_FILTER_$(1))))
 
 CROSS_GTEST_SRC := /usr/src/googletest/googletest
 CROSS_GTEST     := $(BUILD)/gtest/libgtest.a $(BUILD)/gtest/libgtest_main.a
@@ -45,8 +56,8 @@ $(CROSS_TEST_DIR)/test_$(1).elf: $(call obj,$(call cross_src,$(1))) $(LIBS) $(CR
 	@echo "  LD      $$@"
 	$(Q)$(CXX) $(LDFLAGS) -o $$@ $(call obj,$(call cross_src,$(1))) $(LIBS) $(INIH_LIBS) \
 	    $(BUILD)/gtest/libgtest_main.a $(BUILD)/gtest/libgtest.a -lpthread
-$(CROSS_TEST_DIR)/test_$(1): $(CROSS_TEST_DIR)/test_$(1).elf
-	@printf '#!/bin/sh\nexec $(QEMU_$(ARCH)) -L /usr/$(CROSS_TRIPLET_$(ARCH)) "$$$$0.elf" "$$$$@"\n' >$$@
+$(CROSS_TEST_DIR)/test_$(1): $(CROSS_TEST_DIR)/test_$(1).elf mk/onboard.mk onboard-force
+	@printf '#!/bin/sh\nexec $(QEMU_$(ARCH)) -L /usr/$(CROSS_TRIPLET_$(ARCH)) "$$$$0.elf" $(call cross_filter,$(1)) "$$$$@"\n' >$$@
 	@chmod +x $$@
 endef
 ifneq ($(filter $(ARCH),$(CROSS_ARCHES)),)
@@ -58,6 +69,8 @@ endif
 endif
 
 cross-test-bins: $(CROSS_TEST_BINS)
+.PHONY: onboard-force
+onboard-force:
 
 cross-test:
 	@case " $(CROSS_ARCHES) " in *" $(ARCH) "*) ;; *) echo "cross-test: set ARCH=arm64 or ARCH=armhf"; exit 2;; esac

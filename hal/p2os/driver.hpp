@@ -77,6 +77,9 @@ public:
     const RxCounters& rx_counters() const { return rx_.counters(); }
     const PortCounters& port_counters() const { return port_.counters(); }
     const char* error() const { return port_.last_error()[0] ? port_.last_error() : err_; }
+    // The open port's descriptor while the link is running, else -1: where the firmware's
+    // software watchdog writes its pre-encoded stop when the loop stalls.
+    int link_fd() const { return state_ == LinkState::running ? port_.fd() : -1; }
     // The setpoint last put on the wire (zero after any fault).
     BaseCommand sent_command() const { return sent_; }
     // Bytes one cycle may carry at the current baud (10 bits per byte on 8N1).
