@@ -180,10 +180,10 @@ cross:
 	  echo "  apt-get install g++-$(patsubst %-,%,$(CROSS_COMPILE)) libinih-dev:$(ARCH)"; exit 2; }
 	@$(MAKE) --no-print-directory ARCH=$(ARCH) firmware
 
-install: firmware
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/soccer
+install:: firmware
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/soccer/config
 	install -m 755 $(FIRMWARE_BIN) $(DESTDIR)$(PREFIX)/bin/soccer
-	install -m 644 config/soccer.ini $(DESTDIR)$(PREFIX)/share/soccer/
+	install -m 644 config/*.ini $(DESTDIR)$(PREFIX)/share/soccer/config/
 	cp -r models $(DESTDIR)$(PREFIX)/share/soccer/
 
 clean:

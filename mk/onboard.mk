@@ -92,3 +92,25 @@ cross-deps:
 	fi
 deps: cross-deps
 # ==== end onboard ================================================================================
+
+# ==== onboard: deployment (owner: onboard) ========================================================
+# `make install PREFIX=... DESTDIR=...` (the Makefile's part installs soccer, config/ and models/
+# under share/soccer) adds the systemd unit, the udev rule, the bench tools that were built
+# (p2os_drive, v4l2_probe: a native build on the board has them) and a README. SYSTEMD_UNIT_DIR
+# and UDEV_RULES_DIR say where units and rules go; SOCCER_CONFIG is the config the unit starts.
+SYSTEMD_UNIT_DIR ?= $(PREFIX)/lib/systemd/system
+UDEV_RULES_DIR   ?= /etc/udev/rules.d
+SOCCER_CONFIG    ?= $(PREFIX)/share/soccer/config/robot.ini
+.PHONY: install
+install::
+	install -d $(DESTDIR)$(SYSTEMD_UNIT_DIR) $(DESTDIR)$(UDEV_RULES_DIR)
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@CONFIG@|$(SOCCER_CONFIG)|g' deploy/soccer.service.in \
+	    >$(DESTDIR)$(SYSTEMD_UNIT_DIR)/soccer.service
+	chmod 644 $(DESTDIR)$(SYSTEMD_UNIT_DIR)/soccer.service
+	install -m 644 deploy/99-soccer.rules $(DESTDIR)$(UDEV_RULES_DIR)/99-soccer.rules
+	install -m 644 docs/deploy.md $(DESTDIR)$(PREFIX)/share/soccer/README
+	@for t in p2os_drive v4l2_probe; do \
+	  if [ -x $(BUILD)/bin/$$t ]; then install -m 755 $(BUILD)/bin/$$t $(DESTDIR)$(PREFIX)/bin/$$t; \
+	  else echo "install: $(BUILD)/bin/$$t not built (make all on the board builds it)"; fi; \
+	done
+# ==== end onboard deployment =====================================================================
