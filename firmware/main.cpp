@@ -22,6 +22,7 @@
 #include "firmware/onboard.hpp"
 #include "firmware/signals.hpp"
 #include "hal/clock.hpp"
+#include "hal/thread_cpu_clock.hpp"
 
 namespace {
 
@@ -119,13 +120,20 @@ int main(int argc, char** argv) {
 
     hal::MonotonicClock real_clock;
     hal::SimClock sim_clock;
+    hal::ThreadCpuClock cpu_clock;  // the meter of a timing report on the simulated clock
     hal::Clock& schedule = cfg.loop.realtime ? static_cast<hal::Clock&>(real_clock) : sim_clock;
 
+    std::string budget_err;
+    if (!fw::check_capture_budget(cfg, budget_err)) {  // before any device is opened
+        std::fprintf(stderr, "soccer: %s\n", budget_err.c_str());
+        return 2;
+    }
     static fw::HalSet hal_set;     // static: built once, never rebuilt while cycles run
     static fw::Firmware firmware;
     std::string err;
     if (!hal_set.init(cfg, schedule.now_us(), err) ||
-        !firmware.init(cfg, schedule, real_clock, hal_set.camera(), hal_set.base(), err)) {
+        !firmware.init(cfg, schedule, fw::timing_meter(cfg, onboard_opt, real_clock, cpu_clock), hal_set.camera(),
+                       hal_set.base(), err)) {
         std::fprintf(stderr, "soccer: %s\n", err.c_str());
         return 2;
     }

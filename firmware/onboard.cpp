@@ -1,6 +1,7 @@
 // Real-time set-up, watchdog and timing recorder wiring, and their exit report.
 #include "firmware/onboard.hpp"
 
+#include <cstring>
 #include <ctime>
 
 namespace fw {
@@ -19,6 +20,23 @@ const char* camera_name(CameraSource s) {
     return "?";
 }
 }  // namespace
+
+hal::Clock& timing_meter(const Config& cfg, const OnboardOptions& opt, hal::Clock& wall, hal::Clock& thread_cpu) {
+    return opt.timing_report && !cfg.loop.realtime ? thread_cpu : wall;
+}
+
+bool check_capture_budget(const Config& cfg, std::string& error) {
+    std::uint32_t budget = 0;
+    for (const Stage<Blackboard>& s : kCycle)
+        if (std::strcmp(s.name, "capture") == 0) budget = s.budget_us;
+    const std::int64_t worst_us = static_cast<std::int64_t>(cfg.camera.poll_timeout_ms) * 1000 + 1000;
+    if (cfg.camera.source != CameraSource::v4l2 || worst_us <= budget) return true;
+    error = "[camera] poll_timeout_ms = " + std::to_string(cfg.camera.poll_timeout_ms) +
+            ": waiting that long for a frame (plus ~1 ms to convert it) exceeds the capture stage's budget of " +
+            std::to_string(budget) + " us; at most " + std::to_string((budget - 1000) / 1000) +
+            " (a late frame is a timeout, the next cycle takes the newest)";
+    return false;
+}
 
 bool Onboard::start(const Config& cfg, const OnboardOptions& opt, HalSet& hal, Firmware& firmware, std::FILE* log,
                     std::string& error) {
@@ -41,7 +59,8 @@ bool Onboard::start(const Config& cfg, const OnboardOptions& opt, HalSet& hal, F
         }
     }
     if (opt.timing_report) {
-        timing_.attach(firmware.executive());
+        timing_ = std::make_unique<TimingRecorder>();
+        timing_->attach(firmware.executive());
         timing_on_ = true;
     }
     if (watchdog_on_ || timing_on_) firmware.set_cycle_hook(&Onboard::after_cycle, this);
@@ -56,7 +75,7 @@ void Onboard::after_cycle(void* self) {
         const hal::p2os::P2osDriver* d = o.hal_ ? o.hal_->p2os() : nullptr;
         o.watchdog_.kick(d ? d->link_fd() : -1);
     }
-    if (o.timing_on_) o.timing_.sample();
+    if (o.timing_on_) o.timing_->sample();
 }
 
 void Onboard::finish() {
@@ -81,7 +100,7 @@ bool Onboard::report(std::FILE* out, const Firmware& firmware, std::string& erro
                      static_cast<unsigned long long>(bb.faults.base_stale));
     if (!timing_on_) return true;
     TimingMeta m;
-    m.clock = realtime_ ? "real" : "simulated (back to back)";
+    m.clock = realtime_ ? "real" : "simulated (back to back; stage times are the loop thread's CPU time)";
     m.load = opt_.load.empty() ? "none" : opt_.load;
     m.load_command = load_command_;
     m.camera = camera_name(cfg_->camera.source);
@@ -90,8 +109,8 @@ bool Onboard::report(std::FILE* out, const Firmware& firmware, std::string& erro
     read_cpu_info(m.cpu_model, m.cpus);
     m.wall_s = wall_s_;
     m.command = opt_.command;
-    timing_.print_table(out, m);
-    if (!timing_.write_json(opt_.timing_report, m, error)) return false;
+    timing_->print_table(out, m);
+    if (!timing_->write_json(opt_.timing_report, m, error)) return false;
     std::fprintf(out, "timing report: %s (draw it: tools/timing_plot %s OUT.png)\n", opt_.timing_report,
                  opt_.timing_report);
     return true;

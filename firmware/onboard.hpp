@@ -4,6 +4,7 @@
 // report's lines for all of them (and for stale base reports).
 #pragma once
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "firmware/config.hpp"
@@ -22,6 +23,17 @@ struct OnboardOptions {
     std::string command;                  // the command line, for the report
 };
 
+// The clock that measures stage durations: wall time (what deadlines see), except for a timing
+// report on the simulated clock, which counts the loop thread's CPU time so that a shared
+// machine's other processes do not show up as stage cost.
+hal::Clock& timing_meter(const Config& cfg, const OnboardOptions& opt, hal::Clock& wall, hal::Clock& thread_cpu);
+
+// Capture may not block the loop past its budget on any source: the grabber's longest wait for a
+// frame ([camera] poll_timeout_ms) plus 1 ms for the copy and conversion must fit the capture
+// stage's budget (firmware/cycle.hpp); a source that stalls is then a timeout, not a stalled
+// executive. false with a message naming the key. (The simulated sources compute, never wait.)
+bool check_capture_budget(const Config& cfg, std::string& error);
+
 class Onboard {
 public:
     // Load generator first (it must not inherit real-time scheduling), then on the real clock the
@@ -37,7 +49,7 @@ public:
     bool report(std::FILE* out, const Firmware& firmware, std::string& error) const;
     const Watchdog& watchdog() const { return watchdog_; }
     const RtStatus& rt() const { return rt_; }
-    const TimingRecorder& timing() const { return timing_; }
+    const TimingRecorder* timing() const { return timing_.get(); }
 
 private:
     static void after_cycle(void* self);
@@ -48,7 +60,8 @@ private:
     Watchdog watchdog_;
     LoadGenerator load_;
     std::string load_command_;
-    TimingRecorder timing_;
+    // ~330 KB of histograms: made at start-up only for --timing-report, not in every binary's .bss.
+    std::unique_ptr<TimingRecorder> timing_;
     RtStatus rt_;
     bool realtime_ = false, watchdog_on_ = false, timing_on_ = false;
     double wall_start_s_ = 0, wall_s_ = 0;

@@ -11,6 +11,7 @@
 #include "firmware/config.hpp"
 #include "firmware/config_paths.hpp"
 #include "firmware/firmware.hpp"
+#include "firmware/onboard.hpp"
 #include "firmware/rt_setup.hpp"
 #include "firmware/stale_base.hpp"
 #include "hal/clock.hpp"
@@ -151,6 +152,20 @@ TEST(RtSetup, KeysAreReadFromTheConfig) {
     EXPECT_EQ(c.robot.stale_timeout_us, 700000);
     EXPECT_FALSE(fw::load_config_text("t.ini", "[rt]\npriority = 100\n", c, err));
     EXPECT_EQ(err, "t.ini:2: [rt] priority = \"100\": out of range [0, 99]");
+}
+
+TEST(CaptureBudget, AGrabberWaitLongerThanTheCaptureBudgetIsRefused) {
+    fw::Config c;
+    c.camera.source = fw::CameraSource::v4l2;
+    std::string err;
+    c.camera.poll_timeout_ms = 4;
+    EXPECT_TRUE(fw::check_capture_budget(c, err)) << err;
+    c.camera.poll_timeout_ms = 10;  // the key allows it, the 5000 us budget does not
+    EXPECT_FALSE(fw::check_capture_budget(c, err));
+    EXPECT_EQ(err.rfind("[camera] poll_timeout_ms = 10: ", 0), 0u) << err;
+    EXPECT_NE(err.find("budget of 5000 us; at most 4"), std::string::npos) << err;
+    c.camera.source = fw::CameraSource::sim;  // the simulated camera never waits
+    EXPECT_TRUE(fw::check_capture_budget(c, err));
 }
 
 std::string write_file(const std::string& path, const std::string& text) {

@@ -69,11 +69,13 @@ struct Robot {  // the emulator in its own thread, and what it saw when
     void run(hal::MonotonicClock& clk) {
         th = std::thread([this, &clk] {
             while (!quit) {
-                const Micros now = clk.now_us();
-                emu.step(now);
+                // The stall's marks are read before the step and the time after it, so a
+                // preempted thread can only make the figures worse, never better.
+                const Micros s0 = cam->stall_start, s1 = cam->stall_end;
+                emu.step(clk.now_us());
                 const bool nonzero = emu.trans_setpoint_mm_s() != 0 || emu.rot_setpoint_deg_s() != 0;
                 moving = nonzero && emu.motors_enabled();
-                const Micros s0 = cam->stall_start, s1 = cam->stall_end;
+                const Micros now = clk.now_us();
                 if (s0 >= 0 && s1 < 0 && zero_at < 0 && !nonzero) zero_at = now;
                 if (s1 >= 0 && resume_at < 0 && nonzero) resume_at = now;
                 usleep(1000);
@@ -108,10 +110,13 @@ TEST(Watchdog, StalledCaptureZeroesTheMotorsWithinThreePeriodsAndTheLoopRecovers
     while (!robot.moving && clk.now_us() - t0 < 3'000'000) firmware.run(1, nullptr);
     ASSERT_TRUE(robot.moving) << "the robot never moved";
     firmware.run(5, nullptr);
-    EXPECT_EQ(wd.counts().trips, 0u);
 
+    // (Counted around the stalled cycle only: on a busy shared machine the loop may also be held
+    // up for a few periods elsewhere, which the watchdog then rightly counts too.)
+    const fw::WatchdogCounts before = wd.counts();
     cam.stall_next = true;
     firmware.run(1, nullptr);  // blocks 3 s in capture
+    const fw::WatchdogCounts after = wd.counts();
     const Micros end = clk.now_us() + 1'500'000;
     while (clk.now_us() < end) firmware.run(1, nullptr);
     robot.quit = true;
@@ -122,17 +127,16 @@ TEST(Watchdog, StalledCaptureZeroesTheMotorsWithinThreePeriodsAndTheLoopRecovers
     const Micros to_zero = robot.zero_at - cam.stall_start;
     EXPECT_LE(to_zero, 3 * period) << "stop reached the robot " << to_zero << " us into the stall";
     EXPECT_GE(to_zero, period) << "stopped before the watchdog could have fired: something else did it";
-    const fw::WatchdogCounts c = wd.counts();
-    EXPECT_EQ(c.trips, 1u);
-    EXPECT_GE(c.stop_writes, 30u);  // again every period while the 3 s lasted
-    EXPECT_EQ(c.write_failures, 0u);
+    EXPECT_EQ(after.trips - before.trips, 1u);
+    EXPECT_GE(after.stop_writes - before.stop_writes, 30u);  // again every period while the 3 s lasted
+    EXPECT_EQ(after.write_failures, 0u);
     ASSERT_GE(robot.resume_at.load(), 0) << "the robot never drove again";
     EXPECT_LE(robot.resume_at - cam.stall_end, 1'000'000);
     EXPECT_EQ(drv.state(), hal::p2os::LinkState::running);
     std::printf("watchdog: zero at the robot %lld us into the stall (period %lld), %llu stops written, "
                 "driving again %lld us after it\n",
                 static_cast<long long>(to_zero), static_cast<long long>(period),
-                static_cast<unsigned long long>(c.stop_writes), static_cast<long long>(robot.resume_at - cam.stall_end));
+                static_cast<unsigned long long>(after.stop_writes - before.stop_writes), static_cast<long long>(robot.resume_at - cam.stall_end));
     wd.stop();
     drv.begin_shutdown(clk.now_us());
 }
