@@ -26,10 +26,10 @@ cross_src = $(shell grep -L 'include *<opencv2/' $(wildcard tests/$(1)/*.cpp))
 
 # Tests left out under emulation, with the reason (CROSS_FULL=1 runs them too):
 #  - the exhaustive layout sweeps of the simulated field (Cells.*): minutes under qemu;
-#  - SimTrajectory.SeededRunsMatchTheRecordedHashes: its hashes are x86's; on arm64 and armhf the
+#  - the golden hashes (SimGolden.*, SimTrajectory.SeededRunsMatchTheRecordedHashes): x86's; on arm64 the
 #    trajectories differ in the last bits (floating-point contraction and libm), see docs/build.md;
 #  - the watchdog's 3-period stall test: qemu's timing is not the target's (run it on the board).
-CROSS_FILTER_sim     := -Cells.EveryTriplet*:Cells.EveryThesis*:Cells.ThesisStart*:SimTrajectory.SeededRunsMatchTheRecordedHashes
+CROSS_FILTER_sim     := -Cells.EveryTriplet*:Cells.EveryThesis*:Cells.ThesisStart*:SimGolden.*:SimTrajectory.SeededRunsMatchTheRecordedHashes
 CROSS_FILTER_onboard := -Watchdog.StalledCapture*
 CROSS_FULL ?= 0
 cross_filter = $(if $(filter 1,$(CROSS_FULL)),,$(if $(CROSS_FILTER_$(1)),--gtest_filter=$(CROSS_FILTER_$(1))))
