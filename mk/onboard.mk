@@ -4,7 +4,7 @@
 # the usual `tests: N passed, N failed`. `make cross-deps` (also part of `make deps`) installs the
 # toolchains, qemu-user and the target's inih. GoogleTest is built from /usr/src/googletest with
 # the cross compiler (the googletest package is architecture-independent source).
-DEB_PACKAGES += stress-ng googletest
+DEB_PACKAGES += stress-ng googletest nlohmann-json3-dev
 
 CROSS_ARCHES         := arm64 armhf
 CROSS_TRIPLET_arm64  := aarch64-linux-gnu
