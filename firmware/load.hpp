@@ -13,6 +13,8 @@ public:
     // kind: "cpu", "io" or "mem". false with a message when the kind is unknown or stress-ng is
     // not on PATH (apt-get install stress-ng). The child dies with this process.
     bool start(const std::string& kind, std::string& error);
+    // For the command line, before anything starts.
+    static bool valid_kind(const std::string& kind) { return kind == "cpu" || kind == "io" || kind == "mem"; }
     void stop();
     const std::string& command() const { return command_; }
     bool running() const { return pid_ > 0; }

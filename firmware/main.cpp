@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     hal::Clock& schedule = cfg.loop.realtime ? static_cast<hal::Clock&>(real_clock) : sim_clock;
 
     std::string budget_err;
-    if (!fw::check_capture_budget(cfg, budget_err)) {  // before any device is opened
+    if (!fw::check_capture_budget(cfg, budget_err) || !fw::check_onboard_options(onboard_opt, budget_err)) {
         std::fprintf(stderr, "soccer: %s\n", budget_err.c_str());
         return 2;
     }

@@ -1,6 +1,7 @@
 // Real-time set-up, watchdog and timing recorder wiring, and their exit report.
 #include "firmware/onboard.hpp"
 
+#include <cerrno>
 #include <cstring>
 #include <ctime>
 
@@ -20,6 +21,22 @@ const char* camera_name(CameraSource s) {
     return "?";
 }
 }  // namespace
+
+bool check_onboard_options(const OnboardOptions& opt, std::string& error) {
+    if (!opt.load.empty() && !LoadGenerator::valid_kind(opt.load)) {
+        error = "--load \"" + opt.load + "\": not one of cpu, io, mem";
+        return false;
+    }
+    if (opt.timing_report) {  // a long run must not find out at its end that it cannot write
+        std::FILE* f = std::fopen(opt.timing_report, "w");
+        if (!f) {
+            error = std::string(opt.timing_report) + ": cannot write: " + std::strerror(errno);
+            return false;
+        }
+        std::fclose(f);
+    }
+    return true;
+}
 
 hal::Clock& timing_meter(const Config& cfg, const OnboardOptions& opt, hal::Clock& wall, hal::Clock& thread_cpu) {
     return opt.timing_report && !cfg.loop.realtime ? thread_cpu : wall;

@@ -33,6 +33,9 @@ hal::Clock& timing_meter(const Config& cfg, const OnboardOptions& opt, hal::Cloc
 // stage's budget (firmware/cycle.hpp); a source that stalls is then a timeout, not a stalled
 // executive. false with a message naming the key. (The simulated sources compute, never wait.)
 bool check_capture_budget(const Config& cfg, std::string& error);
+// --load is a known kind and the --timing-report file can be written (checked before any device
+// opens). false with a message.
+bool check_onboard_options(const OnboardOptions& opt, std::string& error);
 
 class Onboard {
 public:

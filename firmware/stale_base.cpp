@@ -1,6 +1,8 @@
 // Stale-report detection for the actuate stage.
 #include "firmware/stale_base.hpp"
 
+#include <cstdlib>
+
 namespace fw {
 
 bool StaleBase::update(const hal::BaseState& s, hal::Micros now_us) {
@@ -9,7 +11,10 @@ bool StaleBase::update(const hal::BaseState& s, hal::Micros now_us) {
         stale_ = false;
         return false;
     }
-    const bool wheels_turning = s.left_mm_s != 0 || s.right_mm_s != 0;
+    // Turning = at least 20 mm/s on a wheel: 20 mm (or 0.4 deg of heading) in a second is far
+    // above one odometry count, and encoder jitter of a wheel at rest stays below it.
+    constexpr std::int32_t kTurningMmS = 20;
+    const bool wheels_turning = std::abs(s.left_mm_s) >= kTurningMmS || std::abs(s.right_mm_s) >= kTurningMmS;
     const bool pose_changed = s.x_mm != x_mm_ || s.y_mm != y_mm_ || s.theta_rad != th_;
     if (!have_) {
         have_ = true;

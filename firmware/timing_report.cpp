@@ -142,7 +142,7 @@ void json_hist(std::ostream& o, const FineHistogram& h) {
 void TimingRecorder::print_table(std::FILE* out, const TimingMeta& m) const {
     if (!ex_) return;
     const LoopStats& l = ex_->loop_stats();
-    std::fprintf(out, "timing report: %llu cycles, %s clock, period %lld us, load %s%s%s\n",
+    std::fprintf(out, "timing report: %llu cycles, clock %s, period %lld us, load %s%s%s\n",
                  static_cast<unsigned long long>(cycles_), m.clock.c_str(), static_cast<long long>(ex_->period_us()),
                  m.load.c_str(), m.load_command.empty() ? "" : " (", m.load_command.empty() ? "" : (m.load_command + ")").c_str());
     std::fprintf(out, "  CPU %s, %d CPUs; %s; camera %s, robot %s; %.1f s wall\n", m.cpu_model.c_str(), m.cpus,

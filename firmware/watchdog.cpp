@@ -24,6 +24,7 @@ std::atomic<bool> g_tripped{false};  // this stall already counted
 // followed by a stray stop.
 std::atomic<std::int64_t> g_expires_us{0};
 std::atomic<std::uint64_t> g_trips{0}, g_writes{0}, g_write_failures{0}, g_no_link{0};
+std::atomic<std::int64_t> g_last_trip_us{-1};
 timer_t g_timer{};
 static_assert(std::atomic<int>::is_always_lock_free && std::atomic<std::uint64_t>::is_always_lock_free &&
                   std::atomic<std::int64_t>::is_always_lock_free,
@@ -39,11 +40,15 @@ std::int64_t monotonic_us() {
 
 void on_expiry(int, siginfo_t*, void*) {
     const int saved = errno;
-    if (monotonic_us() < g_expires_us.load(std::memory_order_relaxed)) {
+    const std::int64_t now = monotonic_us();
+    if (now < g_expires_us.load(std::memory_order_relaxed)) {
         errno = saved;
         return;
     }
-    if (!g_tripped.exchange(true, std::memory_order_relaxed)) g_trips.fetch_add(1, std::memory_order_relaxed);
+    if (!g_tripped.exchange(true, std::memory_order_relaxed)) {
+        g_trips.fetch_add(1, std::memory_order_relaxed);
+        g_last_trip_us.store(now, std::memory_order_relaxed);
+    }
     const int fd = g_fd.load(std::memory_order_relaxed);
     if (fd < 0) {
         g_no_link.fetch_add(1, std::memory_order_relaxed);
@@ -84,6 +89,7 @@ bool Watchdog::start(hal::Micros period_us, int periods, std::string& error) {
     g_writes = 0;
     g_write_failures = 0;
     g_no_link = 0;
+    g_last_trip_us = -1;
     struct sigaction sa;
     std::memset(&sa, 0, sizeof sa);
     sa.sa_sigaction = on_expiry;
@@ -132,6 +138,7 @@ WatchdogCounts Watchdog::counts() const {
     c.stop_writes = g_writes.load();
     c.write_failures = g_write_failures.load();
     c.no_link = g_no_link.load();
+    c.last_trip_us = g_last_trip_us.load();
     return c;
 }
 

@@ -19,6 +19,7 @@ struct WatchdogCounts {
     std::uint64_t stop_writes = 0;   // stops written whole to the link
     std::uint64_t write_failures = 0;  // write(2) failed or was short (the link was down, full)
     std::uint64_t no_link = 0;       // expiries with no link to write to (simulated base)
+    std::int64_t last_trip_us = -1;  // CLOCK_MONOTONIC time of the last trip's first expiry
 };
 
 class Watchdog {

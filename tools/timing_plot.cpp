@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
         for (std::size_t i = 0; i < panels.size(); ++i)
             panels[i].copyTo(page(cv::Rect(static_cast<int>(i % cols) * kW, 40 + static_cast<int>(i / cols) * kH, kW, kH)));
         char head[400];
-        std::snprintf(head, sizeof head, "%lld cycles, %s clock, load %s, %s (%d CPUs), %s; deadline misses %lld, slips %lld",
+        std::snprintf(head, sizeof head, "%lld cycles, clock %s, load %s, %s (%d CPUs), %s; deadline misses %lld, slips %lld",
                       r["cycles"].get<long long>(), r["clock"].get<std::string>().c_str(), r["load"].get<std::string>().c_str(),
                       r["cpu_model"].get<std::string>().c_str(), r["cpus"].get<int>(), r["rt"].get<std::string>().c_str(),
                       r["deadline_misses"].get<long long>(), r["slips"].get<long long>());

@@ -49,10 +49,12 @@ TEST(StaleBase, FrozenOdometryWhileTheWheelsTurnIsStale) {
     Micros now = 0, t = 0;
     for (; now <= 300000; now += 50000, t += 100000) EXPECT_FALSE(d.update(report(t, 10, 200), now));
     EXPECT_TRUE(d.update(report(t, 10, 200), now));
-    // Standing still with the wheels at rest is not stale however long it lasts.
+    // Standing still with the wheels at rest (or jittering by a few mm/s) is not stale however
+    // long it lasts.
     fw::StaleBase still;
     still.set_timeout_us(300000);
-    for (now = 0, t = 0; now <= 3000000; now += 50000, t += 100000) EXPECT_FALSE(still.update(report(t, 10, 0), now));
+    for (now = 0, t = 0; now <= 3000000; now += 50000, t += 100000)
+        EXPECT_FALSE(still.update(report(t, 10, (now / 50000) % 2 ? 3 : -2), now));
     // A link that is down is the driver's business.
     BaseState down = report(5, 10, 200);
     down.link_ok = false;

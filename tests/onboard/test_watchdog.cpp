@@ -5,6 +5,7 @@
 // reading the line while the firmware's thread is stuck. ~6 s of real time.
 #include <gtest/gtest.h>
 
+#include <sched.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -85,6 +86,11 @@ struct Robot {  // the emulator in its own thread, and what it saw when
 };
 
 TEST(Watchdog, StalledCaptureZeroesTheMotorsWithinThreePeriodsAndTheLoopRecovers) {
+    // As on the robot, the loop (and here the robot's thread, created after) run SCHED_FIFO when
+    // permitted, so the busy shared machine's other processes do not decide the timing.
+    sched_param fifo_param{};
+    fifo_param.sched_priority = 50;
+    const bool fifo = sched_setscheduler(0, SCHED_FIFO, &fifo_param) == 0;
     hal::MonotonicClock clk;
     static Robot robot;
     ASSERT_TRUE(robot.emu.open_pty(nullptr)) << robot.emu.error();
@@ -122,20 +128,31 @@ TEST(Watchdog, StalledCaptureZeroesTheMotorsWithinThreePeriodsAndTheLoopRecovers
     robot.quit = true;
     robot.th.join();
 
+    if (fifo) {
+        sched_param sp{};
+        sched_setscheduler(0, SCHED_OTHER, &sp);
+    }
     const Micros period = cfg.loop.period_us;
+    // The handler wrote the stop within 3 periods of the last completed cycle, so within 3 of the
+    // stall's start (+2 ms for the timer's signal); the robot side read it soon after (its own
+    // thread, polling every ms on a shared machine: +60 ms).
+    ASSERT_GE(after.last_trip_us, 0);
+    const Micros to_write = after.last_trip_us - cam.stall_start;
+    EXPECT_LE(to_write, 3 * period + 2000) << "stop written " << to_write << " us into the stall";
+    EXPECT_GE(to_write, period) << "written before the watchdog was due";
     ASSERT_GE(robot.zero_at.load(), 0) << "the robot was never stopped during the stall";
     const Micros to_zero = robot.zero_at - cam.stall_start;
-    EXPECT_LE(to_zero, 3 * period) << "stop reached the robot " << to_zero << " us into the stall";
-    EXPECT_GE(to_zero, period) << "stopped before the watchdog could have fired: something else did it";
+    EXPECT_LE(to_zero, 3 * period + 60000) << "stop reached the robot " << to_zero << " us into the stall";
+    EXPECT_GE(to_zero, to_write) << "the robot stopped before the stop was written: something else did it";
     EXPECT_EQ(after.trips - before.trips, 1u);
     EXPECT_GE(after.stop_writes - before.stop_writes, 30u);  // again every period while the 3 s lasted
     EXPECT_EQ(after.write_failures, 0u);
     ASSERT_GE(robot.resume_at.load(), 0) << "the robot never drove again";
     EXPECT_LE(robot.resume_at - cam.stall_end, 1'000'000);
     EXPECT_EQ(drv.state(), hal::p2os::LinkState::running);
-    std::printf("watchdog: zero at the robot %lld us into the stall (period %lld), %llu stops written, "
-                "driving again %lld us after it\n",
-                static_cast<long long>(to_zero), static_cast<long long>(period),
+    std::printf("watchdog: stop written %lld us, zero at the robot %lld us into the stall (period %lld), "
+                "%llu stops written, driving again %lld us after it\n",
+                static_cast<long long>(to_write), static_cast<long long>(to_zero), static_cast<long long>(period),
                 static_cast<unsigned long long>(after.stop_writes - before.stop_writes), static_cast<long long>(robot.resume_at - cam.stall_end));
     wd.stop();
     drv.begin_shutdown(clk.now_us());
