@@ -11,7 +11,8 @@ CROSS_TRIPLET_arm64  := aarch64-linux-gnu
 CROSS_TRIPLET_armhf  := arm-linux-gnueabihf
 QEMU_arm64           := qemu-aarch64
 QEMU_armhf           := qemu-arm
-CROSS_DEB_PACKAGES   := qemu-user $(foreach a,$(CROSS_ARCHES),g++-$(CROSS_TRIPLET_$(a)) libinih-dev:$(a))
+CROSS_DEPS_ARCHES    ?= $(CROSS_ARCHES)
+CROSS_DEB_PACKAGES   := qemu-user $(foreach a,$(CROSS_DEPS_ARCHES),g++-$(CROSS_TRIPLET_$(a)) libinih-dev:$(a))
 
 # The areas that run on the target: executive and config (firmware), behaviours, P2OS (p2os and
 # the fuzz corpus replay), simulated field (sim), vision, the allocation check (alloc), the
@@ -79,14 +80,15 @@ cross-test:
 	@$(MAKE) --no-print-directory ARCH=$(ARCH) firmware cross-test-bins
 	@sh tests/run_tests.sh $(BUILD) $(CROSS_TEST_BINS)
 
-# Installs the cross toolchains, qemu-user and the targets' inih when missing (root, Debian).
+# Installs the cross toolchains, qemu-user and the targets' inih when missing (root, Debian);
+# CROSS_DEPS_ARCHES=arm64 for one target only.
 cross-deps:
 	@missing=""; for p in $(CROSS_DEB_PACKAGES) googletest; do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
 	  echo "cross-deps: installing$$missing"; \
-	  for a in $(CROSS_ARCHES); do dpkg --add-architecture $$a; done && apt-get update -qq && \
+	  for a in $(CROSS_DEPS_ARCHES); do dpkg --add-architecture $$a; done && apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >$(or $(TMPDIR),/tmp)/soccer-cross-deps.log 2>&1 || \
 	    { tail -20 $(or $(TMPDIR),/tmp)/soccer-cross-deps.log; echo "cross-deps: apt-get failed"; exit 1; }; \
 	fi
