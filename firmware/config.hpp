@@ -6,6 +6,7 @@
 #include <string>
 
 #include "behaviors/config.hpp"
+#include "firmware/rt_setup.hpp"
 #include "hal/sim/config.hpp"
 #include "vision/camera_model.hpp"
 #include "vision/vision_config.hpp"
@@ -53,6 +54,7 @@ struct RobotConfig {
     bool use_vel2 = false;             // VEL2 wheel speeds instead of VEL + RVEL
     std::int64_t switch_baud = 38400;  // HOSTBAUD after connect (ARIA's p2dx SwitchToBaudRate), 0 = stay
     std::int32_t sonar = 0;            // off, front, rear, both: the thesis's forward is vision-only
+    std::int64_t stale_timeout_us = 1000000;  // reports not advancing this long: safe state
     bool simulated() const { return port == "sim"; }
     bool emulated() const { return port == "emulator"; }
     bool absent() const { return port == "none"; }
@@ -85,6 +87,7 @@ struct Config {
     LoopConfig loop;
     CameraConfig camera;
     RobotConfig robot;
+    RtConfig rt;                       // real-time set-up and the software watchdog (--realtime)
     vision::VisionConfig vision;
     BehaviorsSection behaviors;
     hal::sim::SimConfig sim;

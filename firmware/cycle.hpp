@@ -7,6 +7,7 @@
 #include "behaviors/motion.hpp"
 #include "behaviors/subsumption.hpp"
 #include "firmware/executive.hpp"
+#include "firmware/stale_base.hpp"
 #include "hal/frame_source.hpp"
 #include "hal/robot_base.hpp"
 #include "vision/percept.hpp"
@@ -20,6 +21,7 @@ struct FaultCounts {
     std::uint64_t bad_frames = 0;   // frame the vision pipeline could not use
     std::uint64_t base_link_down = 0;
     std::uint64_t base_fault = 0;
+    std::uint64_t base_stale = 0;   // cycles refused: the link up, its reports not advancing
 };
 
 struct Telemetry {
@@ -47,6 +49,7 @@ struct Blackboard {
     hal::BaseCommand sent;              // what actuate last commanded
     hal::CaptureStatus capture_status = hal::CaptureStatus::ok;  // capture: this cycle's outcome
     hal::BaseStatus base_status = hal::BaseStatus::ok;           // actuate: this cycle's outcome
+    StaleBase stale_base;               // actuate: are the base's reports still advancing?
     FaultCounts faults;
     Telemetry telemetry;
     const ExecutiveCore* executive = nullptr;  // the cycle's trace and stats, for telemetry

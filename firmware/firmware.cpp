@@ -49,6 +49,8 @@ bool Firmware::attach(hal::Clock& schedule, hal::Clock& meter, hal::FrameSource&
     bb_.capture_status = hal::CaptureStatus::ok;
     bb_.base_status = hal::BaseStatus::ok;
     bb_.recorder = nullptr;
+    bb_.stale_base.set_timeout_us(cfg_.robot.stale_timeout_us);
+    bb_.stale_base.reset();
     recorder_.close();  // a re-init ends the last run's log
 
     if (ex_) ex_->~Executive<Blackboard>();
@@ -66,7 +68,17 @@ bool Firmware::attach(hal::Clock& schedule, hal::Clock& meter, hal::FrameSource&
     return true;
 }
 
-void Firmware::run(std::uint64_t cycles, const volatile std::sig_atomic_t* stop) { ex_->run(bb_, cycles, stop); }
+void Firmware::run(std::uint64_t cycles, const volatile std::sig_atomic_t* stop) {
+    if (!hook_) {
+        ex_->run(bb_, cycles, stop);
+        return;
+    }
+    for (std::uint64_t i = 0; cycles == 0 || i < cycles; ++i) {
+        if (stop && *stop) break;
+        ex_->run_cycle(bb_);
+        hook_(hook_arg_);
+    }
+}
 
 void Firmware::stop() {
     if (ex_)

@@ -29,6 +29,12 @@ public:
                 std::string& error);
     void run(std::uint64_t cycles, const volatile std::sig_atomic_t* stop);
     void run_cycle() { ex_->run_cycle(bb_); }
+    // Called by run() after every completed cycle (the software watchdog's re-arm, a timing
+    // report's sampler); null: none. Must not allocate.
+    void set_cycle_hook(void (*hook)(void*), void* arg) {
+        hook_ = hook;
+        hook_arg_ = arg;
+    }
     // Motors to zero and the flight recorder closed (drained, end record); called on exit.
     void stop();
 
@@ -46,6 +52,8 @@ private:
     Executive<Blackboard>* ex_ = nullptr;
     bool prepared_ = false;
     FlightRecorder recorder_;
+    void (*hook_)(void*) = nullptr;
+    void* hook_arg_ = nullptr;
 };
 
 }  // namespace fw

@@ -14,17 +14,20 @@
 #include <string>
 
 #include "firmware/config.hpp"
+#include "firmware/config_paths.hpp"
 #include "firmware/cycle.hpp"
 #include "firmware/executive.hpp"
 #include "firmware/firmware.hpp"
 #include "firmware/hal_setup.hpp"
 #include "firmware/live_view.hpp"
+#include "firmware/onboard.hpp"
+#include "firmware/signals.hpp"
 #include "hal/clock.hpp"
+#include "hal/thread_cpu_clock.hpp"
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+volatile std::sig_atomic_t g_stop = 0;  // the stop signal's number (firmware/signals.hpp)
 
 void usage(std::FILE* out) {
     std::fprintf(out,
@@ -35,22 +38,11 @@ void usage(std::FILE* out) {
                  "  --realtime      real monotonic clock instead of the simulated one\n"
                  "  --stats         print the cycle table before running\n"
                  "  --print-config  print every key with its value and range, then exit\n"
-                 "  --status        status lines on stderr every [loop] telemetry_every cycles (17: once a second)\n");
-}
-
-// Real-time set-up, once, before the first cycle (as cyclictest does): lock memory, ask for
-// SCHED_FIFO, touch the stack. Says plainly what was not permitted; never fails the run.
-void realtime_setup() {
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-        std::fprintf(stderr, "soccer: mlockall not permitted (%s): pages may fault in the loop\n",
-                     std::strerror(errno));
-    sched_param sp{};
-    sp.sched_priority = 80;
-    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
-        std::fprintf(stderr, "soccer: SCHED_FIFO not permitted (%s): running SCHED_OTHER\n",
-                     std::strerror(errno));
-    volatile unsigned char stack[64 * 1024];
-    for (std::size_t i = 0; i < sizeof stack; i += 4096) stack[i] = 0;
+                 "  --status        status lines on stderr every [loop] telemetry_every cycles (17: once a second)\n"
+                 "  --timing-report FILE.json  per-stage and loop timing (min/p50/p99/p99.9/max, wake-up\n"
+                 "                  latency) as a table at exit and as JSON (tools/timing_plot draws it)\n"
+                 "  --fast          simulated clock, cycles back to back (overrides realtime)\n"
+                 "  --load cpu|io|mem  run stress-ng beside the firmware (the report says so)\n");
 }
 
 // A decimal count in [0, max]: digits only (no sign, spaces or hex), no overflow.
@@ -73,6 +65,7 @@ constexpr std::int64_t kMaxCycles = 1000000000000LL;  // as [loop] cycles
 int main(int argc, char** argv) {
     static char stderr_buf[4096];  // status lines: line-buffered, and no allocation at the first one
     std::setvbuf(stderr, stderr_buf, _IOLBF, sizeof stderr_buf);
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // start-up and exit lines reach a pipe / the journal as they happen
     const option long_opts[] = {{"config", required_argument, nullptr, 'c'},
                                 {"cycles", required_argument, nullptr, 'n'},
                                 {"realtime", no_argument, nullptr, 'r'},
@@ -81,11 +74,17 @@ int main(int argc, char** argv) {
                                 {"status", no_argument, nullptr, 'v'},
                                 {"help", no_argument, nullptr, 'h'},
                                 {"defaults", no_argument, nullptr, 'd'},
+                                {"timing-report", required_argument, nullptr, 'T'},
+                                {"fast", no_argument, nullptr, 'F'},
+                                {"load", required_argument, nullptr, 'L'},
                                 {nullptr, 0, nullptr, 0}};
     const char* config_path = nullptr;
     std::int64_t cycles = -1;
     bool realtime = false, show_table = false, print_config = false, print_status = false;
     bool allow_empty = false;  // --defaults
+    fw::OnboardOptions onboard_opt;  // --timing-report, --load (firmware/onboard.hpp)
+    bool fast = false;
+    for (int i = 0; i < argc; ++i) onboard_opt.command += std::string(i ? " " : "") + argv[i];
     int opt;
     while ((opt = getopt_long(argc, argv, "c:n:rspvh", long_opts, nullptr)) != -1) {
         switch (opt) {
@@ -103,6 +102,9 @@ int main(int argc, char** argv) {
             case 'v': print_status = true; break;
             case 'h': usage(stdout); return 0;
             case 'd': allow_empty = true; break;
+            case 'T': onboard_opt.timing_report = optarg; break;
+            case 'F': fast = true; break;
+            case 'L': onboard_opt.load = optarg; break;
             default: usage(stderr); return 2;
         }
     }
@@ -120,26 +122,35 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
+    if (!config_path) fw::absolute_paths(cfg);  // no file: paths are from the current directory
     if (print_config) {
         fw::print_config_reference(stdout, cfg);
         return 0;
     }
     if (cycles >= 0) cfg.loop.cycles = cycles;
     if (realtime) cfg.loop.realtime = true;
+    if (fast) cfg.loop.realtime = false;
     // A simulated run needs an end: one simulated minute unless told otherwise.
     if (!cfg.loop.realtime && cfg.loop.cycles == 0) cfg.loop.cycles = (60000000 + cfg.loop.period_us / 2) / cfg.loop.period_us;
 
     hal::MonotonicClock real_clock;
     hal::SimClock sim_clock;
+    hal::ThreadCpuClock cpu_clock;  // the meter of a timing report on the simulated clock
     hal::Clock& schedule = cfg.loop.realtime ? static_cast<hal::Clock&>(real_clock) : sim_clock;
 
+    std::string budget_err;
+    if (!fw::check_capture_budget(cfg, budget_err) || !fw::check_onboard_options(onboard_opt, budget_err)) {
+        std::fprintf(stderr, "soccer: %s\n", budget_err.c_str());
+        return 2;
+    }
     static fw::HalSet hal_set;     // static: built once, never rebuilt while cycles run
     static fw::Firmware firmware;
     std::string err;
     // Every file (config above, the avoid model here) is read and checked before any device
     // (serial port, camera) is opened: a bad file never reaches the robot.
     if (!firmware.prepare(cfg, err) || !hal_set.init(cfg, schedule.now_us(), err) ||
-        !firmware.attach(schedule, real_clock, hal_set.camera(), hal_set.base(), err)) {
+        !firmware.attach(schedule, fw::timing_meter(cfg, onboard_opt, real_clock, cpu_clock), hal_set.camera(),
+                         hal_set.base(), err)) {
         std::fprintf(stderr, "soccer: %s\n", err.c_str());
         return 2;
     }
@@ -163,16 +174,21 @@ int main(int argc, char** argv) {
         }
     }
 
-    if (cfg.loop.realtime) realtime_setup();
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    fw::install_stop_signals(&g_stop);
+    static fw::Onboard onboard;  // real-time set-up and the software watchdog (real clock only)
+    if (!onboard.start(cfg, onboard_opt, hal_set, firmware, stderr, err)) {
+        std::fprintf(stderr, "soccer: %s\n", err.c_str());
+        return 2;
+    }
     std::printf("soccer: %s clock, period %lld us, %lld cycles\n", cfg.loop.realtime ? "real" : "simulated",
                 static_cast<long long>(cfg.loop.period_us), static_cast<long long>(cfg.loop.cycles));
     if (firmware.recorder().active()) std::printf("soccer: recording to %s\n", firmware.recorder().path());
     firmware.run(static_cast<std::uint64_t>(cfg.loop.cycles), &g_stop);
+    onboard.finish();
     const hal::log::RecorderCounts rc = firmware.recorder().counts();
     const bool recorded = firmware.recorder().active();
     firmware.stop();
+    if (g_stop) std::printf("soccer: %s: safe state, stopping\n", fw::stop_signal_name(g_stop));
     hal_set.shutdown(schedule, 500000);
     fw::print_stats(firmware.executive(), stdout);
     if (recorded)
@@ -181,6 +197,10 @@ int main(int argc, char** argv) {
                     static_cast<unsigned long long>(rc.dropped_bytes), rc.files,
                     static_cast<unsigned long long>(firmware.recorder().counts().bytes_written), rc.ring_high_water,
                     firmware.recorder().error()[0] ? "; " : "", firmware.recorder().error());
+    if (!onboard.report(stdout, firmware, err)) {
+        std::fprintf(stderr, "soccer: %s\n", err.c_str());
+        return 2;
+    }
     if (const hal::v4l2::V4l2Camera* cam = hal_set.v4l2_camera()) {
         char buf[512];
         std::printf("v4l2: %s\n", cam->format_counters(buf, sizeof buf));
