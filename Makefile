@@ -49,7 +49,7 @@ endif
 
 # ---- modules: one static library per room --------------------------------------------------------
 # Order matters for static linking: a library comes before what it uses.
-MODULES := firmware hal_hil hal_p2os hal_sim hal_v4l2 hal_log hal_replay hal behaviors vision util
+MODULES := firmware hal_hil hal_p2os hal_sim hal_v4l2 hal_replay hal_log hal behaviors vision util
 SRC_firmware  := $(filter-out firmware/main.cpp,$(wildcard firmware/*.cpp))
 SRC_hal_hil   := $(wildcard hal/hil/*.cpp)
 SRC_hal_p2os  := $(wildcard hal/p2os/*.cpp)
