@@ -31,6 +31,7 @@ bool Reader::open(const char* path) {
         return false;
     }
     if (!buf_) buf_.reset(new std::uint8_t[kMaxPayload]);
+    if (!scan_) scan_.reset(new std::uint8_t[kScanChunk]);
     pos_ = offset_ = skipped_ = 0;
     if (fseeko(f_, 0, SEEK_END) == 0) size_ = static_cast<std::uint64_t>(ftello(f_));
     error_[0] = '\0';
@@ -75,14 +76,13 @@ ReadStatus Reader::next() {
 
 bool Reader::resync() {
     if (!f_) return false;
-    static constexpr std::size_t kChunk = 1 << 16;
-    unsigned char chunk[kChunk];
-    const unsigned char m[4] = {kRecordMagic & 0xFF, (kRecordMagic >> 8) & 0xFF, (kRecordMagic >> 16) & 0xFF,
+    const std::uint8_t* chunk = scan_.get();
+    const std::uint8_t m[4] = {kRecordMagic & 0xFF, (kRecordMagic >> 8) & 0xFF, (kRecordMagic >> 16) & 0xFF,
                                 kRecordMagic >> 24};
     std::uint64_t p = offset_ + 1;
     while (true) {
         if (fseeko(f_, static_cast<off_t>(p), SEEK_SET) != 0) break;
-        const std::size_t n = std::fread(chunk, 1, kChunk, f_);
+        const std::size_t n = std::fread(scan_.get(), 1, kScanChunk, f_);
         if (n < sizeof(RecordHeader)) break;
         for (std::size_t i = 0; i + 4 <= n; ++i) {
             if (chunk[i] != m[0] || chunk[i + 1] != m[1] || chunk[i + 2] != m[2] || chunk[i + 3] != m[3]) continue;

@@ -67,7 +67,9 @@ public:
 private:
     ReadStatus read_at(std::uint64_t pos, bool keep);
     std::FILE* f_ = nullptr;
-    std::unique_ptr<std::uint8_t[]> buf_;  // kMaxPayload bytes, from the first open()
+    std::unique_ptr<std::uint8_t[]> buf_;   // kMaxPayload bytes, from the first open()
+    std::unique_ptr<std::uint8_t[]> scan_;  // kScanChunk bytes for resync(), from the first open()
+    static constexpr std::size_t kScanChunk = 1 << 16;
     RecordHeader hdr_{};
     std::uint64_t pos_ = 0, offset_ = 0, size_ = 0, skipped_ = 0;
     char path_[256] = {};

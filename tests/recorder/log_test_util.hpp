@@ -105,10 +105,9 @@ struct ReadBack {
     bool opened = false;
 };
 
-// Every intact record of a file, resynchronising past damage.
-inline ReadBack read_all(const std::string& path) {
+// Every intact record of a file, resynchronising past damage (r: a reader to reuse).
+inline ReadBack read_all(const std::string& path, hal::log::Reader& r) {
     ReadBack out;
-    hal::log::Reader r;
     if (!r.open(path.c_str())) return out;
     out.opened = true;
     while (true) {
@@ -123,6 +122,10 @@ inline ReadBack read_all(const std::string& path) {
         if (!r.resync()) break;
     }
     return out;
+}
+inline ReadBack read_all(const std::string& path) {
+    hal::log::Reader r;
+    return read_all(path, r);
 }
 
 }  // namespace logtest

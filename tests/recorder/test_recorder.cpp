@@ -197,6 +197,7 @@ TEST(Reader, CrcCatchesEverySingleBitFlip) {
     std::FILE* f = std::fopen(path.c_str(), "r+b");
     ASSERT_NE(f, nullptr);
     std::size_t flips = 0, failures = 0;
+    Reader reader;  // one, reused: the loop is long under the sanitizers
     for (std::size_t byte = 0; byte < bytes.size(); ++byte) {
         const std::uint64_t rec = *(std::upper_bound(offsets.begin(), offsets.end(), byte) - 1);
         for (int bit = 0; bit < 8; ++bit) {
@@ -204,7 +205,7 @@ TEST(Reader, CrcCatchesEverySingleBitFlip) {
             std::fseek(f, static_cast<long>(byte), SEEK_SET);
             std::fputc(flipped, f);
             std::fflush(f);
-            const logtest::ReadBack b = logtest::read_all(path);
+            const logtest::ReadBack b = logtest::read_all(path, reader);
             ++flips;
             // The flipped record, and only it, is lost; the damage is reported where it starts.
             const bool ok = b.records.size() == 4 && !b.damage.empty() && b.damage[0] == rec;
