@@ -56,7 +56,7 @@ SRC_hal_p2os  := $(wildcard hal/p2os/*.cpp)
 SRC_hal_sim   := $(wildcard hal/sim/*.cpp)
 SRC_hal_v4l2  := $(wildcard hal/v4l2/*.cpp)
 SRC_hal       := $(wildcard hal/*.cpp)
-SRC_behaviors := $(wildcard behaviors/*.cpp)
+SRC_behaviors := $(wildcard behaviors/*.cpp behaviors/*/*.cpp)
 SRC_vision    := $(wildcard vision/*.cpp)
 
 obj = $(patsubst %.cpp,$(BUILD)/obj/%.o,$(1))

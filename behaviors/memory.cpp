@@ -22,7 +22,7 @@ Side side_of(float bearing_deg, float centre_band_deg) {
     return bearing_deg > 0 ? Side::left : Side::right;
 }
 
-bool ball_in_gripper(const vision::ObjectObservation& ball, const BehaviorConfig& cfg) {
+bool ball_in_gripper(const vision::ObjectObservation& ball, const MemoryConfig& cfg) {
     if (!ball.seen) return false;
     const float mid_x = 0.5f * static_cast<float>(vision::kWorkWidth - 1);
     return ball.area_px >= cfg.grip_min_area_px && ball.y0 >= cfg.grip_min_top_row_px &&
@@ -32,7 +32,7 @@ bool ball_in_gripper(const vision::ObjectObservation& ball, const BehaviorConfig
 
 namespace {
 
-void observe(Sighting& s, const vision::ObjectObservation& o, std::int64_t now_us, const BehaviorConfig& cfg) {
+void observe(Sighting& s, const vision::ObjectObservation& o, std::int64_t now_us, const MemoryConfig& cfg) {
     s.seen_now = o.seen;
     if (o.seen) {
         s.side = side_of(o.bearing_deg, cfg.centre_band_deg);
@@ -48,7 +48,7 @@ void observe(Sighting& s, const vision::ObjectObservation& o, std::int64_t now_u
 
 }  // namespace
 
-void Memory::update(const vision::Percept& p, std::int64_t now_us, const BehaviorConfig& cfg) {
+void Memory::update(const vision::Percept& p, std::int64_t now_us, const MemoryConfig& cfg) {
     observe(ball, p.ball, now_us, cfg);
     observe(goal, p.goal, now_us, cfg);
     wall.seen_now = p.line_seen;

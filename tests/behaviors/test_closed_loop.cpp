@@ -111,11 +111,11 @@ TEST(ClosedLoop, ABallAtASideWallIsCaughtComingInSquare) {
         const double rx = bx + r * std::sin(a), ry = by - r * std::cos(a);
         const hal::sim::Pose2 start{rx, ry, std::atan2(by - ry, bx - rx)};
         behaviors::BehaviorConfig on;
-        ASSERT_GT(on.wall_square_gain, 0);
+        ASSERT_GT(on.approaching_ball.wall_square_gain, 0);
         const Outcome with = play(start, bx, by, 12, on, true);
         EXPECT_GE(with.first_held_s, 0) << a_deg << " deg: not caught in 12 s";
         behaviors::BehaviorConfig off = on;
-        off.wall_square_gain = 0;
+        off.approaching_ball.wall_square_gain = 0;
         const Outcome without = play(start, bx, by, 12, off, true);
         EXPECT_LT(without.first_held_s, 0) << a_deg << " deg: caught without aiming off, at " << without.first_held_s;
     }

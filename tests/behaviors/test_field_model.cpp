@@ -9,7 +9,7 @@
 #include <string>
 
 #include "behaviors/subsumption.hpp"
-#include "behaviors/wall_map.hpp"
+#include "behaviors/geometry/wall_map.hpp"
 #include "tests/behaviors/thesis_tree.hpp"
 #include "tests/behaviors/wall_profile.hpp"
 
@@ -157,9 +157,9 @@ struct FilterRun {
 
 FilterRun drive_at_wall(bool filter, float wall_x) {
     BehaviorConfig cfg;
-    cfg.visual_stall_us = 0;
-    cfg.stall_escape_after_us = 0;
-    cfg.safety_filter = filter;
+    cfg.stall.visual_stall_us = 0;
+    cfg.stall.stall_escape_after_us = 0;
+    cfg.geometry.safety.safety_filter = filter;
     Controller c;
     std::string err;
     EXPECT_TRUE(c.init(cfg, thesis_tree(), err)) << err;
@@ -174,7 +174,7 @@ FilterRun drive_at_wall(bool filter, float wall_x) {
         add_segment(p.wall, wall_x - x, 40, wall_x - x, -40, 30);
         p.ball.seen = true;
         p.ball.range_ok = true;
-        p.ball.distance_cm = wall_x + 60 - x - cfg.camera_x_cm;
+        p.ball.distance_cm = wall_x + 60 - x - cfg.geometry.camera_x_cm;
         p.ball.area_px = 150;
         p.ball.cx = 39.5f;
         p.ball.cy = 20;
@@ -184,10 +184,10 @@ FilterRun drive_at_wall(bool filter, float wall_x) {
         odo.x_cm = x;
         const MotionCommand m = c.step(p, t, false, odo);
         const float target = 0.1f * static_cast<float>(m.trans_mm_s);
-        const float step = (std::fabs(target) > std::fabs(v) ? cfg.base_trans_accel_cm_s2 : cfg.base_trans_decel_cm_s2) * dt;
+        const float step = (std::fabs(target) > std::fabs(v) ? cfg.geometry.base_trans_accel_cm_s2 : cfg.geometry.base_trans_decel_cm_s2) * dt;
         v = target > v ? std::min(target, v + step) : std::max(target, v - step);
         x += v * dt;
-        run.min_clear_cm = std::min(run.min_clear_cm, wall_x - (x + cfg.fork_tip_cm));
+        run.min_clear_cm = std::min(run.min_clear_cm, wall_x - (x + cfg.geometry.fork_tip_cm));
     }
     run.changes = c.stats().filter_changes;
     run.final_x_cm = x;
@@ -218,9 +218,9 @@ TEST(SafetyFilter, PrefersAnotherMotionToStandingStill) {
     // before; a search turning left would sweep the fork tips into it. The filter picks some
     // other motion, not a stop, and the turn left goes no further than the wall allows.
     BehaviorConfig cfg;
-    cfg.visual_stall_us = 0;
-    cfg.wall_guard = true;
-    cfg.guard_searches = 0;  // the guard leaves searches alone: the filter alone is tested
+    cfg.stall.visual_stall_us = 0;
+    cfg.geometry.wall_guard = true;
+    cfg.geometry.guard.guard_searches = 0;  // the guard leaves searches alone: the filter alone is tested
     Controller c;
     std::string err;
     ASSERT_TRUE(c.init(cfg, thesis_tree(), err)) << err;
@@ -250,7 +250,7 @@ TEST(SafetyFilter, PrefersAnotherMotionToStandingStill) {
             if (m.trans_mm_s == 0 && m.rot_deg_s == 0) ++stopped;
         }
         const float target = static_cast<float>(m.rot_deg_s) * 0.017453293f;
-        const float step = cfg.base_rot_accel_deg_s2 * 0.017453293f * static_cast<float>(kPeriodUs) * 1e-6f;
+        const float step = cfg.geometry.base_rot_accel_deg_s2 * 0.017453293f * static_cast<float>(kPeriodUs) * 1e-6f;
         w = target > w ? std::min(target, w + step) : std::max(target, w - step);
         th += w * static_cast<float>(kPeriodUs) * 1e-6f;
         odo.x_cm += 0.1f * static_cast<float>(m.trans_mm_s) * std::cos(th) * static_cast<float>(kPeriodUs) * 1e-6f;

@@ -10,7 +10,7 @@
 #include "behaviors/j48.hpp"
 #include "behaviors/line_schema.hpp"
 #include "behaviors/subsumption.hpp"
-#include "behaviors/wall_map.hpp"
+#include "behaviors/geometry/wall_map.hpp"
 #include "tests/behaviors/thesis_tree.hpp"
 #include "tests/behaviors/wall_profile.hpp"
 
@@ -159,8 +159,8 @@ struct SearchRun {
 
 SearchRun search_beside_wall(bool guard, float wall_y_cm, int cycles = 40) {
     BehaviorConfig cfg;
-    cfg.visual_stall_us = 0;
-    cfg.wall_guard = guard;
+    cfg.stall.visual_stall_us = 0;
+    cfg.geometry.wall_guard = guard;
     Controller c;
     std::string err;
     EXPECT_TRUE(c.init(cfg, thesis_tree(), err)) << err;
@@ -226,8 +226,8 @@ TEST(WallGuard, LeavesTurnsThatClearTheWallAlone) {
 
 TEST(WallGuard, NeedsOdometry) {
     BehaviorConfig cfg;
-    cfg.visual_stall_us = 0;
-    cfg.wall_guard = true;
+    cfg.stall.visual_stall_us = 0;
+    cfg.geometry.wall_guard = true;
     Controller c;
     std::string err;
     ASSERT_TRUE(c.init(cfg, thesis_tree(), err)) << err;
@@ -247,7 +247,7 @@ vision::Percept wall_and_ball(const BehaviorConfig& cfg, float bx, float by, std
     add_segment(p.wall, 40, 60, 140, 60, 30);
     p.ball.seen = true;
     p.ball.range_ok = true;
-    const float dx = bx - cfg.camera_x_cm;
+    const float dx = bx - cfg.geometry.camera_x_cm;
     p.ball.distance_cm = std::hypot(dx, by);
     p.ball.bearing_deg = std::atan2(by, dx) * 57.29578f;
     p.ball.area_px = 200;
@@ -286,7 +286,7 @@ WallBallRun wall_ball_loop(const BehaviorConfig& cfg, float start_x, float start
         const float cs = std::cos(th), sn = std::sin(th);
         vision::Percept p;
         p.t_us = t;
-        const float camx = x + cfg.camera_x_cm * cs, camy = y + cfg.camera_x_cm * sn;
+        const float camx = x + cfg.geometry.camera_x_cm * cs, camy = y + cfg.geometry.camera_x_cm * sn;
         // The wall band, column by column (bearings across the view), where the ray meets y = 60.
         for (int i = 0; i < 40; ++i) {
             const float b = (kHalfFov - 1.2f * static_cast<float>(i)) * 0.017453293f;
@@ -294,7 +294,7 @@ WallBallRun wall_ball_loop(const BehaviorConfig& cfg, float start_x, float start
             if (dy <= 1e-3f) continue;
             const float r = (kWallY - camy) / dy;
             if (r > 150.0f) continue;
-            const float rx = cfg.camera_x_cm + r * std::cos(b), ry = r * std::sin(b);
+            const float rx = cfg.geometry.camera_x_cm + r * std::cos(b), ry = r * std::sin(b);
             p.wall.col[p.wall.n] = static_cast<std::int16_t>(i);
             p.wall.x_cm[p.wall.n] = rx;
             p.wall.y_cm[p.wall.n] = ry;
@@ -321,8 +321,8 @@ WallBallRun wall_ball_loop(const BehaviorConfig& cfg, float start_x, float start
         const MotionCommand m = c.step(p, t, false, odo);
         run.via_seen |= c.report().via >= 0;
         // Clearance of bumper corners and fork tips to the wall.
-        const float pts[4][2] = {{cfg.body_front_cm, cfg.body_half_width_cm}, {cfg.body_front_cm, -cfg.body_half_width_cm},
-                                 {cfg.fork_tip_cm, cfg.fork_tip_half_cm}, {cfg.fork_tip_cm, -cfg.fork_tip_half_cm}};
+        const float pts[4][2] = {{cfg.geometry.body_front_cm, cfg.geometry.body_half_width_cm}, {cfg.geometry.body_front_cm, -cfg.geometry.body_half_width_cm},
+                                 {cfg.geometry.fork_tip_cm, cfg.geometry.fork_tip_half_cm}, {cfg.geometry.fork_tip_cm, -cfg.geometry.fork_tip_half_cm}};
         const float px = x + kPocket * cs, py = y + kPocket * sn;
         for (const auto& q : pts) run.min_clear_cm = std::min(run.min_clear_cm, kWallY - (y + sn * q[0] + cs * q[1]));
         if (std::hypot(px - bx, py - by) < 5.0f) {
@@ -344,7 +344,7 @@ WallBallRun wall_ball_loop(const BehaviorConfig& cfg, float start_x, float start
 TEST(ViaApproach, ABallAlongAWallIsApproachedFromTheFieldSide) {
     // The ball lies 13 cm from the wall, 110 cm ahead; the robot runs parallel to the wall.
     BehaviorConfig cfg;
-    cfg.visual_stall_us = 0;
+    cfg.stall.visual_stall_us = 0;
     const WallBallRun on = wall_ball_loop(cfg, -60, 20, 0, 50, 47);
     EXPECT_TRUE(on.via_seen);
     EXPECT_TRUE(on.reached);
@@ -353,8 +353,8 @@ TEST(ViaApproach, ABallAlongAWallIsApproachedFromTheFieldSide) {
     // Off: straight at the ball, and a bumper corner meets the wall on the way (the safety
     // filter, which would stop it short, off too: this is the way round's own doing).
     BehaviorConfig off = cfg;
-    off.via_out_cm = 0;
-    off.safety_filter = false;
+    off.geometry.way_round.via_out_cm = 0;
+    off.geometry.safety.safety_filter = false;
     const WallBallRun plain = wall_ball_loop(off, -60, 20, 0, 50, 47);
     EXPECT_FALSE(plain.via_seen);
     EXPECT_LT(plain.min_clear_cm, 0.75f) << "closer than the trials count as touching";
@@ -362,7 +362,7 @@ TEST(ViaApproach, ABallAlongAWallIsApproachedFromTheFieldSide) {
 
 TEST(ViaApproach, NotForABallOutInTheFieldNorWhenSquare) {
     BehaviorConfig cfg;
-    cfg.visual_stall_us = 0;
+    cfg.stall.visual_stall_us = 0;
     std::string err;
     Odometry odo;
     odo.valid = true;
@@ -381,7 +381,7 @@ TEST(ViaApproach, NotForABallOutInTheFieldNorWhenSquare) {
         add_segment(p.wall, 60, 40, 60, -40, 30);
         p.ball.seen = true;
         p.ball.range_ok = true;
-        p.ball.distance_cm = 45 - cfg.camera_x_cm;
+        p.ball.distance_cm = 45 - cfg.geometry.camera_x_cm;
         p.ball.area_px = 300;
         p.ball.cx = 39.5f;
         p.ball.cy = 25;

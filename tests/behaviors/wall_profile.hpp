@@ -3,7 +3,7 @@
 #pragma once
 #include <cstdint>
 
-#include "behaviors/wall_map.hpp"
+#include "behaviors/geometry/wall_map.hpp"
 #include "vision/percept.hpp"
 
 // Profile points along the segment (x0, y0) -> (x1, y1), robot frame, n of them.

@@ -1,6 +1,6 @@
 // Wall map: straight stretches of the band profile (split at corners), fitted as lines, merged in
 // the odometry frame; the footprint's clearance to them.
-#include "behaviors/wall_map.hpp"
+#include "behaviors/geometry/wall_map.hpp"
 
 #include <cmath>
 

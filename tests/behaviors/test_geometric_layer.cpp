@@ -1,0 +1,97 @@
+// Tests of the geometric layer's interface (behaviors/geometry/layer.hpp): the arbiter's command
+// in, a command out plus a report; off without odometry or with wall_guard false.
+#include <gtest/gtest.h>
+
+#include "behaviors/geometry/layer.hpp"
+#include "tests/behaviors/wall_profile.hpp"
+
+using namespace behaviors;
+
+namespace {
+
+// A robot at the origin heading +x, with a wall seen straight ahead at x = wall_cm, then driving
+// at it at 70 cm/s (stopping takes ~41 cm at the base's 60 cm/s^2).
+struct Layer {
+    GeometricLayer g;
+    Memory m;
+    Odometry odo;
+    explicit Layer(const GeometryConfig& cfg, float wall_cm) {
+        g.init(cfg);
+        odo.valid = true;
+        vision::Percept p;
+        add_segment(p.wall, wall_cm, 50, wall_cm, -50, 30);
+        g.observe(p, 0, &odo, m, false);
+        // 100 ms later, 7 cm on: odometry shows 70 cm/s.
+        odo.t_us = 100000;
+        odo.x_cm = 7;
+        vision::Percept later;
+        later.t_us = 100000;
+        g.observe(later, 100000, &odo, m, false);
+    }
+};
+
+MotionCommand drive(int trans, int rot) {
+    MotionCommand c;
+    c.trans_mm_s = trans;
+    c.rot_deg_s = rot;
+    return c;
+}
+
+}  // namespace
+
+TEST(GeometricLayer, OffWithoutOdometryTheCommandPassesThroughUnchanged) {
+    GeometricLayer g;
+    g.init(GeometryConfig{});
+    Memory m;
+    g.observe(vision::Percept{}, 0, nullptr, m, false);
+    EXPECT_FALSE(g.on());
+    Behaviour winner = Behaviour::approaching_ball;
+    MotionCommand out = drive(400, 10);
+    const GeometryReport r = g.apply(vision::Percept{}, 100000, m, false, winner, out);
+    EXPECT_EQ(out.trans_mm_s, 400);
+    EXPECT_EQ(out.rot_deg_s, 10);
+    EXPECT_EQ(winner, Behaviour::approaching_ball);
+    EXPECT_FALSE(r.guarded);
+    EXPECT_FALSE(r.filtered);
+    EXPECT_EQ(r.wanted.trans_mm_s, 400);
+    EXPECT_EQ(r.clearance_cm, 1e9f);
+}
+
+TEST(GeometricLayer, ADriveIntoAKnownWallIsChangedAndReportedAShotIsNot) {
+    GeometryConfig cfg;
+    Layer l(cfg, 60);  // bumper 27 cm short of the wall
+    ASSERT_TRUE(l.g.on());
+    EXPECT_EQ(l.g.wall_map().size(), 1);
+    Behaviour winner = Behaviour::approaching_ball;
+    MotionCommand out = drive(700, 0);
+    const GeometryReport r = l.g.apply(vision::Percept{}, 100000, l.m, false, winner, out);
+    EXPECT_TRUE(r.filtered);
+    EXPECT_LT(out.trans_mm_s, 700);
+    EXPECT_EQ(r.wanted.trans_mm_s, 700);  // what the behaviours wanted
+    EXPECT_EQ(l.g.stats().filter_changes, 1u);
+    Behaviour shot = Behaviour::shooting;
+    MotionCommand kick = drive(700, 0);
+    EXPECT_FALSE(l.g.apply(vision::Percept{}, 100000, l.m, false, shot, kick).filtered);
+    EXPECT_EQ(kick.trans_mm_s, 700);
+    GeometryConfig off = cfg;
+    off.wall_guard = false;
+    Layer o(off, 60);
+    EXPECT_FALSE(o.g.on());
+    MotionCommand same = drive(700, 0);
+    Behaviour w = Behaviour::approaching_ball;
+    EXPECT_FALSE(o.g.apply(vision::Percept{}, 100000, o.m, false, w, same).filtered);
+    EXPECT_EQ(same.trans_mm_s, 700);
+}
+
+TEST(GeometricLayer, AFarWallLeavesTheCommandAlone) {
+    GeometryConfig cfg;
+    cfg.field_length_cm = 0;  // only the wall seen counts (no field inferred behind the robot)
+    Layer l(cfg, 150);
+    Behaviour winner = Behaviour::approaching_ball;
+    MotionCommand out = drive(300, 0);
+    const GeometryReport r = l.g.apply(vision::Percept{}, 100000, l.m, false, winner, out);
+    EXPECT_FALSE(r.filtered);
+    EXPECT_FALSE(r.guarded);
+    EXPECT_EQ(out.trans_mm_s, 300);
+    EXPECT_GT(r.clearance_cm, 90.0f);
+}
