@@ -11,6 +11,7 @@
 #include "behaviors/finding_goal.hpp"
 #include "behaviors/geometry/config.hpp"
 #include "behaviors/memory.hpp"
+#include "behaviors/prediction.hpp"
 #include "behaviors/shooting.hpp"
 #include "behaviors/stall.hpp"
 
@@ -29,6 +30,7 @@ struct BehaviorConfig {
     // holds once the pocket moves faster than ~25 cm/s (~39 deg/s).
     float hold_max_rot_deg_s = 35.0f;
 
+    PredictionConfig prediction;             // [behaviors.prediction]
     MemoryConfig memory;                     // [behaviors.memory]
     FindingBallConfig finding_ball;          // [behaviors.finding_ball] (and the search module)
     ApproachingBallConfig approaching_ball;  // [behaviors.approaching_ball] (and the servo)

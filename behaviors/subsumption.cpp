@@ -23,6 +23,7 @@ bool Controller::init(const BehaviorConfig& cfg, const J48Tree& avoid_tree, std:
 }
 
 void Controller::reset() {
+    prediction_.reset();
     memory_ = Memory{};
     rng_ = SideRng(static_cast<std::uint64_t>(cfg_.seed));
     report_ = ArbiterReport{};
@@ -48,8 +49,10 @@ MotionCommand Controller::step(const vision::Percept& p, std::int64_t now_us, bo
 MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_us, bool base_stalled,
                                     const Odometry* odo) {
     search_.note_cycle(now_us);
-    // ---- memory (its own perceptual input), and the geometric layer's view of the walls ----
-    memory_.update(p, now_us, cfg_.memory);
+    // ---- memory (its own perceptual input: ball and goal predicted over the latency), and the
+    // geometric layer's view of the walls (at the frame's pose) ----
+    const vision::Percept q = prediction_.apply(p, now_us, odo, last_, cfg_.prediction, cfg_.geometry.camera_x_cm);
+    memory_.update(q, now_us, cfg_.memory);
     geometry_.observe(p, now_us, odo, memory_, avoiding_.running(now_us));
     ArbiterReport r;
     r.t_us = p.t_us;
@@ -60,8 +63,8 @@ MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_u
         shooting_.interrupt(now_us);
 
     // ---- avoiding (the horizontal layer): the tree on the line region ----
-    approach_.update(p, memory_, cfg_.approaching_ball);  // ball first looks at the approach's aim
-    const bool ball_first = avoiding_.ball_first(p, memory_, approach_.aim_off_deg());
+    approach_.update(q, memory_, cfg_.approaching_ball);  // ball first looks at the approach's aim
+    const bool ball_first = avoiding_.ball_first(q, memory_, approach_.aim_off_deg());
     Collision collision = avoiding_.ask(p, memory_, ball_first, rng_, now_us);
     r.tree_class = collision.tree_class;
     // With the forward gate, a collision answer waits for the level below's command (below),

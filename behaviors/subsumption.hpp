@@ -16,6 +16,7 @@
 #include "behaviors/j48.hpp"
 #include "behaviors/memory.hpp"
 #include "behaviors/motion.hpp"
+#include "behaviors/prediction.hpp"
 #include "behaviors/shooting.hpp"
 #include "behaviors/side_rng.hpp"
 #include "behaviors/stall.hpp"
@@ -87,6 +88,7 @@ private:
     void collect_stats(Behaviour winner);
 
     BehaviorConfig cfg_;
+    Prediction prediction_;
     Memory memory_;
     SideRng rng_;
     SearchModule search_;      // finding ball's module; finding goal suppresses its input

@@ -81,6 +81,11 @@ const Key kKeys[] = {
         "ball held: speed falls no faster than this"),
     F32("behaviors", "hold_max_rot_deg_s", behaviors.params.hold_max_rot_deg_s, 0, 500,
         "ball held: turn rate limit (faster turns throw the ball)"),
+    // [behaviors.prediction] ball and goal predicted over the latency
+    BOOL("behaviors.prediction", "predict", behaviors.params.prediction.predict,
+         "ball and goal moved over the frame's latency by the robot's motion (odometry, else the last command)"),
+    I64("behaviors.prediction", "predict_ahead_us", behaviors.params.prediction.predict_ahead_us, 0, 1000000,
+        "prediction: this far beyond the cycle time (the command's own latency)"),
     // [behaviors.memory] the memory module and the ball-in-gripper decision
     F32("behaviors.memory", "centre_band_deg", behaviors.params.memory.centre_band_deg, 0, 90,
         "memory: |bearing| <= this is centred"),

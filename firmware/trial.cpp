@@ -81,6 +81,8 @@ void run_trial(const Config& base_cfg, const TrialSpec& spec, TrialResult& out) 
     cfg.sim.camera.gain = spec.gain;
     if (spec.read_noise_dn >= 0) cfg.sim.camera.read_noise_dn = spec.read_noise_dn;
     if (spec.latency_us >= 0) cfg.sim.camera.latency_us = spec.latency_us;
+    if (spec.blur >= 0) cfg.sim.camera.motion_blur = spec.blur > 0;
+    if (spec.slip_sigma >= 0) cfg.sim.world.robot.slip_sigma = spec.slip_sigma;
     if (spec.render_scale > 0) cfg.sim.camera.render_scale = spec.render_scale;
     cfg.apply_camera_model();
 

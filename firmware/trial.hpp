@@ -20,6 +20,8 @@ struct TrialSpec {
     double gain = 1.0;                // lighting gain of the simulated camera
     double read_noise_dn = -1;        // sensor noise sigma; < 0 keeps the config's
     std::int64_t latency_us = -1;     // frame latency; < 0 keeps the config's
+    int blur = -1;                    // motion blur: 1 on, 0 off, < 0 the config's
+    double slip_sigma = -1;           // wheel slip fraction sigma; < 0 keeps the config's
     std::int64_t timeout_us = 120000000;
     int render_scale = 0;             // simulated camera's rays per pixel block; 0 keeps the config's
     bool trace = false;               // one line per cycle on stderr (truth, percept, command)

@@ -21,6 +21,7 @@
 #include <sys/stat.h>
 #include <vector>
 
+#include "firmware/conditions.hpp"
 #include "firmware/config.hpp"
 #include "firmware/trial.hpp"
 #include "hal/sim/cells.hpp"
@@ -34,9 +35,7 @@ struct Options {
     const char* config = "config/soccer.ini";
     int random_n = 0;
     std::uint64_t seed = 1;
-    double gain_lo = 1.0, gain_hi = 1.0;
-    double noise = -1;
-    double latency_ms = -1;
+    fw::ConditionRanges cond;  // per-trial camera and base conditions (firmware/conditions.hpp)
     int jobs = 2;
     std::string out_dir = "out/run";
     bool pictures = true;
@@ -49,14 +48,18 @@ struct Options {
 
 void usage(std::FILE* f) {
     std::fprintf(f,
-                 "usage: experiments [--thesis | --random N] [--seed S] [--gain LO:HI] [--noise SIGMA]\n"
-                 "                   [--latency-ms L] [-j JOBS] [--config FILE] [--out DIR] [--no-pictures]\n"
+                 "usage: experiments [--thesis | --random N] [--seed S] [--gain LO:HI] [--noise LO:HI]\n"
+                 "                   [--latency-ms LO:HI] [--blur[=P]] [--slip LO:HI] [-j JOBS] [--config FILE] [--out DIR] [--no-pictures]\n"
                  "                   [--no-progress] [--only K] [--trace] [--touches] [--render-scale S]\n"
                  "  --thesis        the thesis's 20 configurations (default)\n"
                  "  --random N      N random (ball cell, robot cell, orientation) configurations\n"
                  "  --gain LO:HI    lighting gain drawn uniformly per trial (default 1:1)\n"
-                 "  --noise SIGMA   sensor read noise sigma in 8-bit units (default: the config's)\n"
-                 "  --latency-ms L  frame latency (default: the config's)\n"
+                 "  --noise LO:HI   sensor read noise sigma in 8-bit units, drawn per trial (default: the config's)\n"
+                 "  --latency-ms LO:HI  frame latency, drawn per trial (default: the config's)\n"
+                 "  --blur[=P]      motion blur in the simulated camera, on in a share P of the trials (default 1)\n"
+                 "  --slip LO:HI    wheel slip fraction sigma, drawn per trial (default: the config's)\n"
+                 "                  (conditions are drawn from each trial's own seed: they depend only on\n"
+                 "                  the trial's index and --seed)\n"
                  "  -j JOBS         parallel processes (default 2)\n"
                  "  --render-scale S  1: a ray per capture pixel (default); 2: a ray per 2x2 block, ~4x cheaper\n"
                  "  --only K        run only trial K of the set (same seed as in the whole set)\n"
@@ -89,9 +92,8 @@ std::vector<fw::TrialSpec> make_specs(const Options& o) {
             t.triplet = hal::sim::kThesisTrials[i];
         }
         t.seed = o.seed * 1000003ull + static_cast<std::uint64_t>(i) + 1;
-        t.gain = o.gain_lo + (o.gain_hi - o.gain_lo) * uniform(s);
-        t.read_noise_dn = o.noise;
-        t.latency_us = o.latency_ms >= 0 ? static_cast<std::int64_t>(o.latency_ms * 1000) : -1;
+        (void)uniform(s);  // the gain was drawn here once: kept, so the configurations stay the same
+        fw::draw_conditions(o.cond, t);
         t.trace = o.trace;
         t.render_scale = o.render_scale;
         if (o.only == 0 || o.only == i + 1) v.push_back(t);
@@ -215,6 +217,7 @@ int main(int argc, char** argv) {
     const option opts[] = {{"thesis", no_argument, nullptr, 't'},      {"random", required_argument, nullptr, 'r'},
                            {"seed", required_argument, nullptr, 's'},  {"gain", required_argument, nullptr, 'g'},
                            {"noise", required_argument, nullptr, 'n'}, {"latency-ms", required_argument, nullptr, 'l'},
+                           {"blur", optional_argument, nullptr, 'B'},  {"slip", required_argument, nullptr, 'S'},
                            {"jobs", required_argument, nullptr, 'j'},  {"config", required_argument, nullptr, 'c'},
                            {"out", required_argument, nullptr, 'o'},   {"no-pictures", no_argument, nullptr, 'P'},
                            {"no-progress", no_argument, nullptr, 'Q'},
@@ -234,15 +237,20 @@ int main(int argc, char** argv) {
                 if (*end) { std::fprintf(stderr, "experiments: --seed \"%s\": not an integer\n", optarg); return 2; }
                 break;
             case 'g':
-                if (!parse_range(optarg, o.gain_lo, o.gain_hi)) { std::fprintf(stderr, "experiments: --gain \"%s\": need LO:HI > 0\n", optarg); return 2; }
+                if (!parse_range(optarg, o.cond.gain.lo, o.cond.gain.hi)) { std::fprintf(stderr, "experiments: --gain \"%s\": need LO:HI > 0\n", optarg); return 2; }
                 break;
             case 'n':
-                o.noise = std::strtod(optarg, &end);
-                if (*end || o.noise < 0) { std::fprintf(stderr, "experiments: --noise \"%s\": need SIGMA >= 0\n", optarg); return 2; }
+                if (!fw::parse_condition_range(optarg, 0, o.cond.noise_dn)) { std::fprintf(stderr, "experiments: --noise \"%s\": need LO:HI >= 0\n", optarg); return 2; }
                 break;
             case 'l':
-                o.latency_ms = std::strtod(optarg, &end);
-                if (*end || o.latency_ms < 0) { std::fprintf(stderr, "experiments: --latency-ms \"%s\": need L >= 0\n", optarg); return 2; }
+                if (!fw::parse_condition_range(optarg, 0, o.cond.latency_ms)) { std::fprintf(stderr, "experiments: --latency-ms \"%s\": need LO:HI >= 0\n", optarg); return 2; }
+                break;
+            case 'B':
+                o.cond.blur_fraction = optarg ? std::strtod(optarg, &end) : 1.0;
+                if ((optarg && *end) || o.cond.blur_fraction < 0 || o.cond.blur_fraction > 1) { std::fprintf(stderr, "experiments: --blur=\"%s\": need 0 <= P <= 1\n", optarg); return 2; }
+                break;
+            case 'S':
+                if (!fw::parse_condition_range(optarg, 0, o.cond.slip_sigma) || o.cond.slip_sigma.hi > 1) { std::fprintf(stderr, "experiments: --slip \"%s\": need 0 <= LO:HI <= 1\n", optarg); return 2; }
                 break;
             case 'j':
                 o.jobs = static_cast<int>(std::strtol(optarg, &end, 10));
@@ -384,6 +392,9 @@ int main(int argc, char** argv) {
     for (pid_t pid : pids) waitpid(pid, nullptr, 0);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+    char conditions[320];
+    fw::describe_conditions(o.cond, cfg, conditions, sizeof conditions);
+    std::printf("%s\n", conditions);
     // Table 4.3, redone.
     std::printf("%-5s %-11s %9s %9s %9s %9s %8s %8s %8s  %s\n", "trial", "config", "find_ball", "appr_ball", "find_goal",
                 "appr_goal", "shooting", "avoiding", "duration", "outcome");
@@ -467,6 +478,7 @@ int main(int argc, char** argv) {
         }
         if (dropped) std::printf("touches beyond the per-trial capacity (%d), not listed: %d\n", fw::TrialResult::kMaxTouches, dropped);
     }
+    fw::print_lost_conditions(stdout, results.data(), n, cfg);
     if (o.pictures) std::printf("pictures: %s/trial_NNN.png, %s/summary.png\n", o.out_dir.c_str(), o.out_dir.c_str());
     if (o.pictures) summary_png(results, o.out_dir + "/summary.png");
     std::printf("simulated %.1f s in %.2f s wall clock with %d processes\n", total_s, wall_s, jobs);
