@@ -22,7 +22,7 @@ vision::Percept Prediction::apply(const vision::Percept& p, std::int64_t now_us,
     if (odo) track_.update(*odo);
     vision::Percept q = p;
     if (!cfg.predict) return q;
-    const std::int64_t to_us = now_us + cfg.predict_ahead_us;
+    const std::int64_t to_us = now_us;
     Pose2f a, b;
     if (track_.valid()) {
         a = track_.pose_at(p.t_us);

@@ -1,8 +1,9 @@
 // Prediction over the latency: the camera's frame is latency_us old when the behaviours see it,
 // and the command they send acts later still. Ball and goal are moved from where the frame saw
 // them (the robot's pose at the frame's capture time) to where they lie from the robot's pose at
-// the cycle time plus predict_ahead_us, with the robot's motion from odometry (the pose and
-// velocity the base reports) or, without odometry, from the last command. The image features
+// the cycle time, with the robot's motion from odometry (the pose and velocity the base reports)
+// or, without odometry, from the last command. (Predicting 60 ms beyond the cycle time, for the
+// command's own latency, measured no better: docs/experiments.md.) The image features
 // (rows, columns, areas: the gripper, the stall rules, the tree) stay the frame's.
 // INI section [behaviors.prediction].
 #pragma once
@@ -15,8 +16,7 @@
 namespace behaviors {
 
 struct PredictionConfig {
-    bool predict = true;               // false: the frame's bearings and distances as seen
-    std::int64_t predict_ahead_us = 0;  // beyond the cycle time: the command's own latency
+    bool predict = true;  // false: the frame's bearings and distances as seen
 };
 
 class Prediction {

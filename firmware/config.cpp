@@ -84,8 +84,6 @@ const Key kKeys[] = {
     // [behaviors.prediction] ball and goal predicted over the latency
     BOOL("behaviors.prediction", "predict", behaviors.params.prediction.predict,
          "ball and goal moved over the frame's latency by the robot's motion (odometry, else the last command)"),
-    I64("behaviors.prediction", "predict_ahead_us", behaviors.params.prediction.predict_ahead_us, 0, 1000000,
-        "prediction: this far beyond the cycle time (the command's own latency)"),
     // [behaviors.memory] the memory module and the ball-in-gripper decision
     F32("behaviors.memory", "centre_band_deg", behaviors.params.memory.centre_band_deg, 0, 90,
         "memory: |bearing| <= this is centred"),

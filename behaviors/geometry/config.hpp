@@ -22,7 +22,11 @@ struct GuardConfig {
     float guard_margin_cm = 2.0f;
     std::int64_t guard_horizon_us = 1500000;
     std::int64_t guard_hold_us = 500000;
-    std::int64_t guard_commit_us = 0;  // a flipped turn is not flipped back for this long (0: off)
+    // A flipped turn is not flipped back for this long (0: off): two unsafe ways flipped in turn
+    // dither, a held ball's goal search near an end wall for good. 1.5 s measured (with the
+    // safety filter and the prediction) better than 0 (docs/experiments.md); 2 s before the
+    // safety filter was worse.
+    std::int64_t guard_commit_us = 1500000;
     float guard_forward_mm_s = 60.0f;
     // What it checks: searches (0 none, 1 only those that never saw their target, 2 all) and the
     // avoid layer's own manoeuvres (back-offs that keep turning, escapes, turns).
