@@ -58,7 +58,7 @@ SRC_hal_v4l2  := $(wildcard hal/v4l2/*.cpp)
 SRC_hal_log   := $(wildcard hal/log/*.cpp)
 SRC_hal_replay := $(wildcard hal/replay/*.cpp)
 SRC_hal       := $(wildcard hal/*.cpp)
-SRC_behaviors := $(wildcard behaviors/*.cpp)
+SRC_behaviors := $(wildcard behaviors/*.cpp behaviors/*/*.cpp)
 SRC_vision    := $(wildcard vision/*.cpp)
 SRC_util      := $(wildcard util/*.cpp)
 

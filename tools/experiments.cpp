@@ -16,6 +16,7 @@
 #include <sys/stat.h>
 #include <vector>
 
+#include "firmware/conditions.hpp"
 #include "firmware/config.hpp"
 #include "firmware/trial.hpp"
 #include "firmware/version.hpp"
@@ -35,9 +36,7 @@ struct Options {
     const char* config = "config/soccer.ini";
     int random_n = 0;
     std::uint64_t seed = 1;
-    double gain_lo = 1.0, gain_hi = 1.0;
-    double noise = -1;
-    double latency_ms = -1;
+    fw::ConditionRanges cond;  // per-trial camera and base conditions (firmware/conditions.hpp)
     int jobs = 2;
     std::string out_dir = "out/run";
     bool pictures = true;
@@ -54,14 +53,18 @@ struct Options {
 
 void usage(std::FILE* f) {
     std::fprintf(f,
-                 "usage: experiments [--thesis | --random N] [--seed S] [--gain LO:HI] [--noise SIGMA]\n"
-                 "                   [--latency-ms L] [-j JOBS] [--config FILE] [--out DIR] [--no-pictures]\n"
+                 "usage: experiments [--thesis | --random N] [--seed S] [--gain LO:HI] [--noise LO:HI]\n"
+                 "                   [--latency-ms LO:HI] [--blur[=P]] [--slip LO:HI] [-j JOBS] [--config FILE] [--out DIR] [--no-pictures]\n"
                  "                   [--no-progress] [--only K] [--trace] [--touches] [--render-scale S]\n"
                  "  --thesis        the thesis's 20 configurations (default)\n"
                  "  --random N      N random (ball cell, robot cell, orientation) configurations\n"
                  "  --gain LO:HI    lighting gain drawn uniformly per trial (default 1:1)\n"
-                 "  --noise SIGMA   sensor read noise sigma in 8-bit units (default: the config's)\n"
-                 "  --latency-ms L  frame latency (default: the config's)\n"
+                 "  --noise LO:HI   sensor read noise sigma in 8-bit units, drawn per trial (default: the config's)\n"
+                 "  --latency-ms LO:HI  frame latency, drawn per trial (default: the config's)\n"
+                 "  --blur[=P]      motion blur in the simulated camera, on in a share P of the trials (default 1)\n"
+                 "  --slip LO:HI    wheel slip fraction sigma, drawn per trial (default: the config's)\n"
+                 "                  (conditions are drawn from each trial's own seed: they depend only on\n"
+                 "                  the trial's index and --seed)\n"
                  "  -j JOBS         parallel processes (default 2)\n"
                  "  --render-scale S  1: a ray per capture pixel (default); 2: a ray per 2x2 block, ~4x cheaper\n"
                  "  --only K        run only trial K of the set (same seed as in the whole set)\n"
@@ -103,9 +106,8 @@ std::vector<fw::TrialSpec> make_specs(const Options& o) {
             t.triplet = hal::sim::kThesisTrials[i];
         }
         t.seed = o.seed * 1000003ull + static_cast<std::uint64_t>(i) + 1;
-        t.gain = o.gain_lo + (o.gain_hi - o.gain_lo) * uniform(s);
-        t.read_noise_dn = o.noise;
-        t.latency_us = o.latency_ms >= 0 ? static_cast<std::int64_t>(o.latency_ms * 1000) : -1;
+        (void)uniform(s);  // the gain was drawn here once: kept, so the configurations stay the same
+        fw::draw_conditions(o.cond, t);
         t.trace = o.trace;
         t.record_dir = o.record;
         t.render_scale = o.render_scale;
@@ -140,11 +142,18 @@ expt::SweepId sweep_id(const Options& o, const fw::Config& cfg) {
         id.config_hash = expt::fnv1a_hex(std::string(text, len));
         std::free(text);
     }
-    char s[256];
-    std::snprintf(s, sizeof s, "%s seed=%llu gain=%.17g:%.17g noise=%.17g latency_ms=%.17g render_scale=%d",
+    char s[512];
+    const fw::ConditionRanges& c = o.cond;
+    std::snprintf(s, sizeof s,
+                  "%s seed=%llu gain=%.17g:%.17g noise=%.17g:%.17g latency_ms=%.17g:%.17g blur=%.17g slip=%.17g:%.17g "
+                  "render_scale=%d",
                   o.random_n > 0 ? ("random=" + std::to_string(o.random_n)).c_str() : "thesis",
-                  static_cast<unsigned long long>(o.seed), o.gain_lo, o.gain_hi, o.noise, o.latency_ms, o.render_scale);
+                  static_cast<unsigned long long>(o.seed), c.gain.lo, c.gain.hi, c.noise_dn.lo, c.noise_dn.hi,
+                  c.latency_ms.lo, c.latency_ms.hi, c.blur_fraction, c.slip_sigma.lo, c.slip_sigma.hi, o.render_scale);
     id.sweep = s;
+    char conditions[320];
+    fw::describe_conditions(o.cond, cfg, conditions, sizeof conditions);
+    id.conditions = conditions;
     id.trials = o.random_n > 0 ? o.random_n : hal::sim::kThesisTrialCount;
     return id;
 }
@@ -167,6 +176,7 @@ int report_main(int argc, char** argv) {
         std::fprintf(stderr, "experiments report: %zu of the sweep's %d trials present (a shard missing?)\n", rows.size(),
                      whole);
     expt::print_report(stdout, rows);
+    expt::print_lost_conditions(stdout, rows);
     std::printf("merged %zu rows from %d file(s); sweep: %s; config %s; build %s\n", rows.size(), argc,
                 rows.front().id.sweep.c_str(), rows.front().id.config_hash.c_str(), rows.front().id.version.c_str());
     expt::print_run_line(stdout, rows);
@@ -190,11 +200,12 @@ int run_main(int argc, char** argv) {
     const option opts[] = {{"thesis", no_argument, nullptr, 't'},      {"random", required_argument, nullptr, 'r'},
                            {"seed", required_argument, nullptr, 's'},  {"gain", required_argument, nullptr, 'g'},
                            {"noise", required_argument, nullptr, 'n'}, {"latency-ms", required_argument, nullptr, 'l'},
+                           {"blur", optional_argument, nullptr, 'B'},  {"slip", required_argument, nullptr, 'S'},
                            {"jobs", required_argument, nullptr, 'j'},  {"config", required_argument, nullptr, 'c'},
                            {"out", required_argument, nullptr, 'o'},   {"no-pictures", no_argument, nullptr, 'P'},
                            {"no-progress", no_argument, nullptr, 'Q'},
                            {"only", required_argument, nullptr, 'O'},  {"render-scale", required_argument, nullptr, 'R'},  {"trace", no_argument, nullptr, 'T'}, {"touches", no_argument, nullptr, 'W'}, {"record", required_argument, nullptr, 'D'}, {"help", no_argument, nullptr, 'h'},
-                           {"shard", required_argument, nullptr, 'S'}, {"results", required_argument, nullptr, 'F'},
+                           {"shard", required_argument, nullptr, 'K'}, {"results", required_argument, nullptr, 'F'},
                            {"results-format", required_argument, nullptr, 'X'},
                            {nullptr, 0, nullptr, 0}};
     int c;
@@ -211,15 +222,20 @@ int run_main(int argc, char** argv) {
                 if (*end) { std::fprintf(stderr, "experiments: --seed \"%s\": not an integer\n", optarg); return 2; }
                 break;
             case 'g':
-                if (!parse_range(optarg, o.gain_lo, o.gain_hi)) { std::fprintf(stderr, "experiments: --gain \"%s\": need LO:HI > 0\n", optarg); return 2; }
+                if (!parse_range(optarg, o.cond.gain.lo, o.cond.gain.hi)) { std::fprintf(stderr, "experiments: --gain \"%s\": need LO:HI > 0\n", optarg); return 2; }
                 break;
             case 'n':
-                o.noise = std::strtod(optarg, &end);
-                if (*end || o.noise < 0) { std::fprintf(stderr, "experiments: --noise \"%s\": need SIGMA >= 0\n", optarg); return 2; }
+                if (!fw::parse_condition_range(optarg, 0, o.cond.noise_dn)) { std::fprintf(stderr, "experiments: --noise \"%s\": need LO:HI >= 0\n", optarg); return 2; }
                 break;
             case 'l':
-                o.latency_ms = std::strtod(optarg, &end);
-                if (*end || o.latency_ms < 0) { std::fprintf(stderr, "experiments: --latency-ms \"%s\": need L >= 0\n", optarg); return 2; }
+                if (!fw::parse_condition_range(optarg, 0, o.cond.latency_ms)) { std::fprintf(stderr, "experiments: --latency-ms \"%s\": need LO:HI >= 0\n", optarg); return 2; }
+                break;
+            case 'B':
+                o.cond.blur_fraction = optarg ? std::strtod(optarg, &end) : 1.0;
+                if ((optarg && *end) || o.cond.blur_fraction < 0 || o.cond.blur_fraction > 1) { std::fprintf(stderr, "experiments: --blur=\"%s\": need 0 <= P <= 1\n", optarg); return 2; }
+                break;
+            case 'S':
+                if (!fw::parse_condition_range(optarg, 0, o.cond.slip_sigma) || o.cond.slip_sigma.hi > 1) { std::fprintf(stderr, "experiments: --slip \"%s\": need 0 <= LO:HI <= 1\n", optarg); return 2; }
                 break;
             case 'j':
                 o.jobs = static_cast<int>(std::strtol(optarg, &end, 10));
@@ -240,7 +256,7 @@ int run_main(int argc, char** argv) {
                 o.render_scale = static_cast<int>(std::strtol(optarg, &end, 10));
                 if (*end || (o.render_scale != 1 && o.render_scale != 2)) { std::fprintf(stderr, "experiments: --render-scale \"%s\": need 1 or 2\n", optarg); return 2; }
                 break;
-            case 'S':
+            case 'K':
                 if (std::sscanf(optarg, "%d/%d", &o.shard_k, &o.shard_n) != 2 || o.shard_n < 1 || o.shard_k < 0 ||
                     o.shard_k >= o.shard_n || std::strchr(optarg, '/') != std::strrchr(optarg, '/') ||
                     std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n) != optarg) {
@@ -347,6 +363,7 @@ int run_main(int argc, char** argv) {
         }
         if (dropped) std::printf("touches beyond the per-trial capacity (%d), not listed: %d\n", fw::TrialResult::kMaxTouches, dropped);
     }
+    expt::print_lost_conditions(stdout, rows);
     if (o.pictures) std::printf("pictures: %s/trial_NNN.png, %s/summary.png\n", o.out_dir.c_str(), o.out_dir.c_str());
     if (o.pictures) expt::summary_png(results, o.out_dir + "/summary.png");
     if (o.results) std::printf("results: %s (%zu rows)\n", o.results, rows.size());

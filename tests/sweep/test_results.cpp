@@ -32,6 +32,7 @@ expt::SweepId id() {
     s.version = "v1-test";
     s.config_hash = "0123456789abcdef";
     s.sweep = "random=3 seed=9 gain=0.6:1.5";
+    s.conditions = "conditions: gain 0.6:1.5, \"noise\" 2 (config)";
     s.trials = 3;
     return s;
 }
@@ -47,6 +48,8 @@ expt::TrialRow awkward_row(int index) {
     r.gain = 0.1 + 0.2;  // not representable in a short decimal
     r.read_noise_dn = 3.0000000000000004;
     r.latency_us = 123456;
+    r.blur = 1;
+    r.slip_sigma = 0.07000000000000001;
     r.outcome = "setup error";
     r.duration_s = 1.0 / 3.0;
     for (int b = 1; b < expt::kBehaviours; ++b) r.behaviour_s[b] = b * 1e-7 + 2.5;
@@ -81,6 +84,8 @@ void expect_same(const expt::TrialRow& a, const expt::TrialRow& b) {
     EXPECT_EQ(a.gain, b.gain);
     EXPECT_EQ(a.read_noise_dn, b.read_noise_dn);
     EXPECT_EQ(a.latency_us, b.latency_us);
+    EXPECT_EQ(a.blur, b.blur);
+    EXPECT_EQ(a.slip_sigma, b.slip_sigma);
     EXPECT_EQ(a.outcome, b.outcome);
     EXPECT_EQ(a.duration_s, b.duration_s);
     for (int k = 1; k < expt::kBehaviours; ++k) EXPECT_EQ(a.behaviour_s[k], b.behaviour_s[k]) << k;

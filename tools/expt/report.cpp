@@ -27,6 +27,7 @@ Totals totals(const std::vector<TrialRow>& rows) {
 }
 
 void print_report(std::FILE* out, const std::vector<TrialRow>& rows) {
+    if (!rows.empty()) std::fprintf(out, "%s\n", rows.front().id.conditions.c_str());
     std::fprintf(out, "%-5s %-11s %9s %9s %9s %9s %8s %8s %8s  %s\n", "trial", "config", "find_ball", "appr_ball",
                  "find_goal", "appr_goal", "shooting", "avoiding", "duration", "outcome");
     double tot[kBehaviours] = {};
@@ -74,6 +75,18 @@ void print_report(std::FILE* out, const std::vector<TrialRow>& rows) {
     std::fprintf(out, "lost trials in which the robot never turned 10 deg from its start heading: %d\n", never_turned);
     std::fprintf(out, "avoid manoeuvres: %llu started by the tree, %llu by the stall rules\n",
                  static_cast<unsigned long long>(tree_manoeuvres), static_cast<unsigned long long>(stall_manoeuvres));
+}
+
+void print_lost_conditions(std::FILE* out, const std::vector<TrialRow>& rows) {
+    bool header = false;
+    for (const TrialRow& r : rows) {
+        if (r.goal() || r.setup_error()) continue;
+        if (!header) std::fprintf(out, "lost trials' conditions: trial config outcome gain noise_dn latency_ms blur slip\n");
+        header = true;
+        std::fprintf(out, "lost %4d (%d,%d,%d) %-8s %5.2f %5.2f %5.0f %d %5.3f\n", r.index, r.ball_cell, r.robot_cell,
+                     r.orientation, r.outcome.c_str(), r.gain, r.read_noise_dn, static_cast<double>(r.latency_us) * 1e-3,
+                     r.blur, r.slip_sigma);
+    }
 }
 
 void print_run_line(std::FILE* out, const std::vector<TrialRow>& rows) {

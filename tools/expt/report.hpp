@@ -19,6 +19,8 @@ Totals totals(const std::vector<TrialRow>& rows);
 
 // The per-trial table, the totals and shares, and the summary lines against the thesis.
 void print_report(std::FILE* out, const std::vector<TrialRow>& rows);
+// One line per trial that did not score, with the conditions it ran under (after the report).
+void print_lost_conditions(std::FILE* out, const std::vector<TrialRow>& rows);
 // The closing line: "run: N trials, G goals (P%), mean S s per goal, avoid A/S, corner R/C".
 void print_run_line(std::FILE* out, const std::vector<TrialRow>& rows);
 

@@ -93,6 +93,8 @@ const std::vector<Column>& columns() {
         COL_REAL("read_noise_dn", read_noise_dn),
         {"latency_us", Kind::integer, [](const TrialRow& r) { return integer(r.latency_us); },
          [](TrialRow& r, const std::string& s) { return to_i64(s, r.latency_us); }},
+        COL_INT("blur", blur),
+        COL_REAL("slip_sigma", slip_sigma),
         COL_TEXT("outcome", outcome),
         COL_REAL("duration_s", duration_s),
         {"time_to_goal_s", Kind::real, [](const TrialRow& r) { return r.goal() ? real(r.duration_s) : std::string(); },
@@ -124,6 +126,7 @@ const std::vector<Column>& columns() {
         COL_TEXT("version", id.version),
         COL_TEXT("config_hash", id.config_hash),
         COL_TEXT("sweep", id.sweep),
+        COL_TEXT("sweep_conditions", id.conditions),
         COL_INT("sweep_trials", id.trials),
     };
     static_assert(kBehaviours == 7, "one time column per behaviour");
@@ -272,6 +275,8 @@ TrialRow row_from_result(const fw::TrialResult& r, const fw::Config& cfg, const 
     w.gain = r.spec.gain;
     w.read_noise_dn = r.spec.read_noise_dn >= 0 ? r.spec.read_noise_dn : cfg.sim.camera.read_noise_dn;
     w.latency_us = r.spec.latency_us >= 0 ? r.spec.latency_us : cfg.sim.camera.latency_us;
+    w.blur = r.spec.blur >= 0 ? r.spec.blur : (cfg.sim.camera.motion_blur ? 1 : 0);
+    w.slip_sigma = r.spec.slip_sigma >= 0 ? r.spec.slip_sigma : cfg.sim.world.robot.slip_sigma;
     w.outcome = fw::outcome_name(r.outcome);
     w.duration_s = r.duration_s;
     for (int b = 0; b < kBehaviours; ++b) w.behaviour_s[b] = r.behaviour_s[b];
@@ -396,8 +401,8 @@ bool merge_rows(const std::vector<std::string>& paths, std::vector<TrialRow>& ou
         const TrialRow& b = out[i];
         const char* what = a.id.version != b.id.version       ? "build version"
                            : a.id.config_hash != b.id.config_hash ? "configuration"
-                           : a.id.sweep != b.id.sweep || a.id.trials != b.id.trials ? "sweep"
-                                                                                    : nullptr;
+                           : !(a.id == b.id)                      ? "sweep"
+                                                                  : nullptr;
         if (what) {
             error = std::string("mixed ") + what + ": " + from[0] + " trial " + std::to_string(a.index) + " has \"" +
                     (what[0] == 'b' ? a.id.version : what[0] == 'c' ? a.id.config_hash : a.id.sweep) + "\", " + from[i] +

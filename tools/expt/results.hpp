@@ -19,9 +19,11 @@ struct SweepId {
     std::string version;      // the build's version (git describe at build time)
     std::string config_hash;  // FNV-1a 64 of the effective configuration's text, 16 hex digits
     std::string sweep;        // the sweep's arguments, e.g. "random=1000 seed=1 gain=1:1 ..."
+    std::string conditions;   // the report's header line: each condition's range or the config's value
     int trials = 0;           // trials in the whole (unsharded) run
     bool operator==(const SweepId& o) const {
-        return version == o.version && config_hash == o.config_hash && sweep == o.sweep && trials == o.trials;
+        return version == o.version && config_hash == o.config_hash && sweep == o.sweep &&
+               conditions == o.conditions && trials == o.trials;
     }
 };
 
@@ -33,6 +35,8 @@ struct TrialRow {
     double gain = 1.0;
     double read_noise_dn = 0;   // the camera's read noise in this trial (the config's unless drawn)
     std::int64_t latency_us = 0;  // ...and its frame latency
+    int blur = 0;                 // ...motion blur on (1) or off (0)
+    double slip_sigma = 0;        // ...and the wheel slip's sigma
     std::string outcome;  // fw::outcome_name
     double duration_s = 0;
     double behaviour_s[kBehaviours] = {};  // [0] (none) unused
