@@ -94,7 +94,7 @@ TEST(FirmwareLog, RecordsWhatTheBlackboardHeldEachCycle) {
     EXPECT_TRUE(back.recorder.enabled);
     EXPECT_EQ(back.recorder.dir, dir.path());
     EXPECT_EQ(back.behaviors.avoid_model, cfg.behaviors.avoid_model);
-    EXPECT_EQ(back.behaviors.params.approach_slow_cm, cfg.behaviors.params.approach_slow_cm);
+    EXPECT_EQ(back.behaviors.params.approaching_ball.approach_slow_cm, cfg.behaviors.params.approaching_ball.approach_slow_cm);
 
     std::size_t cycles = 0, frames = 0;
     ReadStatus s;
