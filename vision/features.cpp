@@ -204,6 +204,45 @@ void orientation_and_roundness(const Region& g, const Pt16* c, int nc, double* r
     if (out.phi >= static_cast<float>(kPi)) out.phi = -static_cast<float>(kPi);
 }
 
+// One row of Meijster's second pass: the squared distance of every pixel of the row from the
+// column distances gr (lower envelope of parabolas in s.s / s.t), and the largest over the
+// row's region pixels, leftmost on ties (its column in bx).
+std::int32_t row_max(const FeatureScratch& s, const std::int32_t* gr, const std::uint8_t* mr, int pw, int& bx) {
+    auto f = [&](int x, int i) { return (x - i) * (x - i) + gr[i] * gr[i]; };
+    auto sep = [&](int i, int u) {
+        return floor_div(u * u - i * i + gr[u] * gr[u] - gr[i] * gr[i], 2 * (u - i));
+    };
+    int q = 0;
+    s.s[0] = 0;
+    s.t[0] = 0;
+    for (int u = 1; u < pw; ++u) {
+        while (q >= 0 && f(s.t[q], s.s[q]) > f(s.t[q], u)) --q;
+        if (q < 0) {
+            q = 0;
+            s.s[0] = u;
+        } else {
+            const int w = 1 + sep(s.s[q], u);
+            if (w < pw) {
+                ++q;
+                s.s[q] = u;
+                s.t[q] = w;
+            }
+        }
+    }
+    // Walk right to left to fill distances; keep the first maximum of the row.
+    std::int32_t best = -1;
+    bx = 0;
+    for (int u = pw - 1; u >= 0; --u) {
+        const std::int32_t dt = f(u, s.s[q]);
+        if (u == s.t[q]) --q;
+        if (mr[u] && dt >= best) {
+            best = dt;
+            bx = u;
+        }
+    }
+    return best;
+}
+
 // Inner circle: the region pixel farthest from the background by the exact squared Euclidean
 // distance (Meijster et al. 2000) over the padded box, first in raster order on ties. Writes
 // its padded position to (bx, by) and returns the squared distance.
@@ -251,39 +290,8 @@ std::int32_t inner_circle(const FeatureScratch& s, const Box& b, int& bx, int& b
             if (bound[r] >= 0 && (y < 0 || bound[r] > bound[y])) y = r;
         if (y < 0 || bound[y] < best || (bound[y] == best && y > by)) break;
         bound[y] = -1;
-        const std::int32_t* gr = g + y * pw;
-        auto f = [&](int x, int i) { return (x - i) * (x - i) + gr[i] * gr[i]; };
-        auto sep = [&](int i, int u) {
-            return floor_div(u * u - i * i + gr[u] * gr[u] - gr[i] * gr[i], 2 * (u - i));
-        };
-        int q = 0;
-        s.s[0] = 0;
-        s.t[0] = 0;
-        for (int u = 1; u < pw; ++u) {
-            while (q >= 0 && f(s.t[q], s.s[q]) > f(s.t[q], u)) --q;
-            if (q < 0) {
-                q = 0;
-                s.s[0] = u;
-            } else {
-                const int w = 1 + sep(s.s[q], u);
-                if (w < pw) {
-                    ++q;
-                    s.s[q] = u;
-                    s.t[q] = w;
-                }
-            }
-        }
-        // Walk right to left to fill distances; keep the first maximum of the row.
-        std::int32_t row_best = -1;
         int row_bx = 0;
-        for (int u = pw - 1; u >= 0; --u) {
-            const std::int32_t dt = f(u, s.s[q]);
-            if (u == s.t[q]) --q;
-            if (m[y * pw + u] && dt >= row_best) {
-                row_best = dt;
-                row_bx = u;
-            }
-        }
+        const std::int32_t row_best = row_max(s, g + y * pw, m + y * pw, pw, row_bx);
         // Raster order decides ties: an upper row's maximum wins.
         if (row_best > best || (row_best == best && y < by)) {
             best = row_best;
