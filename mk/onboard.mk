@@ -69,6 +69,12 @@ $(BUILD)/obj/tests/%.o: CPPFLAGS += -isystem $(CROSS_GTEST_SRC)/include
 endif
 endif
 
+# 32-bit ARM: 64-bit file offsets (large files; and readdir works under qemu-arm on a 64-bit
+# host's file system, whose directory cookies do not fit 32 bits: EOVERFLOW otherwise).
+ifeq ($(ARCH),armhf)
+CPPFLAGS += -D_FILE_OFFSET_BITS=64
+endif
+
 cross-test-bins: $(CROSS_TEST_BINS)
 .PHONY: onboard-force
 onboard-force:
