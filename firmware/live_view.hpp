@@ -57,6 +57,7 @@ public:
     // Binds and listens (a stale socket file at path is replaced). false with the reason.
     bool open(const char* path, std::string& error);
     void close();
+    bool is_open() const { return listen_fd_ >= 0; }
     ~LiveServer() { close(); }
     // The executive whose stage times go out (set once, before the first cycle).
     void attach(const Executive<Blackboard>& ex) { ex_ = &ex; }

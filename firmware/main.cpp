@@ -122,6 +122,11 @@ int main(int argc, char** argv) {
     static fw::HalSet hal_set;     // static: built once, never rebuilt while cycles run
     static fw::Firmware firmware;
     std::string err;
+    static fw::LiveServer live;    // [viewer] socket: opened before any device is touched
+    if (cfg.viewer.socket != "off" && !live.open(cfg.viewer.socket.c_str(), err)) {
+        std::fprintf(stderr, "soccer: %s\n", err.c_str());
+        return 2;
+    }
     if (!hal_set.init(cfg, schedule.now_us(), err) ||
         !firmware.init(cfg, schedule, real_clock, hal_set.camera(), hal_set.base(), err)) {
         std::fprintf(stderr, "soccer: %s\n", err.c_str());
@@ -129,12 +134,7 @@ int main(int argc, char** argv) {
     }
     firmware.blackboard().telemetry.print = print_status;
     if (hal::replay::ReplaySource* rp = hal_set.replay()) rp->set_end_flag(&g_stop);  // ends with the recording
-    static fw::LiveServer live;
-    if (cfg.viewer.socket != "off") {
-        if (!live.open(cfg.viewer.socket.c_str(), err)) {
-            std::fprintf(stderr, "soccer: %s\n", err.c_str());
-            return 2;
-        }
+    if (live.is_open()) {
         live.attach(firmware.executive());
         firmware.blackboard().live = &live;
     }

@@ -118,6 +118,24 @@ std::string build_dir() {
     return p.substr(0, p.rfind('/'));
 }
 
+TEST(LiveView, ABadSocketPathStopsStartUp) {
+    const std::string ini = "/tmp/test_live_bad_" + std::to_string(getpid()) + ".ini";
+    std::FILE* f = std::fopen(ini.c_str(), "w");
+    ASSERT_TRUE(f);
+    std::fprintf(f, "[behaviors]\navoid_model = models/avoid-sim.j48\n[viewer]\nsocket = /nonexistent/dir/s.sock\n");
+    std::fclose(f);
+    std::string out;
+    std::FILE* p = popen((build_dir() + "/bin/soccer --config " + ini + " --cycles 5 2>&1").c_str(), "r");
+    char buf[4096];
+    std::size_t k;
+    while ((k = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, k);
+    const int st = pclose(p);
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 2) << out;
+    EXPECT_NE(out.find("[viewer] socket=/nonexistent/dir/s.sock: No such file or directory"), std::string::npos) << out;
+    EXPECT_EQ(out.find("cycles"), std::string::npos) << "no cycle may run: " << out;
+    unlink(ini.c_str());
+}
+
 TEST(LiveView, ViewerConnectsToARunningFirmware) {
     const std::string b = build_dir();
     const std::string sock = "/tmp/test_live_fw_" + std::to_string(getpid()) + ".sock";
