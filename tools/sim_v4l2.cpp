@@ -10,6 +10,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -37,8 +38,19 @@ public:
         for (int y = 0; y < 120; ++y) std::memcpy(feed_->rgb + y * 160 * 3, rendered_.image.row(y), 160 * 3);
         feed_->age_us = now_us - rendered_.t_capture_us;
         ++feed_->sequence;  // after the pixels
-        return cam_.capture(out, now_us);
+        const hal::CaptureStatus c = cam_.capture(out, now_us);
+        if (c == hal::CaptureStatus::ok) {
+            // How far the grabber's time for the frame is from the render's: the real time that
+            // passed between the feed's write and the dequeue (the capture latency's effect).
+            const hal::Micros e = out.t_capture_us - rendered_.t_capture_us;
+            max_error_us = std::max(max_error_us, e < 0 ? -e : e);
+            if (e > 1000 || e < -1000) ++off_by_ms;
+            ++frames;
+        }
+        return c;
     }
+    hal::Micros max_error_us = 0;
+    long frames = 0, off_by_ms = 0;
 
 private:
     v4l2feed::Frame* feed_;
@@ -139,5 +151,7 @@ int main(int argc, char** argv) {
     std::printf(" %8.1f  %s\n", r->duration_s, fw::outcome_name(r->outcome));
     char buf[512];
     std::printf("v4l2: %s\n", cam.format_counters(buf, sizeof buf));
+    std::printf("capture time: the grabber's off the render's by more than 1 ms in %ld of %ld frames, at most %lld us\n",
+                feed_cam.off_by_ms, feed_cam.frames, static_cast<long long>(feed_cam.max_error_us));
     return 0;
 }

@@ -9,7 +9,8 @@
 //   FAKE_V4L2_UNPLUG_S / FAKE_V4L2_REPLUG_S  seconds after the first open to unplug / replug
 //   FAKE_V4L2_FEED     a frame feed file (tools/v4l2feed/feed.hpp, written e.g. by tools/sim_v4l2
 //                      from the simulated field): frames show its picture, one each time a new
-//                      one is written (not on the timer), stamped with its exposure age
+//                      one is written (not on the timer), stamped with its exposure age as it is
+//                      dequeued
 // Limits: one open handle at a time; select() sees only the timer tick; no libv4l2 (its raw
 // syscalls bypass the shim).
 #include <dlfcn.h>
@@ -64,6 +65,7 @@ struct Shim {
     std::string feed_path;                       // FAKE_V4L2_FEED
     const v4l2feed::Frame* feed = nullptr;       // mapped at the first look after it exists
     std::uint32_t feed_seen = 0;
+    hal::Micros feed_age_us = 0;                 // of the frame captured last
     vision::CaptureImage scene;
 };
 
@@ -124,6 +126,7 @@ void pump_feed(hal::Micros now) {
     const v4l2feed::Frame& f = *s.feed;
     if (std::memcmp(f.magic, v4l2feed::kMagic, sizeof f.magic) != 0 || f.sequence == s.feed_seen) return;
     s.feed_seen = f.sequence;
+    s.feed_age_us = f.age_us;
     s.scene.set_size(160, 120);
     std::memcpy(s.scene.px, f.rgb, sizeof f.rgb);
     s.drv->scene = &s.scene;
@@ -275,7 +278,16 @@ int ioctl(int fd, unsigned long request, ...) {
     va_end(ap);
     if (is_ours(fd)) {
         pump();
-        return shim().drv->ioctl(shim().fake_fd, request, arg);
+        const int r = shim().drv->ioctl(shim().fake_fd, request, arg);
+        if (r == 0 && request == VIDIOC_DQBUF && !shim().feed_path.empty()) {
+            // A fed frame's stamp is taken as it leaves the driver: exposed age_us ago, so the
+            // grabber's age-based conversion sees the render's own time however long the wait.
+            const hal::Micros t = mono_us() - shim().feed_age_us;
+            v4l2_buffer* b = static_cast<v4l2_buffer*>(arg);
+            b->timestamp.tv_sec = static_cast<time_t>(t / 1000000);
+            b->timestamp.tv_usec = static_cast<suseconds_t>(t % 1000000);
+        }
+        return r;
     }
     static ioctl_t real = next_fn<ioctl_t>("ioctl");
     return real(fd, request, arg);
