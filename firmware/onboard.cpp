@@ -17,6 +17,7 @@ const char* camera_name(CameraSource s) {
         case CameraSource::sim: return "sim";
         case CameraSource::sim_odometry: return "sim-odometry";
         case CameraSource::v4l2: return "v4l2";
+        case CameraSource::replay: return "replay";
     }
     return "?";
 }
