@@ -3,6 +3,8 @@
 // zero bytes reaching the robot (a P2OS emulator on a pty stands for it), while a good model
 // connects to the same emulator (the control that shows the rig sees packets).
 #include <gtest/gtest.h>
+
+#include "tests/repo_path.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -167,7 +169,7 @@ TEST_F(StartupOrder, ABadModelStopsStartUpBeforeAnyByteReachesTheRobot) {
 }
 
 TEST_F(StartupOrder, AGoodModelConnectsToTheSameRobot) {
-    const std::string ini = file(".ini", serial_config(link, "models/avoid-thesis.j48"));
+    const std::string ini = file(".ini", serial_config(link, repo_path("models/avoid-thesis.j48")));
     const Outcome r = run_with(&emu, {"--config", ini, "--cycles", "10"});
     EXPECT_EQ(r.status, 0) << r.out;
     EXPECT_GT(r.packets, 3u) << r.out;  // the sync handshake at least
@@ -175,7 +177,7 @@ TEST_F(StartupOrder, AGoodModelConnectsToTheSameRobot) {
 
 // Signals, measured against the emulator standing for the Pioneer on a serial device.
 TEST_F(StartupOrder, SigintAndSigtermStopTheRobotAndDisableItsMotors) {
-    const std::string ini = file(".ini", serial_config(link, "models/avoid-thesis.j48"));
+    const std::string ini = file(".ini", serial_config(link, repo_path("models/avoid-thesis.j48")));
     for (int sig : {SIGINT, SIGTERM}) {
         const Outcome r = run_with(&emu, {"--config", ini, "--cycles", "0"}, Signal{sig});
         std::printf("fault-table: %-16s zero at the robot %.0f ms, motors disabled %.0f ms, exit %.0f ms after the "
@@ -193,7 +195,7 @@ TEST_F(StartupOrder, SigintAndSigtermStopTheRobotAndDisableItsMotors) {
 TEST_F(StartupOrder, SigkillLeavesTheRobotToItsOwnWatchdog) {
     // Nothing in a process can answer SIGKILL: the robot's P2OS watchdog (2 s without a
     // command) is what stops it. The table states this; this test measures it.
-    const std::string ini = file(".ini", serial_config(link, "models/avoid-thesis.j48"));
+    const std::string ini = file(".ini", serial_config(link, repo_path("models/avoid-thesis.j48")));
     const Outcome r = run_with(&emu, {"--config", ini, "--cycles", "0"}, Signal{SIGKILL});
     std::printf("fault-table: %-16s zero at the robot %.0f ms (its own watchdog), exit %.0f ms after the signal\n",
                 "SIGKILL", r.watchdog_ms, r.exit_ms);

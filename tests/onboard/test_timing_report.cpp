@@ -94,11 +94,14 @@ TEST(TimingRecorder, SamplesEveryCycleOfTheWholeFirmwareAndWritesTableAndJson) {
         EXPECT_EQ(h.min_us(), 7) << fw::kCycle[i].name;
         EXPECT_EQ(h.max_us(), 7) << fw::kCycle[i].name;
     }
-    // Work per cycle: 5 stages (6 when telemetry runs); onboard = that minus capture.
-    EXPECT_EQ(rec.loop().min_us(), 35);
-    EXPECT_EQ(rec.loop().max_us(), 42);
-    EXPECT_EQ(rec.onboard().min_us(), 28);
-    EXPECT_EQ(rec.onboard().max_us(), 35);
+    // Work per cycle: 7 us for each stage that runs every cycle (7 more in a cycle where one on a
+    // divider runs too); onboard = that minus capture.
+    int every_cycle = 0, divided = 0;
+    for (std::size_t i = 0; i < fw::kCycleStages; ++i) (fw::kCycle[i].rate_divider == 1 ? every_cycle : divided)++;
+    EXPECT_EQ(rec.loop().min_us(), 7 * every_cycle);
+    EXPECT_EQ(rec.loop().max_us(), 7 * (every_cycle + divided));
+    EXPECT_EQ(rec.onboard().min_us(), 7 * (every_cycle - 1));
+    EXPECT_EQ(rec.onboard().max_us(), 7 * (every_cycle + divided - 1));
     EXPECT_EQ(rec.wake().max_us(), 0);  // the simulated schedule wakes exactly on time
 
     fw::TimingMeta m;

@@ -2,6 +2,8 @@
 // random moment, many times. Every file it left reads back with every record intact except, at
 // most, a torn last one, which the reader detects and skips; the cycles are in order.
 #include <gtest/gtest.h>
+
+#include "tests/repo_path.hpp"
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -65,7 +67,7 @@ TEST(CrashSafety, KillDashNineAtRandomPointsLeavesEveryWrittenRecordReadable) {
             // 256 KiB, so it also lands around a rotation. (--realtime may get
             // SCHED_FIFO as root: the loop sleeps most of each 10 ms period, even under ASan.)
             std::ofstream f(cfg);
-            f << "[loop]\nperiod_us = 10000\n[behaviors]\navoid_model = models/avoid-sim.j48\n"
+            f << "[loop]\nperiod_us = 10000\n[behaviors]\navoid_model = " << repo_path("models/avoid-sim.j48") << "\n"
               << "[sim]\nrender_scale = 2\n"
               << "[recorder]\nenabled = true\ndir = " << dir.path() << "/log\nframe_every = 1\n"
               << "drain_bytes = 24576\nfile_bytes = 262144\n";

@@ -2,6 +2,8 @@
 // frames and plot; a damaged file named with its byte offset while the records around it are
 // still read; a torn tail reported but not an error.
 #include <gtest/gtest.h>
+
+#include "tests/repo_path.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -59,7 +61,7 @@ protected:
     static void SetUpTestSuite() {
         dir_ = new logtest::ScratchDir();
         const std::string cfg = dir_->path() + "/rec.ini";
-        std::ofstream(cfg) << "[behaviors]\navoid_model = models/avoid-sim.j48\n[recorder]\nenabled = true\ndir = "
+        std::ofstream(cfg) << "[behaviors]\navoid_model = " << repo_path("models/avoid-sim.j48") << "\n[recorder]\nenabled = true\ndir = "
                            << dir_->path() << "/log\nframe_every = 20\n";
         const Exec r = run(bin_dir() + "/soccer --config " + cfg + " --cycles 200");
         ASSERT_EQ(r.status, 0) << r.out;
@@ -84,7 +86,7 @@ TEST_F(Logtool, InfoNamesTheHeaderAndTheCounts) {
     const Exec r = run(bin_dir() + "/logtool info " + log_);
     EXPECT_EQ(r.status, 0) << r.out;
     EXPECT_NE(r.out.find("records: 200 cycle, 10 frame, 0 truth"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("avoid model models/avoid-sim.j48, sha256 "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("avoid model " + repo_path("models/avoid-sim.j48") + ", sha256 "), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("telemetry 500 us"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("closed cleanly"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("damage: 0 (0 CRC errors)"), std::string::npos) << r.out;

@@ -3,6 +3,8 @@
 // read misses records (counted) instead of stalling the loop, and tools/viewer --connect shows
 // what a running firmware sees.
 #include <gtest/gtest.h>
+
+#include "tests/repo_path.hpp"
 #include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -122,7 +124,8 @@ TEST(LiveView, ABadSocketPathStopsStartUp) {
     const std::string ini = "/tmp/test_live_bad_" + std::to_string(getpid()) + ".ini";
     std::FILE* f = std::fopen(ini.c_str(), "w");
     ASSERT_TRUE(f);
-    std::fprintf(f, "[behaviors]\navoid_model = models/avoid-sim.j48\n[viewer]\nsocket = /nonexistent/dir/s.sock\n");
+    std::fprintf(f, "[behaviors]\navoid_model = %s\n[viewer]\nsocket = /nonexistent/dir/s.sock\n",
+                 repo_path("models/avoid-sim.j48").c_str());
     std::fclose(f);
     std::string out;
     std::FILE* p = popen((build_dir() + "/bin/soccer --config " + ini + " --cycles 5 2>&1").c_str(), "r");
@@ -142,7 +145,8 @@ TEST(LiveView, ViewerConnectsToARunningFirmware) {
     const std::string ini = "/tmp/test_live_fw_" + std::to_string(getpid()) + ".ini";
     std::FILE* f = std::fopen(ini.c_str(), "w");
     ASSERT_TRUE(f);
-    std::fprintf(f, "[behaviors]\navoid_model = models/avoid-sim.j48\n[viewer]\nsocket = %s\n", sock.c_str());
+    std::fprintf(f, "[behaviors]\navoid_model = %s\n[viewer]\nsocket = %s\n", repo_path("models/avoid-sim.j48").c_str(),
+                 sock.c_str());
     std::fclose(f);
     const pid_t pid = fork();
     if (pid == 0) {
