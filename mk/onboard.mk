@@ -20,10 +20,11 @@ CROSS_DEB_PACKAGES   := qemu-user $(foreach a,$(CROSS_DEPS_ARCHES),g++-$(CROSS_T
 # (onboard). Left out: alloc (10,000 whole-firmware cycles: minutes under emulation; the
 # vision and behaviours areas keep their own allocation checks), cli (runs the host's binaries by path), e2e (whole trials, minutes under
 # emulation), hil (real-time pty rehearsals whose timeouts assume a native CPU). Inside an
-# area, a file that includes OpenCV (an oracle test) is left out: the target has no OpenCV.
+# area, a file that includes OpenCV (an oracle test) or the tools library is left out: the target
+# has no OpenCV, and the tools are host-only.
 CROSS_TEST_AREAS ?= firmware behaviors p2os fuzz sim vision v4l2 onboard
 CROSS_TEST_AREAS := $(filter $(CROSS_TEST_AREAS),$(TEST_AREAS))
-cross_src = $(shell grep -L 'include *<opencv2/' $(wildcard tests/$(1)/*.cpp))
+cross_src = $(shell grep -L -e 'include *<opencv2/' -e 'include *"tools/' $(wildcard tests/$(1)/*.cpp))
 
 # Tests left out under emulation, with the reason (CROSS_FULL=1 runs them too):
 #  - the exhaustive layout sweeps of the simulated field (Cells.*): minutes under qemu;
