@@ -30,9 +30,11 @@ cross_src = $(shell grep -L -e 'include *<opencv2/' -e 'include *"tools/' $(wild
 #  - the exhaustive layout sweeps of the simulated field (Cells.*): minutes under qemu;
 #  - the golden hashes (SimGolden.*, SimTrajectory.SeededRunsMatchTheRecordedHashes): x86's; on arm64 the
 #    trajectories differ in the last bits (floating-point contraction and libm), see docs/build.md;
-#  - the watchdog's 3-period stall test: qemu's timing is not the target's (run it on the board).
+#  - the watchdog's 3-period stall test: qemu's timing is not the target's (run it on the board);
+#  - the trial through the LD_PRELOAD V4L2 shim (V4l2ShimTrial.*): it runs the host's tools.
 CROSS_FILTER_sim     := -Cells.EveryTriplet*:Cells.EveryThesis*:Cells.ThesisStart*:SimGolden.*:SimTrajectory.SeededRunsMatchTheRecordedHashes
 CROSS_FILTER_onboard := -Watchdog.StalledCapture*
+CROSS_FILTER_v4l2    := -V4l2ShimTrial.*
 CROSS_FULL ?= 0
 cross_filter = $(if $(filter 1,$(CROSS_FULL)),,$(if $(CROSS_FILTER_$(1)),--gtest_filter=$(CROSS_FILTER_$(1))))
 
