@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # CI step: the repository stands alone. Clone this checkout's HEAD into an empty temporary
-# directory (no ../shared, no build/ beside it), build only the J48 (behaviors) and vision test
+# directory (no reference folder, no build/ beside it), build only the J48 (behaviors) and vision test
 # binaries there and run them. A test or tool that reads anything outside the repository fails here.
 # Usage: bash .ci/run.d/10-clone.sh   (from anywhere; run by .ci/run after make test)
 set -euo pipefail
@@ -29,4 +29,4 @@ nice -n 5 make --no-print-directory -j2 $bins >"$tmp/build.log" 2>&1 || { tail -
 # Run from the clone's root, as make test does; tests/run_tests.sh prints the summary line.
 sh tests/run_tests.sh "build/$arch" $bins >"$tmp/run.log" 2>&1 || { cat "$tmp/run.log"; fail "tests"; }
 grep -E '^test_(behaviors|vision): ' "$tmp/run.log"
-echo "clone-test: J48 and vision suites pass in a clone without ../shared ($(tail -n 1 "$tmp/run.log"))"
+echo "clone-test: J48 and vision suites pass in a clone with nothing beside it ($(tail -n 1 "$tmp/run.log"))"
