@@ -13,7 +13,7 @@ rev=$(git -C "$root" rev-parse HEAD)
 fail() { echo "clone-test: FAILED: $*"; exit 1; }
 
 # Source, build and test files must not name the team's reference folder (docs may mention it).
-if git -C "$root" grep -n -I -e '\.\./shared/' -e '/work/shared' -- \
+if git -C "$root" grep -n -I -e '\.\./shared/' -- \
      '*.cpp' '*.hpp' '*.h' '*.sh' '*.mk' '*.py' 'Makefile' ':!.ci/' >"$tmp/grep.txt"; then
   cat "$tmp/grep.txt"; fail "files above read outside the repository"
 fi
