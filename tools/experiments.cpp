@@ -13,7 +13,6 @@
 #include <cstring>
 #include <memory>
 #include <string>
-#include <sys/stat.h>
 #include <vector>
 
 #include "firmware/conditions.hpp"
@@ -289,14 +288,7 @@ int run_main(int argc, char** argv) {
         std::fprintf(stderr, "experiments: %s: [robot] port must be sim\n", o.config);
         return 2;
     }
-    if (o.pictures) {
-        std::string acc;
-        for (std::size_t i = 0; i <= o.out_dir.size(); ++i)
-            if (i == o.out_dir.size() || o.out_dir[i] == '/') {
-                acc = o.out_dir.substr(0, i);
-                if (!acc.empty()) mkdir(acc.c_str(), 0755);
-            }
-    }
+    if (o.pictures) expt::make_dirs(o.out_dir);
     if (o.only && o.shard_n > 1) {
         std::fprintf(stderr, "experiments: --only and --shard do not go together\n");
         return 2;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sys/stat.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -106,6 +107,11 @@ void summary_png(const std::vector<fw::TrialResult>& rs, const std::string& path
     }
     legend(img, h - 15);
     cv::imwrite(path, img);
+}
+
+void make_dirs(const std::string& path) {
+    for (std::size_t i = 1; i <= path.size(); ++i)
+        if (i == path.size() || path[i] == '/') mkdir(path.substr(0, i).c_str(), 0755);
 }
 
 }  // namespace expt

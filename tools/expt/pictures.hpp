@@ -20,6 +20,9 @@ cv::Point to_px(const hal::sim::FieldConfig& f, double x_cm, double y_cm);
 // The behaviour colour legend along row y.
 void legend(cv::Mat& img, int y);
 
+// mkdir -p: every missing directory of path (errors show when a picture cannot be written).
+void make_dirs(const std::string& path);
+
 void trajectory_png(const fw::TrialResult& r, const hal::sim::FieldConfig& f, const std::string& path);
 void summary_png(const std::vector<fw::TrialResult>& rs, const std::string& path);
 

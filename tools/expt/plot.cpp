@@ -2,7 +2,6 @@
 #include "tools/expt/plot.hpp"
 
 #include <getopt.h>
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
@@ -200,12 +199,7 @@ int plot_main(int argc, char** argv) {
         std::fprintf(stderr, "%s\n", err.c_str());
         return 2;
     }
-    std::string acc;
-    for (std::size_t i = 0; i <= out_dir.size(); ++i)
-        if (i == out_dir.size() || out_dir[i] == '/') {
-            acc = out_dir.substr(0, i);
-            if (!acc.empty()) mkdir(acc.c_str(), 0755);
-        }
+    make_dirs(out_dir);
     conditions_png(rows, out_dir + "/conditions.png");
     time_png(rows, out_dir + "/time_to_goal.png");
     losses_png(rows, cfg.sim.world.field, out_dir + "/losses.png");

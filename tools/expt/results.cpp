@@ -396,21 +396,25 @@ bool merge_rows(const std::vector<std::string>& paths, std::vector<TrialRow>& ou
         }
     }
     if (out.empty()) return error = "no trial rows in " + std::to_string(paths.size()) + " file(s)", false;
+    // What must agree between rows, and how a mismatch is named.
+    struct Part {
+        const char* what;
+        std::string (*text)(const SweepId&);
+    };
+    static const Part kParts[] = {
+        {"build version", [](const SweepId& s) { return s.version; }},
+        {"configuration", [](const SweepId& s) { return s.config_hash; }},
+        {"sweep", [](const SweepId& s) { return s.sweep + "; " + s.conditions + "; " + std::to_string(s.trials) + " trials"; }},
+    };
     const TrialRow& a = out.front();
-    for (std::size_t i = 1; i < out.size(); ++i) {
-        const TrialRow& b = out[i];
-        const char* what = a.id.version != b.id.version       ? "build version"
-                           : a.id.config_hash != b.id.config_hash ? "configuration"
-                           : !(a.id == b.id)                      ? "sweep"
-                                                                  : nullptr;
-        if (what) {
-            error = std::string("mixed ") + what + ": " + from[0] + " trial " + std::to_string(a.index) + " has \"" +
-                    (what[0] == 'b' ? a.id.version : what[0] == 'c' ? a.id.config_hash : a.id.sweep) + "\", " + from[i] +
-                    " trial " + std::to_string(b.index) + " has \"" +
-                    (what[0] == 'b' ? b.id.version : what[0] == 'c' ? b.id.config_hash : b.id.sweep) + "\"";
+    for (std::size_t i = 1; i < out.size(); ++i)
+        for (const Part& p : kParts) {
+            const TrialRow& b = out[i];
+            if (p.text(a.id) == p.text(b.id)) continue;
+            error = std::string("mixed ") + p.what + ": " + from[0] + " trial " + std::to_string(a.index) + " has \"" +
+                    p.text(a.id) + "\", " + from[i] + " trial " + std::to_string(b.index) + " has \"" + p.text(b.id) + "\"";
             return false;
         }
-    }
     std::vector<std::size_t> order(out.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return out[x].index < out[y].index; });
