@@ -3,6 +3,7 @@
 // still read; a torn tail reported but not an error.
 #include <gtest/gtest.h>
 
+#include "tests/process.hpp"
 #include "tests/repo_path.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,31 +22,8 @@ namespace {
 
 using namespace hal::log;
 
-std::string bin_dir() {
-    char buf[4096];
-    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-    if (n <= 0) return ".";
-    std::string p(buf, static_cast<std::size_t>(n));
-    p = p.substr(0, p.rfind('/'));
-    return p.substr(0, p.rfind('/')) + "/bin";
-}
-
-struct Exec {
-    int status = -1;
-    std::string out;
-};
-
-Exec run(const std::string& cmd) {
-    Exec r;
-    std::FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-    if (!f) return r;
-    char buf[4096];
-    std::size_t k;
-    while ((k = std::fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, k);
-    const int st = pclose(f);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
-    return r;
-}
+using Exec = ProcessResult;
+Exec run(const std::string& cmd) { return run_process(cmd); }
 
 int lines_of(const std::string& path) {
     std::ifstream in(path);

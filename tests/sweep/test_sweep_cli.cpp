@@ -2,6 +2,8 @@
 // unsharded run's report byte for byte, a trial's row does not depend on the shard that ran it,
 // and the GNU parallel script gives the same report.
 #include <gtest/gtest.h>
+
+#include "tests/process.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,33 +15,10 @@
 
 namespace {
 
-// build/<arch>/tests/test_sweep -> build/<arch>/bin/experiments
-std::string experiments_path() {
-    char buf[4096];
-    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-    if (n <= 0) return "experiments";
-    std::string p(buf, static_cast<std::size_t>(n));
-    p = p.substr(0, p.rfind('/'));
-    p = p.substr(0, p.rfind('/'));
-    return p + "/bin/experiments";
-}
+std::string experiments_path() { return bin_dir() + "/experiments"; }
 
-struct Ran {
-    int status = -1;
-    std::string out;
-};
-
-Ran run(const std::string& cmd) {
-    Ran r;
-    std::FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-    if (!f) return r;
-    char buf[4096];
-    std::size_t k;
-    while ((k = std::fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, k);
-    const int st = pclose(f);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    return r;
-}
+using Ran = ProcessResult;
+Ran run(const std::string& cmd) { return run_process(cmd); }
 
 // The report part of a run's output: without its wall-clock, bench, results and merge lines.
 std::string report_part(const std::string& out) {
