@@ -1,6 +1,8 @@
 // The onboard binary as an operator meets it: exit codes, FILE:LINE config errors, the stats
 // table, and SIGINT/SIGTERM ending a real-time run cleanly with the motors commanded to zero.
 #include <gtest/gtest.h>
+
+#include "tests/process.hpp"
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,34 +13,10 @@
 
 namespace {
 
-// build/<arch>/tests/test_cli -> build/<arch>/bin/soccer
-std::string soccer_path() {
-    char buf[4096];
-    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-    if (n <= 0) return "soccer";
-    std::string p(buf, static_cast<std::size_t>(n));
-    p = p.substr(0, p.rfind('/'));
-    p = p.substr(0, p.rfind('/'));
-    return p + "/bin/soccer";
-}
+std::string soccer_path() { return bin_dir() + "/soccer"; }
 
-struct Outcome {
-    int status = -1;
-    std::string out;
-};
-
-Outcome run(const std::string& args) {
-    Outcome r;
-    const std::string cmd = soccer_path() + " " + args + " 2>&1";
-    std::FILE* f = popen(cmd.c_str(), "r");
-    if (!f) return r;
-    char buf[4096];
-    std::size_t k;
-    while ((k = std::fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, k);
-    const int st = pclose(f);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    return r;
-}
+using Outcome = ProcessResult;
+Outcome run(const std::string& args) { return run_process(soccer_path() + " " + args); }
 
 std::string temp_ini(const std::string& text) {
     char name[] = "/tmp/soccer-cli-XXXXXX";
