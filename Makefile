@@ -222,6 +222,13 @@ fuzz-short:: $(FUZZ_P2OS_BIN)
 	    $(FUZZ_BUILD)/corpus_p2os tests/fuzz/corpus_p2os >$(FUZZ_BUILD)/fuzz-short.log 2>&1 || \
 	    { tail -40 $(FUZZ_BUILD)/fuzz-short.log; echo "fuzz_p2os: FAILED"; exit 1; }
 	@echo "fuzz_p2os: $(FUZZ_RUNS) runs, no crash"
+
+# The long run recorded in docs/reliability.md (FUZZ_LONG_RUNS from mk/harden.mk, niced).
+.PHONY: fuzz-long-p2os
+fuzz-long-p2os: $(FUZZ_P2OS_BIN)
+	nice -n 10 $(FUZZ_P2OS_BIN) -runs=$(FUZZ_LONG_RUNS) -seed=1 -max_len=1024 -print_final_stats=1 \
+	    -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus_p2os tests/fuzz/corpus_p2os
+fuzz-long: fuzz-long-p2os
 # ==== end fuzz (hal/p2os) ========================================================================
 
 # ==== v4l2 LD_PRELOAD fake driver (owner: hal/v4l2) ==============================================
