@@ -14,6 +14,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "tools/cli/args.hpp"
 #include "firmware/config.hpp"
 #include "hal/replay/frame_reader.hpp"
 #include "hal/replay/ppm.hpp"
@@ -87,11 +88,11 @@ int main(int argc, char** argv) {
     while ((opt = getopt_long(argc, argv, "o:n:c:s:d:e:pLh", opts, nullptr)) != -1) {
         switch (opt) {
             case 'o': out_dir = optarg; break;
-            case 'n': n = std::strtol(optarg, nullptr, 10); break;
+            case 'n': if (!cli::int_arg("grab", "-n", optarg, 1, 100000000, n)) return 2; break;
             case 'c': config_path = optarg; break;
             case 's': source = optarg; break;
             case 'd': device = optarg; break;
-            case 'e': every = std::strtol(optarg, nullptr, 10); break;
+            case 'e': if (!cli::int_arg("grab", "--every", optarg, 1, 1000000, every)) return 2; break;
             case 'p': ppm = true; break;
             case 'L': labels = false; break;
             case 'h': usage(stdout); return 0;

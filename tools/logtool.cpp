@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/cli/args.hpp"
 #include "hal/log/format.hpp"
 #include "tools/log/log_csv.hpp"
 #include "tools/log/log_data.hpp"
@@ -136,8 +137,8 @@ int main(int argc, char** argv) {
     while ((c = getopt_long(argc, argv, "o:h", opts, nullptr)) != -1) {
         switch (c) {
             case 'o': out = optarg; break;
-            case 'e': every = std::atoi(optarg); break;
-            case 's': scale = std::atoi(optarg); break;
+            case 'e': if (!cli::int_arg("logtool", "--every", optarg, 1, 1000000000, every)) return 2; break;
+            case 's': if (!cli::int_arg("logtool", "--scale", optarg, 1, 32, scale)) return 2; break;
             case 'c': with_config = true; break;
             case 'h': usage(stdout); return 0;
             default: usage(stderr); return 2;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "tools/cli/args.hpp"
 #include "tools/vision_tool_io.hpp"
 #include "vision/pipeline.hpp"
 
@@ -44,11 +45,9 @@ int main(int argc, char** argv) {
         } else if (a == "--classifier") {
             classifier = argv[++i];
         } else if (a == "--scale") {
-            scale = std::atoi(argv[++i]);
-            if (scale < 1 || scale > 32) return usage();
+            if (!cli::int_arg("perceive", "--scale", argv[++i], 1, 32, scale)) return 2;
         } else if (a == "--frames") {
-            frames = std::atoi(argv[++i]);
-            if (frames < 1) return usage();
+            if (!cli::int_arg("perceive", "--frames", argv[++i], 1, 10000000, frames)) return 2;
         } else {
             return usage();
         }

@@ -17,6 +17,7 @@
 #include <memory>
 #include <string>
 
+#include "tools/cli/args.hpp"
 #include "firmware/config.hpp"
 #include "firmware/trial.hpp"
 #include "hal/sim/cells.hpp"
@@ -80,8 +81,8 @@ int main(int argc, char** argv) {
     while ((opt = getopt_long(argc, argv, "f:k:s:c:d:h", opts, nullptr)) != -1) {
         switch (opt) {
             case 'f': feed_path = optarg; break;
-            case 'k': k = std::atoi(optarg); break;
-            case 's': seed = std::strtoull(optarg, nullptr, 10); break;
+            case 'k': if (!cli::int_arg("sim_v4l2", "--only", optarg, 1, 20, k)) return 2; break;
+            case 's': if (!cli::int_arg("sim_v4l2", "--seed", optarg, 0, 9223372036854775807LL, seed)) return 2; break;
             case 'c': config = optarg; break;
             case 'd': device = optarg; break;
             case 'h': usage(stdout); return 0;

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "tools/cli/args.hpp"
 #include "hal/sim/cells.hpp"
 #include "hal/sim/sim_camera.hpp"
 #include "hal/sim/world.hpp"
@@ -130,10 +131,11 @@ int main(int argc, char** argv) {
             for (int k = 0; k < 3; ++k) trial[k] = static_cast<int>(t[k]);
             ++i;
         } else if (!std::strcmp(a, "--seed") && v) {
-            cfg.camera.seed = cfg.world.seed = std::strtoull(v, nullptr, 10);
+            if (!cli::int_arg("snapshot", "--seed", v, 0, 9223372036854775807LL, cfg.camera.seed)) return 2;
+            cfg.world.seed = cfg.camera.seed;
             ++i;
         } else if (!std::strcmp(a, "--frame") && v) {
-            frame = std::strtol(v, nullptr, 10);
+            if (!cli::int_arg("snapshot", "--frame", v, 0, 1000000000, frame)) return 2;
             ++i;
         } else if (!std::strcmp(a, "--out") && v) {
             out = v;

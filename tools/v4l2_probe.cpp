@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/cli/args.hpp"
 #include "hal/clock.hpp"
 #include "hal/v4l2/camera.hpp"
 
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
             s.formats[0] = f;
             s.formats[1] = s.formats[2] = 0;
         } else if (a == "--input") {
-            s.input = std::atoi(v);
+            if (!cli::int_arg("v4l2_probe", "--input", v, -1, 1023, s.input)) return 2;
         } else if (a == "--std") {
             if (std::strcmp(v, "ntsc") == 0) s.standard = hal::v4l2::TvStandard::ntsc;
             else if (std::strcmp(v, "pal") == 0) s.standard = hal::v4l2::TvStandard::pal;
@@ -72,13 +73,13 @@ int main(int argc, char** argv) {
         } else if (a == "--interval") {
             if (std::sscanf(v, "%u/%u", &s.interval_num, &s.interval_den) != 2) return usage();
         } else if (a == "--timeout-ms") {
-            s.poll_timeout_ms = std::atoi(v);
+            if (!cli::int_arg("v4l2_probe", "--timeout-ms", v, 0, 3600000, s.poll_timeout_ms)) return 2;
         } else if (a == "--buffers") {
-            s.buffer_count = std::atoi(v);
+            if (!cli::int_arg("v4l2_probe", "--buffers", v, 0, 64, s.buffer_count)) return 2;
         } else if (a == "--frames") {
-            frames = std::atoi(v);
+            if (!cli::int_arg("v4l2_probe", "--frames", v, 0, 1000000000, frames)) return 2;
         } else if (a == "--hz") {
-            hz = std::atof(v);
+            if (!cli::real_arg("v4l2_probe", "--hz", v, 0, 1000, hz)) return 2;
         } else if (a == "--png") {
             png = v;
         } else {

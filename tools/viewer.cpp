@@ -15,6 +15,7 @@
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "tools/cli/args.hpp"
 #include "firmware/config.hpp"
 #include "tools/replay/opencv_replay.hpp"
 #include "tools/viewer/sources.hpp"
@@ -59,12 +60,12 @@ int main(int argc, char** argv) {
     while ((opt = getopt_long(argc, argv, "c:k:r:l:C:n:H:S:fpxh", opts, nullptr)) != -1) {
         switch (opt) {
             case 'c': config = optarg; break;
-            case 'k': trial = std::atoi(optarg); break;
+            case 'k': if (!cli::int_arg("viewer", "--only", optarg, 1, 20, trial)) return 2; break;
             case 'r':
             case 'l': replay = optarg; break;
             case 'C': connect = optarg; break;
-            case 'n': cycles = std::atol(optarg); break;
-            case 'H': hold_s = std::atof(optarg); break;
+            case 'n': if (!cli::int_arg("viewer", "--cycles", optarg, 0, 1000000000000LL, cycles)) return 2; break;
+            case 'H': if (!cli::real_arg("viewer", "--hold", optarg, 0, 1e6, hold_s)) return 2; break;
             case 'S': save = optarg; break;
             case 'f': fast = true; break;
             case 'p': paused = true; break;

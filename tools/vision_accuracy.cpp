@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/cli/args.hpp"
 #include "hal/sim/sim_camera.hpp"
 #include "hal/sim/world.hpp"
 #include "tools/vision_tool_io.hpp"
@@ -68,9 +69,12 @@ bool parse_range(const char* opt, const char* text, double min_lo, bool strict, 
 
 int main(int argc, char** argv) {
     if (argc < 4) return usage();
-    const int seqs = std::atoi(argv[1]), frames = std::atoi(argv[2]);
-    const std::uint32_t seed = static_cast<std::uint32_t>(std::atoi(argv[3]));
-    if (seqs < 1 || frames < 1) return usage();
+    int seqs = 0, frames = 0;
+    std::uint32_t seed = 0;
+    if (!cli::int_arg("vision_accuracy", "SEQUENCES", argv[1], 1, 1000000, seqs) ||
+        !cli::int_arg("vision_accuracy", "FRAMES", argv[2], 1, 1000000, frames) ||
+        !cli::int_arg("vision_accuracy", "SEED", argv[3], 0, 4294967295LL, seed))
+        return 2;
     vision::VisionConfig base;
     std::string dump;
     hal::sim::SimConfig sc;

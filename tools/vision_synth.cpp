@@ -8,6 +8,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "tools/cli/args.hpp"
 #include "tests/vision/synth.hpp"
 #include "vision/pipeline.hpp"
 
@@ -70,8 +71,14 @@ int accuracy(int count, std::uint32_t seed) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    if (argc == 4 && std::string(argv[1]) == "--accuracy")
-        return accuracy(std::atoi(argv[2]), static_cast<std::uint32_t>(std::atoi(argv[3])));
+    if (argc == 4 && std::string(argv[1]) == "--accuracy") {
+        int n = 0;
+        std::uint32_t s = 0;
+        if (!cli::int_arg("vision_synth", "COUNT", argv[2], 1, 1000000, n) ||
+            !cli::int_arg("vision_synth", "SEED", argv[3], 0, 4294967295LL, s))
+            return 2;
+        return accuracy(n, s);
+    }
     if (argc != 4) {
         std::fprintf(stderr, "usage: vision_synth OUT_PREFIX COUNT SEED\n"
                              "  writes OUT_PREFIX_NNN.png (160x120) and OUT_PREFIX_NNN_labels.png (80x60;\n"
@@ -80,8 +87,12 @@ int main(int argc, char** argv) {
                              "  pixel recall/precision of the three classifiers on COUNT synthetic frames\n");
         return 2;
     }
-    const int count = std::atoi(argv[2]);
-    std::mt19937 rng(static_cast<std::uint32_t>(std::atoi(argv[3])));
+    int count = 0;
+    std::uint32_t seed = 0;
+    if (!cli::int_arg("vision_synth", "COUNT", argv[2], 1, 1000000, count) ||
+        !cli::int_arg("vision_synth", "SEED", argv[3], 0, 4294967295LL, seed))
+        return 2;
+    std::mt19937 rng(seed);
     auto cap = std::make_unique<vision::CaptureImage>();
     for (int i = 0; i < count; ++i) {
         const synth::Scene s = synth::random_scene(rng);
