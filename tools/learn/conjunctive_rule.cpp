@@ -179,7 +179,7 @@ bool ConjunctiveRule::best_nominal(const std::vector<int>& data, int a, double d
         if (gr(g, out.gain) || (eq(g, out.gain) && sm(e, min_entropy))) {
             out.value = static_cast<int>(x);
             out.gain = g;
-            out.info = g - def_info;  // as Weka keeps it (the next antecedent's default information)
+            out.info = def_info - g;  // the information left: the next antecedent's default
             min_entropy = e;
         }
     }
