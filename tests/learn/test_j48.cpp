@@ -1,7 +1,8 @@
 // J48 against Weka 3.6's own output: the whole `J48 -t FILE` text (tree byte for byte, training
 // and cross-validation summaries, kappa, error measures, confusion matrices) on iris and weather
-// (tests/data/c45) and on Weka's labor, soybean, vote and segment data with -U, -S, -C, -M
-// (tests/data/learn, see its README); Weka's exact fold assignment and per-fold counts.
+// (tests/data/c45), on Weka's labor, soybean, vote and segment data with -U, -S, -C, -M and on its
+// breast-cancer and credit-g data (tests/data/learn, see its README); Weka's exact fold assignment
+// and per-fold counts.
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -88,6 +89,13 @@ TEST(J48Weka, NominalManyValuesAndTheLargestFile) {
     expect_weka("tests/data/learn/vote.arff", "tests/data/learn/vote.J48.txt", "");
     expect_weka("tests/data/learn/vote.arff", "tests/data/learn/vote-S.J48.txt", "-S");
     expect_weka("tests/data/learn/segment-challenge.arff", "tests/data/learn/segment-challenge.J48.txt", "");
+}
+
+// Missing nominal values split into fractional weights at training (breast-cancer), and a
+// larger mixed file (credit-g: 1,000 rows, 13 nominal and 7 numeric attributes).
+TEST(J48Weka, BreastCancerAndCreditG) {
+    expect_weka("tests/data/learn/breast-cancer.arff", "tests/data/learn/breast-cancer.J48.txt", "");
+    expect_weka("tests/data/learn/credit-g.arff", "tests/data/learn/credit-g.J48.txt", "");
 }
 
 TEST(WekaFolds, IrisFoldAssignmentAndPerFoldCountsAsWeka) {

@@ -1,7 +1,8 @@
 // The other learners of Table 4.2: each learns a separable toy set perfectly under
 // cross-validation, and on iris (10 folds, seed 1) gives Weka 3.6's figure: naive Bayes and
 // ConjunctiveRule exactly (144 and 100 of 150), SMO-like SVM 144, MLP within 2 points of 97.33 %.
-// The learners tool prints Table 4.2's layout.
+// On Weka's sample data (tests/data/learn) naive Bayes and ConjunctiveRule give Weka 3.6.14's
+// correct counts exactly. The learners tool prints Table 4.2's layout.
 #include <gtest/gtest.h>
 
 #include "tests/learn/learn_util.hpp"
@@ -49,6 +50,44 @@ TEST(Learners, ConjunctiveRuleMatchesWekaOnIrisWeatherLabor) {
     EXPECT_EQ(cv_correct(learn::make_conjunctive_rule, load("tests/data/c45/iris.arff")), 100);  // 66.67 %
     EXPECT_EQ(cv_correct(learn::make_conjunctive_rule, load("tests/data/c45/weather.numeric.arff")), 9);
     EXPECT_EQ(cv_correct(learn::make_conjunctive_rule, load("tests/data/learn/labor.arff")), 44);  // 77.19 %, missing values
+}
+
+// Weka 3.6.14's correct counts, `java -cp /usr/share/java/weka.jar weka.classifiers.<scheme> -t FILE`
+// (10 folds, seed 1), on its sample data: nominal with missing values (breast-cancer, vote,
+// soybean), mixed (credit-g), numeric (diabetes, glass, segment-challenge), tiny nominal.
+namespace {
+struct WekaCounts {
+    const char* file;
+    double naive_bayes, conjunctive_rule;
+};
+const WekaCounts kWekaSamples[] = {
+    {"tests/data/learn/breast-cancer.arff", 205, 188},   // of 286
+    {"tests/data/learn/credit-g.arff", 754, 695},        // of 1,000
+    {"tests/data/learn/diabetes.arff", 586, 528},        // of 768
+    {"tests/data/learn/glass.arff", 104, 95},            // of 214
+    {"tests/data/learn/contact-lenses.arff", 17, 15},    // of 24
+    {"tests/data/learn/weather.nominal.arff", 8, 9},     // of 14
+    {"tests/data/learn/vote.arff", 392, 412},            // of 435
+    {"tests/data/learn/soybean.arff", 635, 179},         // of 683
+    {"tests/data/learn/segment-challenge.arff", 1216, 455},  // of 1,500
+};
+}  // namespace
+
+// A rule's nominal antecedent leaves the information of what it splits off as the next one's
+// default: with the sign Weka's older source had, every rule stopped after its first nominal test
+// (breast-cancer 190, credit-g 700).
+TEST(Learners, ConjunctiveRuleGrowsPastANominalTestAsWeka) {
+    EXPECT_EQ(cv_correct(learn::make_conjunctive_rule, load("tests/data/learn/breast-cancer.arff")), 188);
+    EXPECT_EQ(cv_correct(learn::make_conjunctive_rule, load("tests/data/learn/credit-g.arff")), 695);
+}
+
+TEST(Learners, NaiveBayesAndConjunctiveRuleMatchWekaOnItsSampleData) {
+    for (const WekaCounts& w : kWekaSamples) {
+        const learn::Dataset d = load(w.file);
+        ASSERT_GT(d.rows(), 0u) << w.file;
+        EXPECT_EQ(cv_correct(learn::make_naive_bayes, d), w.naive_bayes) << w.file;
+        EXPECT_EQ(cv_correct(learn::make_conjunctive_rule, d), w.conjunctive_rule) << w.file;
+    }
 }
 
 TEST(Learners, SvmAndMlpNearWekasSmoAndMultilayerPerceptronOnIris) {
