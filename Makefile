@@ -17,7 +17,8 @@ SAN ?= 0
 ifeq ($(SAN),1)
 BUILD    := build/$(ARCH)-san
 SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
-OPT      := -O1 -g
+# Line tables only (-g1): the sanitizers' reports keep FILE:LINE, the build takes ~30% less CPU.
+OPT      := -O1 -g1
 else
 BUILD    := build/$(ARCH)
 SANFLAGS :=
@@ -169,9 +170,12 @@ test: check-deps
 	@$(MAKE) --no-print-directory all tests
 	@sh tests/run_tests.sh $(BUILD) $(TEST_BINS) -- "$(MAKE) --no-print-directory fuzz-short"
 
+# test_docs is left out under the sanitizers: it reruns the tools to regenerate the docs' tables
+# (minutes under ASan), and the code it runs is what the other suites run under them too.
+SAN_TEST_BINS := $(patsubst build/$(ARCH)/%,build/$(ARCH)-san/%,$(filter-out %/test_docs,$(TEST_BINS)))
 check-san: check-deps
-	@$(MAKE) --no-print-directory SAN=1 all tests
-	@sh tests/run_tests.sh build/$(ARCH)-san $(patsubst build/$(ARCH)/%,build/$(ARCH)-san/%,$(TEST_BINS))
+	@$(MAKE) --no-print-directory SAN=1 all $(SAN_TEST_BINS)
+	@sh tests/run_tests.sh build/$(ARCH)-san $(SAN_TEST_BINS)
 
 bench: check-deps
 	@$(MAKE) --no-print-directory bench-bins
@@ -200,7 +204,7 @@ clean:
 # inputs go to build/<arch>-fuzz/corpus_p2os; the seeds in tests/fuzz/corpus_p2os stay untouched.
 FUZZ_CXX      ?= clang++
 FUZZ_BUILD    := build/$(ARCH)-fuzz
-FUZZ_CXXFLAGS := -std=c++17 -g -O1 -I. -DP2OS_FUZZ_MAIN -fno-omit-frame-pointer \
+FUZZ_CXXFLAGS := -std=c++17 -gline-tables-only -O1 -I. -DP2OS_FUZZ_MAIN -fno-omit-frame-pointer \
                  -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
 FUZZ_P2OS_SRC := tests/fuzz/fuzz_p2os.cpp hal/p2os/codec.cpp hal/p2os/receiver.cpp hal/p2os/sip.cpp
 FUZZ_P2OS_BIN := $(FUZZ_BUILD)/fuzz_p2os

@@ -4,5 +4,6 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 make cross-deps CROSS_DEPS_ARCHES=arm64
 start=$(date +%s)
-make cross-test ARCH=arm64
+# Line tables only: CI runs the tests, nobody debugs these objects; the code is the same as -g's.
+make cross-test ARCH=arm64 OPT="-O2 -g1"
 echo "cross-test arm64: $(( $(date +%s) - start )) s"
