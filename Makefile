@@ -172,10 +172,13 @@ test: check-deps
 
 # test_docs is left out under the sanitizers: it reruns the tools to regenerate the docs' tables
 # (minutes under ASan), and the code it runs is what the other suites run under them too.
+# Left out too: the sweep of all 864 start layouts (placement geometry, 10x slower under ASan;
+# the 20 thesis layouts' test runs).
 SAN_TEST_BINS := $(patsubst build/$(ARCH)/%,build/$(ARCH)-san/%,$(filter-out %/test_docs,$(TEST_BINS)))
+SAN_GTEST_FILTER ?= -Cells.EveryTriplet*
 check-san: check-deps
 	@$(MAKE) --no-print-directory SAN=1 all $(SAN_TEST_BINS)
-	@sh tests/run_tests.sh build/$(ARCH)-san $(SAN_TEST_BINS)
+	@GTEST_FILTER='$(SAN_GTEST_FILTER)' sh tests/run_tests.sh build/$(ARCH)-san $(SAN_TEST_BINS)
 
 bench: check-deps
 	@$(MAKE) --no-print-directory bench-bins
