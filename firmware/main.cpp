@@ -60,12 +60,19 @@ bool parse_count(const char* s, std::int64_t max, std::int64_t& out) {
 }
 constexpr std::int64_t kMaxCycles = 1000000000000LL;  // as [loop] cycles
 
-}  // namespace
+constexpr int kGoOn = -1;  // parse_options / apply_config: no exit yet, go on
 
-int main(int argc, char** argv) {
-    static char stderr_buf[4096];  // status lines: line-buffered, and no allocation at the first one
-    std::setvbuf(stderr, stderr_buf, _IOLBF, sizeof stderr_buf);
-    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // start-up and exit lines reach a pipe / the journal as they happen
+struct Options {
+    const char* config_path = nullptr;
+    std::int64_t cycles = -1;
+    bool realtime = false, show_table = false, print_config = false, print_status = false;
+    bool allow_empty = false;  // --defaults
+    bool fast = false;
+    fw::OnboardOptions onboard;  // --timing-report, --load (firmware/onboard.hpp)
+};
+
+// The command line into `o`: kGoOn, or the exit code (0 after --help, 2 for a bad option).
+int parse_options(int argc, char** argv, Options& o) {
     const option long_opts[] = {{"config", required_argument, nullptr, 'c'},
                                 {"cycles", required_argument, nullptr, 'n'},
                                 {"realtime", no_argument, nullptr, 'r'},
@@ -78,33 +85,27 @@ int main(int argc, char** argv) {
                                 {"fast", no_argument, nullptr, 'F'},
                                 {"load", required_argument, nullptr, 'L'},
                                 {nullptr, 0, nullptr, 0}};
-    const char* config_path = nullptr;
-    std::int64_t cycles = -1;
-    bool realtime = false, show_table = false, print_config = false, print_status = false;
-    bool allow_empty = false;  // --defaults
-    fw::OnboardOptions onboard_opt;  // --timing-report, --load (firmware/onboard.hpp)
-    bool fast = false;
-    for (int i = 0; i < argc; ++i) onboard_opt.command += std::string(i ? " " : "") + argv[i];
+    for (int i = 0; i < argc; ++i) o.onboard.command += std::string(i ? " " : "") + argv[i];
     int opt;
     while ((opt = getopt_long(argc, argv, "c:n:rspvh", long_opts, nullptr)) != -1) {
         switch (opt) {
-            case 'c': config_path = optarg; break;
+            case 'c': o.config_path = optarg; break;
             case 'n':
-                if (!parse_count(optarg, kMaxCycles, cycles)) {
+                if (!parse_count(optarg, kMaxCycles, o.cycles)) {
                     std::fprintf(stderr, "soccer: --cycles \"%s\": not an integer in [0, %lld]\n", optarg,
                                  static_cast<long long>(kMaxCycles));
                     return 2;
                 }
                 break;
-            case 'r': realtime = true; break;
-            case 's': show_table = true; break;
-            case 'p': print_config = true; break;
-            case 'v': print_status = true; break;
+            case 'r': o.realtime = true; break;
+            case 's': o.show_table = true; break;
+            case 'p': o.print_config = true; break;
+            case 'v': o.print_status = true; break;
             case 'h': usage(stdout); return 0;
-            case 'd': allow_empty = true; break;
-            case 'T': onboard_opt.timing_report = optarg; break;
-            case 'F': fast = true; break;
-            case 'L': onboard_opt.load = optarg; break;
+            case 'd': o.allow_empty = true; break;
+            case 'T': o.onboard.timing_report = optarg; break;
+            case 'F': o.fast = true; break;
+            case 'L': o.onboard.load = optarg; break;
             default: usage(stderr); return 2;
         }
     }
@@ -113,94 +114,51 @@ int main(int argc, char** argv) {
         usage(stderr);
         return 2;
     }
+    return kGoOn;
+}
 
-    fw::Config cfg;
-    if (config_path) {
+// The config file (or the defaults) with the command line's overrides: kGoOn, or the exit code
+// (0 after --print-config, 2 for a bad file).
+int apply_config(const Options& o, fw::Config& cfg) {
+    if (o.config_path) {
         std::string err;
-        if (!fw::load_config(config_path, cfg, err, allow_empty)) {
+        if (!fw::load_config(o.config_path, cfg, err, o.allow_empty)) {
             std::fprintf(stderr, "%s\n", err.c_str());
             return 2;
         }
     }
-    if (!config_path) fw::absolute_paths(cfg);  // no file: paths are from the current directory
-    if (print_config) {
+    if (!o.config_path) fw::absolute_paths(cfg);  // no file: paths are from the current directory
+    if (o.print_config) {
         fw::print_config_reference(stdout, cfg);
         return 0;
     }
-    if (cycles >= 0) cfg.loop.cycles = cycles;
-    if (realtime) cfg.loop.realtime = true;
-    if (fast) cfg.loop.realtime = false;
+    if (o.cycles >= 0) cfg.loop.cycles = o.cycles;
+    if (o.realtime) cfg.loop.realtime = true;
+    if (o.fast) cfg.loop.realtime = false;
     // A simulated run needs an end: one simulated minute unless told otherwise.
     if (!cfg.loop.realtime && cfg.loop.cycles == 0) cfg.loop.cycles = (60000000 + cfg.loop.period_us / 2) / cfg.loop.period_us;
+    return kGoOn;
+}
 
-    hal::MonotonicClock real_clock;
-    hal::SimClock sim_clock;
-    hal::ThreadCpuClock cpu_clock;  // the meter of a timing report on the simulated clock
-    hal::Clock& schedule = cfg.loop.realtime ? static_cast<hal::Clock&>(real_clock) : sim_clock;
+void print_cycle_table() {
+    std::printf("%-10s %9s %6s %-9s %-24s %s\n", "STAGE", "BUDGET_US", "EVERY", "REQUIRED", "INPUTS", "OUTPUTS");
+    for (std::size_t i = 0; i < fw::kCycleStages; ++i) {
+        const auto& s = fw::kCycle[i];
+        std::printf("%-10s %9u %6u %-9s %-24s %s\n", s.name, s.budget_us, s.rate_divider,
+                    s.required ? "yes" : "no", s.inputs, s.outputs);
+    }
+}
 
-    std::string budget_err;
-    if (!fw::check_capture_budget(cfg, budget_err) || !fw::check_onboard_options(onboard_opt, budget_err)) {
-        std::fprintf(stderr, "soccer: %s\n", budget_err.c_str());
-        return 2;
-    }
-    static fw::HalSet hal_set;     // static: built once, never rebuilt while cycles run
-    static fw::Firmware firmware;
-    std::string err;
-    static fw::LiveServer live;    // [viewer] socket: opened before any device is touched
-    if (cfg.viewer.socket != "off" && !live.open(cfg.viewer.socket.c_str(), err)) {
-        std::fprintf(stderr, "soccer: %s\n", err.c_str());
-        return 2;
-    }
-    // Every file (config above, the avoid model here) is read and checked before any device
-    // (serial port, camera) is opened: a bad file never reaches the robot.
-    if (!firmware.prepare(cfg, err) || !hal_set.init(cfg, schedule.now_us(), err) ||
-        !firmware.attach(schedule, fw::timing_meter(cfg, onboard_opt, real_clock, cpu_clock), hal_set.camera(),
-                         hal_set.base(), err)) {
-        std::fprintf(stderr, "soccer: %s\n", err.c_str());
-        return 2;
-    }
-    firmware.blackboard().telemetry.print = print_status;
-    if (hal::replay::ReplaySource* rp = hal_set.replay()) rp->set_end_flag(&g_stop);  // ends with the recording
-    if (live.is_open()) {
-        live.attach(firmware.executive());
-        firmware.blackboard().live = &live;
-    }
-    if (show_table) {
-        std::printf("%-10s %9s %6s %-9s %-24s %s\n", "STAGE", "BUDGET_US", "EVERY", "REQUIRED", "INPUTS", "OUTPUTS");
-        for (std::size_t i = 0; i < fw::kCycleStages; ++i) {
-            const auto& s = fw::kCycle[i];
-            std::printf("%-10s %9u %6u %-9s %-24s %s\n", s.name, s.budget_us, s.rate_divider,
-                        s.required ? "yes" : "no", s.inputs, s.outputs);
-        }
-    }
+void print_recorder(fw::Firmware& firmware, const hal::log::RecorderCounts& rc) {
+    std::printf("recorder: %llu records, %llu dropped (%llu bytes), %u files, %llu bytes written, ring high water %zu%s%s\n",
+                static_cast<unsigned long long>(rc.records), static_cast<unsigned long long>(rc.dropped_records),
+                static_cast<unsigned long long>(rc.dropped_bytes), rc.files,
+                static_cast<unsigned long long>(firmware.recorder().counts().bytes_written), rc.ring_high_water,
+                firmware.recorder().error()[0] ? "; " : "", firmware.recorder().error());
+}
 
-    fw::install_stop_signals(&g_stop);
-    static fw::Onboard onboard;  // real-time set-up and the software watchdog (real clock only)
-    if (!onboard.start(cfg, onboard_opt, hal_set, firmware, stderr, err)) {
-        std::fprintf(stderr, "soccer: %s\n", err.c_str());
-        return 2;
-    }
-    std::printf("soccer: %s clock, period %lld us, %lld cycles\n", cfg.loop.realtime ? "real" : "simulated",
-                static_cast<long long>(cfg.loop.period_us), static_cast<long long>(cfg.loop.cycles));
-    if (firmware.recorder().active()) std::printf("soccer: recording to %s\n", firmware.recorder().path());
-    firmware.run(static_cast<std::uint64_t>(cfg.loop.cycles), &g_stop);
-    onboard.finish();
-    const hal::log::RecorderCounts rc = firmware.recorder().counts();
-    const bool recorded = firmware.recorder().active();
-    firmware.stop();
-    if (g_stop) std::printf("soccer: %s: safe state, stopping\n", fw::stop_signal_name(g_stop));
-    hal_set.shutdown(schedule, 500000);
-    fw::print_stats(firmware.executive(), stdout);
-    if (recorded)
-        std::printf("recorder: %llu records, %llu dropped (%llu bytes), %u files, %llu bytes written, ring high water %zu%s%s\n",
-                    static_cast<unsigned long long>(rc.records), static_cast<unsigned long long>(rc.dropped_records),
-                    static_cast<unsigned long long>(rc.dropped_bytes), rc.files,
-                    static_cast<unsigned long long>(firmware.recorder().counts().bytes_written), rc.ring_high_water,
-                    firmware.recorder().error()[0] ? "; " : "", firmware.recorder().error());
-    if (!onboard.report(stdout, firmware, err)) {
-        std::fprintf(stderr, "soccer: %s\n", err.c_str());
-        return 2;
-    }
+// The exit lines of the frame source and the base that this run used (one line each).
+void print_device_counters(fw::HalSet& hal_set, const fw::Config& cfg) {
     if (const hal::v4l2::V4l2Camera* cam = hal_set.v4l2_camera()) {
         char buf[512];
         std::printf("v4l2: %s\n", cam->format_counters(buf, sizeof buf));
@@ -231,6 +189,10 @@ int main(int argc, char** argv) {
                     static_cast<long long>(d->cycle_budget_bytes()),
                     d->done() ? "ENABLE 0 + CLOSE sent" : hal::p2os::link_state_name(d->state()));
     }
+}
+
+// The exit lines of a simulated robot and ball (odometry camera, simulated field).
+void print_world_state(fw::HalSet& hal_set) {
     if (const hal::hil::OdometryCamera* oc = hal_set.odometry_camera()) {
         const hal::hil::VirtualBallState& b = oc->ball();
         std::printf("sim-odometry: robot at x=%.1f y=%.1f cm theta=%.1f deg in the field; virtual ball at "
@@ -246,5 +208,82 @@ int main(int argc, char** argv) {
                     t.first_goal_us >= 0 ? static_cast<double>(t.first_goal_us - t0) * 1e-6 : -1.0,
                     t.ball_held ? "yes" : "no", t.stuck ? "stuck" : "free");
     }
+}
+
+// Builds the HAL and the firmware once, runs the cycles and prints the exit lines: the exit code.
+int run(const Options& o, const fw::Config& cfg) {
+    hal::MonotonicClock real_clock;
+    hal::SimClock sim_clock;
+    hal::ThreadCpuClock cpu_clock;  // the meter of a timing report on the simulated clock
+    hal::Clock& schedule = cfg.loop.realtime ? static_cast<hal::Clock&>(real_clock) : sim_clock;
+
+    std::string budget_err;
+    if (!fw::check_capture_budget(cfg, budget_err) || !fw::check_onboard_options(o.onboard, budget_err)) {
+        std::fprintf(stderr, "soccer: %s\n", budget_err.c_str());
+        return 2;
+    }
+    static fw::HalSet hal_set;     // static: built once, never rebuilt while cycles run
+    static fw::Firmware firmware;
+    std::string err;
+    static fw::LiveServer live;    // [viewer] socket: opened before any device is touched
+    if (cfg.viewer.socket != "off" && !live.open(cfg.viewer.socket.c_str(), err)) {
+        std::fprintf(stderr, "soccer: %s\n", err.c_str());
+        return 2;
+    }
+    // Every file (config above, the avoid model here) is read and checked before any device
+    // (serial port, camera) is opened: a bad file never reaches the robot.
+    if (!firmware.prepare(cfg, err) || !hal_set.init(cfg, schedule.now_us(), err) ||
+        !firmware.attach(schedule, fw::timing_meter(cfg, o.onboard, real_clock, cpu_clock), hal_set.camera(),
+                         hal_set.base(), err)) {
+        std::fprintf(stderr, "soccer: %s\n", err.c_str());
+        return 2;
+    }
+    firmware.blackboard().telemetry.print = o.print_status;
+    if (hal::replay::ReplaySource* rp = hal_set.replay()) rp->set_end_flag(&g_stop);  // ends with the recording
+    if (live.is_open()) {
+        live.attach(firmware.executive());
+        firmware.blackboard().live = &live;
+    }
+    if (o.show_table) print_cycle_table();
+
+    fw::install_stop_signals(&g_stop);
+    static fw::Onboard onboard;  // real-time set-up and the software watchdog (real clock only)
+    if (!onboard.start(cfg, o.onboard, hal_set, firmware, stderr, err)) {
+        std::fprintf(stderr, "soccer: %s\n", err.c_str());
+        return 2;
+    }
+    std::printf("soccer: %s clock, period %lld us, %lld cycles\n", cfg.loop.realtime ? "real" : "simulated",
+                static_cast<long long>(cfg.loop.period_us), static_cast<long long>(cfg.loop.cycles));
+    if (firmware.recorder().active()) std::printf("soccer: recording to %s\n", firmware.recorder().path());
+    firmware.run(static_cast<std::uint64_t>(cfg.loop.cycles), &g_stop);
+    onboard.finish();
+    const hal::log::RecorderCounts rc = firmware.recorder().counts();
+    const bool recorded = firmware.recorder().active();
+    firmware.stop();
+    if (g_stop) std::printf("soccer: %s: safe state, stopping\n", fw::stop_signal_name(g_stop));
+    hal_set.shutdown(schedule, 500000);
+    fw::print_stats(firmware.executive(), stdout);
+    if (recorded) print_recorder(firmware, rc);
+    if (!onboard.report(stdout, firmware, err)) {
+        std::fprintf(stderr, "soccer: %s\n", err.c_str());
+        return 2;
+    }
+    print_device_counters(hal_set, cfg);
+    print_world_state(hal_set);
     return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    static char stderr_buf[4096];  // status lines: line-buffered, and no allocation at the first one
+    std::setvbuf(stderr, stderr_buf, _IOLBF, sizeof stderr_buf);
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // start-up and exit lines reach a pipe / the journal as they happen
+    Options opt;
+    int rc = parse_options(argc, argv, opt);
+    if (rc != kGoOn) return rc;
+    fw::Config cfg;
+    rc = apply_config(opt, cfg);
+    if (rc != kGoOn) return rc;
+    return run(opt, cfg);
 }

@@ -62,45 +62,54 @@ std::string read_labels(const char* path, cv::Mat& out) {
     return "";
 }
 
-}  // namespace
+constexpr int kGoOn = -1;  // parse_options: no exit yet, go on
 
-int main(int argc, char** argv) {
-    if (argc < 4) return usage();
-    const char* out_path = argv[1];
-    std::vector<std::pair<const char*, const char*>> pairs;
+struct Options {
+    const char* out_path = nullptr;
+    std::vector<std::pair<const char*, const char*>> pairs;  // image, labels
     double tail = 0.002;
     int margin = 6;
     vision::VisionConfig cfg;
+};
+
+// The command line into `o`: kGoOn, or the exit code (2 for usage, 1 for a bad config file).
+int parse_options(int argc, char** argv, Options& o) {
+    if (argc < 4) return usage();
+    o.out_path = argv[1];
     for (int i = 2; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--tail" && i + 1 < argc) {
-            tail = std::atof(argv[++i]);
-            if (tail < 0 || tail > 0.25) return usage();
+            o.tail = std::atof(argv[++i]);
+            if (o.tail < 0 || o.tail > 0.25) return usage();
         } else if (a == "--margin" && i + 1 < argc) {
-            margin = std::atoi(argv[++i]);
-            if (margin < 0 || margin > 64) return usage();
+            o.margin = std::atoi(argv[++i]);
+            if (o.margin < 0 || o.margin > 64) return usage();
         } else if (a == "--config" && i + 1 < argc) {
             std::string err;
-            if (!tools::load_vision_ini(argv[++i], cfg, err)) {
+            if (!tools::load_vision_ini(argv[++i], o.cfg, err)) {
                 std::fprintf(stderr, "calibrate: %s\n", err.c_str());
                 return 1;
             }
         } else if (a.rfind("--", 0) == 0 || i + 1 >= argc) {
             return usage();
         } else {
-            pairs.emplace_back(argv[i], argv[i + 1]);
+            o.pairs.emplace_back(argv[i], argv[i + 1]);
             ++i;
         }
     }
-    if (pairs.empty()) return usage();
-    auto cal = std::make_unique<vision::ThresholdCalibrator>();
-    for (const auto& [img_path, lab_path] : pairs) {
+    if (o.pairs.empty()) return usage();
+    return kGoOn;
+}
+
+// Every labelled image (at work size, or twice it) into the calibrator: false (printed) on an error.
+bool add_images(const Options& o, vision::ThresholdCalibrator& cal) {
+    for (const auto& [img_path, lab_path] : o.pairs) {
         std::string err;
         cv::Mat rgb = tools::read_rgb(img_path, err);
         cv::Mat lab;
         if (rgb.empty() || !(err = read_labels(lab_path, lab)).empty()) {
             std::fprintf(stderr, "calibrate: %s\n", err.c_str());
-            return 1;
+            return false;
         }
         cv::Mat work;
         if (rgb.cols == lab.cols && rgb.rows == lab.rows) {
@@ -113,15 +122,22 @@ int main(int argc, char** argv) {
         } else {
             std::fprintf(stderr, "calibrate: %s is %dx%d but %s is %dx%d (same size or twice expected)\n", img_path,
                          rgb.cols, rgb.rows, lab_path, lab.cols, lab.rows);
-            return 1;
+            return false;
         }
         const vision::View<const std::uint8_t> lv{lab.data, lab.cols, lab.rows, static_cast<int>(lab.step)};
-        if (!cal->add(tools::as_view(work), lv)) {
+        if (!cal.add(tools::as_view(work), lv)) {
             std::fprintf(stderr, "calibrate: %s: could not be added\n", lab_path);
-            return 1;
+            return false;
         }
     }
-    const vision::Thresholds derived = cal->derive(tail, margin);
+    return true;
+}
+
+int run(Options& o) {
+    vision::VisionConfig& cfg = o.cfg;
+    auto cal = std::make_unique<vision::ThresholdCalibrator>();
+    if (!add_images(o, *cal)) return 1;
+    const vision::Thresholds derived = cal->derive(o.tail, o.margin);
     const char* names[3] = {"ball", "goal", "line"};
     for (int k = 0; k < 3; ++k) {
         if (!derived.cls[k].enabled) {
@@ -136,14 +152,23 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "calibrate: %s: %lld labelled px, recall %.4f, precision %.4f\n", names[k],
                      static_cast<long long>(s.labelled), s.recall, s.precision);
     }
-    std::FILE* out = std::string(out_path) == "-" ? stdout : std::fopen(out_path, "w");
+    std::FILE* out = std::string(o.out_path) == "-" ? stdout : std::fopen(o.out_path, "w");
     if (!out) {
-        std::fprintf(stderr, "calibrate: cannot write %s\n", out_path);
+        std::fprintf(stderr, "calibrate: cannot write %s\n", o.out_path);
         return 1;
     }
-    std::fprintf(out, "; written by tools/calibrate from %zu labelled image(s), tail %g, margin %d\n", pairs.size(),
-                 tail, margin);
+    std::fprintf(out, "; written by tools/calibrate from %zu labelled image(s), tail %g, margin %d\n", o.pairs.size(),
+                 o.tail, o.margin);
     vision::write_vision_section(out, cfg);
     if (out != stdout) std::fclose(out);
     return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    const int rc = parse_options(argc, argv, o);
+    if (rc != kGoOn) return rc;
+    return run(o);
 }

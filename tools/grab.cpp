@@ -73,141 +73,178 @@ bool write_labels(const std::string& path, const hal::sim::LabelImage& labels, s
     return false;
 }
 
-}  // namespace
+constexpr int kGoOn = -1;  // parse_options: no exit yet, go on
 
-int main(int argc, char** argv) {
+struct Options {
+    std::string out_dir, source, device, config_path;
+    long n = 20, every = 1;
+    bool ppm = false, labels = true;
+    fw::Config cfg;  // the config file's, or the defaults, with --device applied
+};
+
+// The command line (and the config file it names) into `o`: kGoOn, or the exit code.
+int parse_options(int argc, char** argv, Options& o) {
     const option opts[] = {{"out", required_argument, nullptr, 'o'},      {"config", required_argument, nullptr, 'c'},
                            {"source", required_argument, nullptr, 's'},   {"device", required_argument, nullptr, 'd'},
                            {"every", required_argument, nullptr, 'e'},    {"ppm", no_argument, nullptr, 'p'},
                            {"no-labels", no_argument, nullptr, 'L'},      {"help", no_argument, nullptr, 'h'},
                            {nullptr, 0, nullptr, 0}};
-    std::string out_dir, source, device, config_path;
-    long n = 20, every = 1;
-    bool ppm = false, labels = true;
     int opt;
     while ((opt = getopt_long(argc, argv, "o:n:c:s:d:e:pLh", opts, nullptr)) != -1) {
         switch (opt) {
-            case 'o': out_dir = optarg; break;
-            case 'n': if (!cli::int_arg("grab", "-n", optarg, 1, 100000000, n)) return 2; break;
-            case 'c': config_path = optarg; break;
-            case 's': source = optarg; break;
-            case 'd': device = optarg; break;
-            case 'e': if (!cli::int_arg("grab", "--every", optarg, 1, 1000000, every)) return 2; break;
-            case 'p': ppm = true; break;
-            case 'L': labels = false; break;
+            case 'o': o.out_dir = optarg; break;
+            case 'n': if (!cli::int_arg("grab", "-n", optarg, 1, 100000000, o.n)) return 2; break;
+            case 'c': o.config_path = optarg; break;
+            case 's': o.source = optarg; break;
+            case 'd': o.device = optarg; break;
+            case 'e': if (!cli::int_arg("grab", "--every", optarg, 1, 1000000, o.every)) return 2; break;
+            case 'p': o.ppm = true; break;
+            case 'L': o.labels = false; break;
             case 'h': usage(stdout); return 0;
             default: usage(stderr); return 2;
         }
     }
-    if (out_dir.empty() || n < 1 || every < 1 || optind < argc) {
+    if (o.out_dir.empty() || o.n < 1 || o.every < 1 || optind < argc) {
         usage(stderr);
         return 2;
     }
-    fw::Config cfg;
     std::string err;
-    if (!config_path.empty() && !fw::load_config(config_path.c_str(), cfg, err)) {
+    if (!o.config_path.empty() && !fw::load_config(o.config_path.c_str(), o.cfg, err)) {
         std::fprintf(stderr, "%s\n", err.c_str());
         return 2;
     }
-    cfg.apply_camera_model();
-    if (source.empty())
-        source = cfg.camera.source == fw::CameraSource::v4l2     ? "v4l2"
-                 : cfg.camera.source == fw::CameraSource::replay ? "replay:" + cfg.camera.replay_path
-                                                                 : "sim";
-    if (!device.empty()) cfg.camera.device = device;
-    for (std::size_t i = 1; i <= out_dir.size(); ++i)  // mkdir -p
-        if (i == out_dir.size() || out_dir[i] == '/') mkdir(out_dir.substr(0, i).c_str(), 0755);
-    Writer w{out_dir, ppm};
-    tools::register_opencv_replay();
+    o.cfg.apply_camera_model();
+    if (o.source.empty())
+        o.source = o.cfg.camera.source == fw::CameraSource::v4l2     ? "v4l2"
+                   : o.cfg.camera.source == fw::CameraSource::replay ? "replay:" + o.cfg.camera.replay_path
+                                                                     : "sim";
+    if (!o.device.empty()) o.cfg.camera.device = o.device;
+    return kGoOn;
+}
 
-    hal::MonotonicClock clock;
+// The frame source of the run: one of the three is set, and cam points at it.
+struct Source {
     std::unique_ptr<hal::sim::World> world;
     std::unique_ptr<hal::sim::SimCamera> sim;
     std::unique_ptr<hal::v4l2::V4l2Camera> v4l2;
     std::unique_ptr<hal::replay::ReplaySource> replay;
     hal::FrameSource* cam = nullptr;
     bool real_time = false;
-    try {
-        if (source == "sim") {
-            world = std::make_unique<hal::sim::World>(cfg.sim.world);
-            world->reset(cfg.sim.world.seed, 0);
-            sim = std::make_unique<hal::sim::SimCamera>(*world, cfg.sim.camera);
-            sim->set_labels(labels);
-            cam = sim.get();
-        } else if (source == "v4l2") {
-            hal::v4l2::V4l2Settings vs;
-            vs.device = cfg.camera.device;
-            vs.input = cfg.camera.input;
-            vs.standard = static_cast<hal::v4l2::TvStandard>(cfg.camera.standard);
-            vs.poll_timeout_ms = 10;
-            vs.buffer_count = cfg.camera.buffer_count;
-            vs.timestamp_offset_us = cfg.camera.timestamp_offset_us;
-            v4l2 = std::make_unique<hal::v4l2::V4l2Camera>(vs);
-            if (!v4l2->open(clock.now_us())) {
-                std::fprintf(stderr, "grab: %s\n", v4l2->last_error());
-                return 1;
-            }
-            cam = v4l2.get();
-            real_time = true;
-        } else if (source.rfind("replay:", 0) == 0) {
-            auto reader = hal::replay::open_reader(source.substr(7), err);
-            if (!reader) {
-                std::fprintf(stderr, "grab: %s\n", err.c_str());
-                return 1;
-            }
-            replay = std::make_unique<hal::replay::ReplaySource>(std::move(reader), cfg.loop.period_us);
-            cam = replay.get();
-        } else {
-            std::fprintf(stderr, "grab: --source \"%s\": not sim, v4l2 or replay:PATH\n", source.c_str());
-            return 2;
-        }
-    } catch (const std::exception& ex) {
-        std::fprintf(stderr, "grab: %s\n", ex.what());
-        return 1;
-    }
+};
 
-    // One capture a loop period (real time for a device; the recording's or the field's own
-    // clock otherwise), keeping every K-th good frame.
+// Opens --source into src: kGoOn, or the exit code (1 when it cannot open, 2 for a bad name).
+int open_source(const Options& o, hal::Clock& clock, Source& src) {
+    const fw::Config& cfg = o.cfg;
+    std::string err;
+    if (o.source == "sim") {
+        src.world = std::make_unique<hal::sim::World>(cfg.sim.world);
+        src.world->reset(cfg.sim.world.seed, 0);
+        src.sim = std::make_unique<hal::sim::SimCamera>(*src.world, cfg.sim.camera);
+        src.sim->set_labels(o.labels);
+        src.cam = src.sim.get();
+    } else if (o.source == "v4l2") {
+        hal::v4l2::V4l2Settings vs;
+        vs.device = cfg.camera.device;
+        vs.input = cfg.camera.input;
+        vs.standard = static_cast<hal::v4l2::TvStandard>(cfg.camera.standard);
+        vs.poll_timeout_ms = 10;
+        vs.buffer_count = cfg.camera.buffer_count;
+        vs.timestamp_offset_us = cfg.camera.timestamp_offset_us;
+        src.v4l2 = std::make_unique<hal::v4l2::V4l2Camera>(vs);
+        if (!src.v4l2->open(clock.now_us())) {
+            std::fprintf(stderr, "grab: %s\n", src.v4l2->last_error());
+            return 1;
+        }
+        src.cam = src.v4l2.get();
+        src.real_time = true;
+    } else if (o.source.rfind("replay:", 0) == 0) {
+        auto reader = hal::replay::open_reader(o.source.substr(7), err);
+        if (!reader) {
+            std::fprintf(stderr, "grab: %s\n", err.c_str());
+            return 1;
+        }
+        src.replay = std::make_unique<hal::replay::ReplaySource>(std::move(reader), cfg.loop.period_us);
+        src.cam = src.replay.get();
+    } else {
+        std::fprintf(stderr, "grab: --source \"%s\": not sim, v4l2 or replay:PATH\n", o.source.c_str());
+        return 2;
+    }
+    return kGoOn;
+}
+
+// One capture a loop period (real time for a device; the recording's or the field's own
+// clock otherwise), keeping every K-th good frame: false after an error (printed).
+bool grab_frames(const Options& o, hal::Clock& clock, Source& src, Writer& w) {
     hal::CameraFrame frame;
-    hal::Micros t = real_time ? clock.now_us() : 0;
+    std::string err;
+    hal::Micros t = src.real_time ? clock.now_us() : 0;
     long good = 0, failures = 0;
     std::uint32_t last_seq = ~0u;
-    while (w.written < n) {
-        if (real_time) clock.sleep_until_us(t);
-        const hal::CaptureStatus s = cam->capture(frame, real_time ? clock.now_us() : t);
-        t += cfg.loop.period_us;
+    while (w.written < o.n) {
+        if (src.real_time) clock.sleep_until_us(t);
+        const hal::CaptureStatus s = src.cam->capture(frame, src.real_time ? clock.now_us() : t);
+        t += o.cfg.loop.period_us;
         if (s != hal::CaptureStatus::ok) {
-            if (replay && replay->finished()) break;
+            if (src.replay && src.replay->finished()) break;
             if (++failures > 200) {
                 std::fprintf(stderr, "grab: %ld captures failed in a row (last: %s)%s%s\n", failures,
-                             hal::capture_status_name(s), v4l2 ? ": " : "", v4l2 ? v4l2->last_error() : "");
-                return 1;
+                             hal::capture_status_name(s), src.v4l2 ? ": " : "",
+                             src.v4l2 ? src.v4l2->last_error() : "");
+                return false;
             }
             continue;
         }
         failures = 0;
         if (frame.sequence == last_seq) continue;  // the same frame again
         last_seq = frame.sequence;
-        if (good++ % every) continue;
+        if (good++ % o.every) continue;
         const int index = w.written;
         if (!w.put(frame, err)) {
             std::fprintf(stderr, "grab: %s\n", err.c_str());
-            return 1;
+            return false;
         }
-        if (sim && labels) {
+        if (src.sim && o.labels) {
             char name[96];
             std::snprintf(name, sizeof name, "/frame_%06d_labels.png", index);
-            if (!write_labels(out_dir + name, sim->labels(), err)) {
+            if (!write_labels(o.out_dir + name, src.sim->labels(), err)) {
                 std::fprintf(stderr, "grab: %s\n", err.c_str());
-                return 1;
+                return false;
             }
         }
     }
-    std::printf("grab: %d frames from %s to %s%s\n", w.written, source.c_str(), out_dir.c_str(),
-                sim && labels ? " (with 80x60 label PNGs for tools/calibrate)" : "");
-    if (v4l2) {
+    return true;
+}
+
+int run(const Options& o) {
+    for (std::size_t i = 1; i <= o.out_dir.size(); ++i)  // mkdir -p
+        if (i == o.out_dir.size() || o.out_dir[i] == '/') mkdir(o.out_dir.substr(0, i).c_str(), 0755);
+    Writer w{o.out_dir, o.ppm};
+    tools::register_opencv_replay();
+
+    hal::MonotonicClock clock;
+    Source src;
+    try {
+        const int rc = open_source(o, clock, src);
+        if (rc != kGoOn) return rc;
+    } catch (const std::exception& ex) {
+        std::fprintf(stderr, "grab: %s\n", ex.what());
+        return 1;
+    }
+    if (!grab_frames(o, clock, src, w)) return 1;
+    std::printf("grab: %d frames from %s to %s%s\n", w.written, o.source.c_str(), o.out_dir.c_str(),
+                src.sim && o.labels ? " (with 80x60 label PNGs for tools/calibrate)" : "");
+    if (src.v4l2) {
         char buf[512];
-        std::printf("v4l2: %s\n", v4l2->format_counters(buf, sizeof buf));
+        std::printf("v4l2: %s\n", src.v4l2->format_counters(buf, sizeof buf));
     }
     return w.written > 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    const int rc = parse_options(argc, argv, o);
+    if (rc != kGoOn) return rc;
+    return run(o);
 }

@@ -113,14 +113,24 @@ int info(const logtool::LogData& log, bool with_config) {
     return 0;
 }
 
-}  // namespace
+constexpr int kGoOn = -1;  // parse_options: no exit yet, go on
 
-int main(int argc, char** argv) {
+struct Options {
+    std::string cmd;  // info, csv, frames or plot
+    std::string out;
+    int every = 1, scale = 3;
+    bool with_config = false;
+    std::vector<std::string> files;  // the logs given, directories and globs expanded
+};
+
+// The command line into `o`: kGoOn, or the exit code (0 after --help, 2 for bad usage).
+int parse_options(int argc, char** argv, Options& o) {
     if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
         usage(argc < 2 ? stderr : stdout);
         return argc < 2 ? 2 : 0;
     }
-    const std::string cmd = argv[1];
+    o.cmd = argv[1];
+    const std::string& cmd = o.cmd;
     if (cmd != "info" && cmd != "csv" && cmd != "frames" && cmd != "plot") {
         std::fprintf(stderr, "logtool: unknown command \"%s\"\n", cmd.c_str());
         usage(stderr);
@@ -129,26 +139,22 @@ int main(int argc, char** argv) {
     const option opts[] = {{"out", required_argument, nullptr, 'o'},   {"every", required_argument, nullptr, 'e'},
                            {"scale", required_argument, nullptr, 's'}, {"config", no_argument, nullptr, 'c'},
                            {"help", no_argument, nullptr, 'h'},        {nullptr, 0, nullptr, 0}};
-    std::string out;
-    int every = 1, scale = 3;
-    bool with_config = false;
     int c;
     optind = 2;
     while ((c = getopt_long(argc, argv, "o:h", opts, nullptr)) != -1) {
         switch (c) {
-            case 'o': out = optarg; break;
-            case 'e': if (!cli::int_arg("logtool", "--every", optarg, 1, 1000000000, every)) return 2; break;
-            case 's': if (!cli::int_arg("logtool", "--scale", optarg, 1, 32, scale)) return 2; break;
-            case 'c': with_config = true; break;
+            case 'o': o.out = optarg; break;
+            case 'e': if (!cli::int_arg("logtool", "--every", optarg, 1, 1000000000, o.every)) return 2; break;
+            case 's': if (!cli::int_arg("logtool", "--scale", optarg, 1, 32, o.scale)) return 2; break;
+            case 'c': o.with_config = true; break;
             case 'h': usage(stdout); return 0;
             default: usage(stderr); return 2;
         }
     }
-    if (every < 1 || scale < 1 || scale > 8) {
+    if (o.every < 1 || o.scale < 1 || o.scale > 8) {
         std::fprintf(stderr, "logtool: --every needs N >= 1, --scale 1 to 8\n");
         return 2;
     }
-    std::vector<std::string> files;
     for (int i = optind; i < argc; ++i) {
         std::string err;
         const std::vector<std::string> f = logtool::expand(argv[i], err);
@@ -156,51 +162,71 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "logtool: %s\n", err.c_str());
             return 2;
         }
-        files.insert(files.end(), f.begin(), f.end());
+        o.files.insert(o.files.end(), f.begin(), f.end());
     }
-    if (files.empty()) {
+    if (o.files.empty()) {
         std::fprintf(stderr, "logtool: %s: no log given\n", cmd.c_str());
         return 2;
     }
-    if ((cmd == "frames" || cmd == "plot") && out.empty()) {
+    if ((cmd == "frames" || cmd == "plot") && o.out.empty()) {
         std::fprintf(stderr, "logtool: %s needs --out\n", cmd.c_str());
         return 2;
     }
-    logtool::LogData log;
+    return kGoOn;
+}
+
+// The command on the loaded log: its exit code before the damage check (2: it failed).
+int run_command(const Options& o, const logtool::LogData& log) {
     std::string err;
-    if (!logtool::load(files, log, err)) {
-        std::fprintf(stderr, "logtool: %s\n", err.c_str());
-        return 2;
-    }
-    // Damage first, on stderr, whatever the command: what follows is what was intact.
-    if (cmd != "info")
-        for (const logtool::Damage& d : log.damage) std::fprintf(stderr, "logtool: %s\n", d.message.c_str());
     int rc = 0;
-    if (cmd == "info") {
-        rc = info(log, with_config);
-    } else if (cmd == "csv") {
-        std::FILE* f = out.empty() ? stdout : std::fopen(out.c_str(), "w");
+    if (o.cmd == "info") {
+        rc = info(log, o.with_config);
+    } else if (o.cmd == "csv") {
+        std::FILE* f = o.out.empty() ? stdout : std::fopen(o.out.c_str(), "w");
         if (!f) {
-            std::fprintf(stderr, "logtool: %s: %s\n", out.c_str(), std::strerror(errno));
+            std::fprintf(stderr, "logtool: %s: %s\n", o.out.c_str(), std::strerror(errno));
             return 2;
         }
         logtool::write_csv(log, f);
         if (f != stdout && std::fclose(f) != 0) rc = 2;
-        if (f != stdout) std::printf("logtool: %zu rows to %s\n", log.cycles.size(), out.c_str());
-    } else if (cmd == "frames") {
+        if (f != stdout) std::printf("logtool: %zu rows to %s\n", log.cycles.size(), o.out.c_str());
+    } else if (o.cmd == "frames") {
         int written = 0;
-        if (!logtool::write_frames(files, log, out, every, scale, written, err)) {
+        if (!logtool::write_frames(o.files, log, o.out, o.every, o.scale, written, err)) {
             std::fprintf(stderr, "logtool: %s\n", err.c_str());
             return 2;
         }
-        std::printf("logtool: %d frames to %s/\n", written, out.c_str());
-    } else if (cmd == "plot") {
-        if (!logtool::write_plot(log, out, err)) {
+        std::printf("logtool: %d frames to %s/\n", written, o.out.c_str());
+    } else if (o.cmd == "plot") {
+        if (!logtool::write_plot(log, o.out, err)) {
             std::fprintf(stderr, "logtool: %s\n", err.c_str());
             return 2;
         }
-        std::printf("logtool: %s (%zu cycles)\n", out.c_str(), log.cycles.size());
+        std::printf("logtool: %s (%zu cycles)\n", o.out.c_str(), log.cycles.size());
     }
-    if (rc == 0 && !log.torn_only()) rc = 1;
     return rc;
+}
+
+int run(const Options& o) {
+    logtool::LogData log;
+    std::string err;
+    if (!logtool::load(o.files, log, err)) {
+        std::fprintf(stderr, "logtool: %s\n", err.c_str());
+        return 2;
+    }
+    // Damage first, on stderr, whatever the command: what follows is what was intact.
+    if (o.cmd != "info")
+        for (const logtool::Damage& d : log.damage) std::fprintf(stderr, "logtool: %s\n", d.message.c_str());
+    const int rc = run_command(o, log);
+    if (rc == 0 && !log.torn_only()) return 1;
+    return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    const int rc = parse_options(argc, argv, o);
+    if (rc != kGoOn) return rc;
+    return run(o);
 }

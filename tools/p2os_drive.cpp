@@ -26,13 +26,19 @@ long num(const char* opt, const char* val, long lo, long hi) {
     if (v < lo || v > hi) bad(opt, val, "out of range");
     return v;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-    using hal::Micros;
+constexpr int kGoOn = -1;  // parse_options: no exit yet, go on
+
+struct Options {
     hal::p2os::P2osConfig cfg;
     hal::BaseCommand cmd;
     long seconds = 2;
+};
+
+// The command line into `o`: kGoOn, or the exit code (0 after --help, 2 for an unknown option;
+// a bad value exits 2 in bad()).
+int parse_options(int argc, char** argv, Options& o) {
+    hal::p2os::P2osConfig& cfg = o.cfg;
     for (int i = 1; i < argc; ++i) {
         const char* a = argv[i];
         const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
@@ -65,33 +71,60 @@ int main(int argc, char** argv) {
         } else if (!std::strcmp(a, "--vel2")) {
             cfg.use_vel2 = true;
         } else if (!std::strcmp(a, "--trans")) {
-            cmd.trans_mm_s = static_cast<std::int32_t>(num(a, v, -750, 750));
+            o.cmd.trans_mm_s = static_cast<std::int32_t>(num(a, v, -750, 750));
             ++i;
         } else if (!std::strcmp(a, "--rot")) {
-            cmd.rot_deg_s = static_cast<std::int32_t>(num(a, v, -100, 100));
+            o.cmd.rot_deg_s = static_cast<std::int32_t>(num(a, v, -100, 100));
             ++i;
         } else if (!std::strcmp(a, "--seconds")) {
-            seconds = num(a, v, 0, 600);
+            o.seconds = num(a, v, 0, 600);
             ++i;
         } else {
             std::fprintf(stderr, "p2os_drive: unknown option %s (see --help)\n", a);
             return 2;
         }
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    hal::MonotonicClock clock;
-    hal::p2os::P2osDriver drv(cfg);
-    Micros t = clock.now_us();
-    if (!drv.open(t)) {
-        std::fprintf(stderr, "p2os_drive: %s\n", drv.error());
-        return 2;
+    return kGoOn;
+}
+
+// The robot's identity and (when it answered CONFIG) its configuration.
+void print_connected(const hal::p2os::P2osDriver& drv) {
+    const auto& id = drv.identity();
+    std::printf("connected: name=%s class=%s subclass=%s baud=%d\n", id.name,
+                id.robot_class, id.subclass, drv.baud());
+    if (drv.has_robot_config()) {
+        const auto& rc_ = drv.robot_config();
+        std::printf("config: serial=%s firmware=%s TransVelMax=%u (top %u) RotVelMax=%u (top %u) "
+                    "TransAcc=%u TransDecel=%u RotAcc=%u RotDecel=%u TransKP/KV/KI=%u/%u/%u "
+                    "RotKP/KV/KI=%u/%u/%u ResetBaud=%u sonar front=%u rear=%u\n",
+                    rc_.serial, rc_.firmware_version, rc_.trans_vel_max, rc_.trans_vel_top,
+                    rc_.rot_vel_max, rc_.rot_vel_top, rc_.trans_acc, rc_.trans_decel, rc_.rot_acc,
+                    rc_.rot_decel, rc_.trans_kp, rc_.trans_kv, rc_.trans_ki, rc_.rot_kp, rc_.rot_kv,
+                    rc_.rot_ki, rc_.reset_baud, rc_.front_sonar, rc_.rear_sonar);
+    } else {
+        std::printf("config: no answer to CONFIG; limits from the command line\n");
     }
-    const Micros period = cfg.cycle_us;
+}
+
+void print_odometry(const Options& o, double t_s, hal::BaseStatus s, const hal::BaseState& st) {
+    std::printf("t=%.2f link=%s x=%.0f y=%.0f th=%.3f L=%d R=%d batt=%.1f stall=%d%d", t_s,
+                hal::base_status_name(s), st.x_mm, st.y_mm, st.theta_rad, st.left_mm_s,
+                st.right_mm_s, st.battery_v, st.left_stall, st.right_stall);
+    if (o.cfg.sonar_arrays) {
+        std::printf(" sonar mm:");
+        for (int k = 0; k < hal::BaseState::kSonars; ++k) std::printf(" %u", st.sonar_mm[k]);
+    }
+    std::printf("\n");
+}
+
+// Connects (5 s at most), then drives the setpoint for --seconds at the driver's cycle: the exit
+// code (1 when the robot never answered).
+int drive(const Options& o, hal::MonotonicClock& clock, hal::p2os::P2osDriver& drv, hal::Micros t,
+          hal::BaseState& st) {
+    using hal::Micros;
+    const Micros period = o.cfg.cycle_us;
     const Micros connect_deadline = t + 5'000'000;
     Micros drive_until = -1, next_print = t;
-    hal::BaseState st;
-    int rc = 0;
     for (;; t += period) {
         clock.sleep_until_us(t);
         const Micros now = clock.now_us();
@@ -99,47 +132,30 @@ int main(int argc, char** argv) {
         if (g_stop) break;
         if (drive_until < 0) {
             if (s == hal::BaseStatus::ok) {
-                const auto& id = drv.identity();
-                std::printf("connected: name=%s class=%s subclass=%s baud=%d\n", id.name,
-                            id.robot_class, id.subclass, drv.baud());
-                if (drv.has_robot_config()) {
-                    const auto& rc_ = drv.robot_config();
-                    std::printf("config: serial=%s firmware=%s TransVelMax=%u (top %u) RotVelMax=%u (top %u) "
-                                "TransAcc=%u TransDecel=%u RotAcc=%u RotDecel=%u TransKP/KV/KI=%u/%u/%u "
-                                "RotKP/KV/KI=%u/%u/%u ResetBaud=%u sonar front=%u rear=%u\n",
-                                rc_.serial, rc_.firmware_version, rc_.trans_vel_max, rc_.trans_vel_top,
-                                rc_.rot_vel_max, rc_.rot_vel_top, rc_.trans_acc, rc_.trans_decel, rc_.rot_acc,
-                                rc_.rot_decel, rc_.trans_kp, rc_.trans_kv, rc_.trans_ki, rc_.rot_kp, rc_.rot_kv,
-                                rc_.rot_ki, rc_.reset_baud, rc_.front_sonar, rc_.rear_sonar);
-                } else {
-                    std::printf("config: no answer to CONFIG; limits from the command line\n");
-                }
-                drive_until = now + seconds * 1'000'000;
+                print_connected(drv);
+                drive_until = now + o.seconds * 1'000'000;
             } else if (now > connect_deadline) {
                 std::fprintf(stderr, "p2os_drive: no connection in 5 s (state %s): %s\n",
                              hal::p2os::link_state_name(drv.state()),
                              drv.error()[0] ? drv.error() : "no answer to SYNC0");
-                rc = 1;
-                break;
+                return 1;
             }
             drv.command(hal::BaseCommand{}, now);
             continue;
         }
         if (now >= drive_until) break;
-        drv.command(cmd, now);
+        drv.command(o.cmd, now);
         if (now >= next_print) {
-            std::printf("t=%.2f link=%s x=%.0f y=%.0f th=%.3f L=%d R=%d batt=%.1f stall=%d%d",
-                        (now - (drive_until - seconds * 1'000'000)) * 1e-6,
-                        hal::base_status_name(s), st.x_mm, st.y_mm, st.theta_rad, st.left_mm_s,
-                        st.right_mm_s, st.battery_v, st.left_stall, st.right_stall);
-            if (cfg.sonar_arrays) {
-                std::printf(" sonar mm:");
-                for (int k = 0; k < hal::BaseState::kSonars; ++k) std::printf(" %u", st.sonar_mm[k]);
-            }
-            std::printf("\n");
+            print_odometry(o, (now - (drive_until - o.seconds * 1'000'000)) * 1e-6, s, st);
             next_print = now + 500'000;
         }
     }
+    return 0;
+}
+
+// Zero, ENABLE 0 and CLOSE (1 s at most), then the link's counters.
+void shut_down(hal::MonotonicClock& clock, hal::p2os::P2osDriver& drv, hal::BaseState& st) {
+    using hal::Micros;
     const Micros t_end = clock.now_us();
     drv.stop(t_end);
     drv.begin_shutdown(t_end);
@@ -158,5 +174,28 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(c.baud_switches), static_cast<unsigned long long>(c.baud_reverts),
                 static_cast<unsigned long long>(c.max_tx_bytes_per_call),
                 static_cast<long long>(drv.cycle_budget_bytes()));
+}
+
+int run(const Options& o) {
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    hal::MonotonicClock clock;
+    hal::p2os::P2osDriver drv(o.cfg);
+    const hal::Micros t = clock.now_us();
+    if (!drv.open(t)) {
+        std::fprintf(stderr, "p2os_drive: %s\n", drv.error());
+        return 2;
+    }
+    hal::BaseState st;
+    const int rc = drive(o, clock, drv, t, st);
+    shut_down(clock, drv, st);
     return rc;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    const int rc = parse_options(argc, argv, o);
+    if (rc != kGoOn) return rc;
+    return run(o);
 }

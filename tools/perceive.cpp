@@ -24,71 +24,57 @@ int usage() {
     return 2;
 }
 
-}  // namespace
+constexpr int kGoOn = -1;  // parse_options: no exit yet, go on
 
-int main(int argc, char** argv) {
-    if (argc < 3) return usage();
-    const char* in = argv[1];
-    const char* out_path = argv[2];
+struct Options {
+    const char* in = nullptr;
+    const char* out_path = nullptr;
     vision::VisionConfig cfg;
     int scale = 4, frames = -1;
+};
+
+// The command line into `o`: kGoOn, or the exit code (2 for usage, 1 for a bad file or classifier).
+int parse_options(int argc, char** argv, Options& o) {
+    if (argc < 3) return usage();
+    o.in = argv[1];
+    o.out_path = argv[2];
     const char* classifier = nullptr;
     for (int i = 3; i < argc; ++i) {
         const std::string a = argv[i];
         if (i + 1 >= argc) return usage();
         if (a == "--config") {
             std::string err;
-            if (!tools::load_vision_ini(argv[++i], cfg, err)) {
+            if (!tools::load_vision_ini(argv[++i], o.cfg, err)) {
                 std::fprintf(stderr, "perceive: %s\n", err.c_str());
                 return 1;
             }
         } else if (a == "--classifier") {
             classifier = argv[++i];
         } else if (a == "--scale") {
-            if (!cli::int_arg("perceive", "--scale", argv[++i], 1, 32, scale)) return 2;
+            if (!cli::int_arg("perceive", "--scale", argv[++i], 1, 32, o.scale)) return 2;
         } else if (a == "--frames") {
-            if (!cli::int_arg("perceive", "--frames", argv[++i], 1, 10000000, frames)) return 2;
+            if (!cli::int_arg("perceive", "--frames", argv[++i], 1, 10000000, o.frames)) return 2;
         } else {
             return usage();
         }
     }
     if (classifier) {
         const char* err = nullptr;
-        if (!vision::set_vision_key(cfg, "classifier", classifier, &err)) {
+        if (!vision::set_vision_key(o.cfg, "classifier", classifier, &err)) {
             std::fprintf(stderr, "perceive: --classifier: %s\n", err);
             return 1;
         }
     }
-    if (frames < 0) frames = cfg.classifier == vision::ClassifierKind::alife ? 10 : 1;
+    if (o.frames < 0) o.frames = o.cfg.classifier == vision::ClassifierKind::alife ? 10 : 1;
+    return kGoOn;
+}
 
-    std::string err;
-    cv::Mat rgb = tools::read_rgb(in, err);
-    if (rgb.empty()) {
-        std::fprintf(stderr, "perceive: %s\n", err.c_str());
-        return 1;
-    }
-    const int f = rgb.cols / vision::kWorkWidth;
-    if (rgb.cols % vision::kWorkWidth == 0 && rgb.rows == f * vision::kWorkHeight && f >= 1 && f <= 8) {
-        cfg.resize_factor = f;
-    } else {
-        std::fprintf(stderr, "perceive: %s is %dx%d; resized to 160x120 first\n", in, rgb.cols, rgb.rows);
-        cv::Mat small;
-        cv::resize(rgb, small, cv::Size(160, 120), 0, 0, cv::INTER_AREA);
-        rgb = small;
-        cfg.resize_factor = 2;
-    }
-    auto pipe = std::make_unique<vision::Pipeline>();
-    const char* perr = nullptr;
-    if (!pipe->init(cfg, &perr)) {
-        std::fprintf(stderr, "perceive: %s\n", perr);
-        return 1;
-    }
-    vision::Percept p;
-    for (int i = 0; i < frames; ++i) pipe->process(tools::as_view(rgb), i, p);
-
-    // Perception image: classes painted, background black; a pixel in several classes shows the
-    // one the regions use (lowest bit first).
-    const vision::View<const std::uint8_t> map = pipe->class_map();
+// The perception image: classes painted, background black (a pixel in several classes shows the
+// one the regions use, lowest bit first), scaled up, with every region over its class's minimum
+// area boxed in grey and the chosen objects in white.
+cv::Mat perception_image(const vision::Pipeline& pipe, const vision::VisionConfig& cfg, const vision::Percept& p,
+                         int scale) {
+    const vision::View<const std::uint8_t> map = pipe.class_map();
     cv::Mat img(map.height, map.width, CV_8UC3, cv::Scalar(0, 0, 0));
     const cv::Vec3b colours[3] = {{0, 0, 255}, {255, 0, 0}, {0, 255, 255}};  // BGR: red, blue, yellow
     for (int y = 0; y < map.height; ++y)
@@ -98,8 +84,7 @@ int main(int argc, char** argv) {
         }
     cv::Mat big;
     cv::resize(img, big, cv::Size(), scale, scale, cv::INTER_NEAREST);
-    // Boxes: every region over its class's minimum area in grey, the chosen objects in white.
-    const vision::RegionFinder& rf = pipe->regions();
+    const vision::RegionFinder& rf = pipe.regions();
     for (int k = 0; k < rf.num_regions(); ++k) {
         const vision::Region& g = rf.regions()[k];
         if (g.cls >= 3 || g.area < cfg.min_area_px[g.cls]) continue;
@@ -111,13 +96,16 @@ int main(int argc, char** argv) {
         if (o->seen)
             cv::rectangle(big, cv::Point(o->x0 * scale, o->y0 * scale),
                           cv::Point((o->x1 + 1) * scale - 1, (o->y1 + 1) * scale - 1), cv::Scalar(255, 255, 255), 1);
-    if (!cv::imwrite(out_path, big)) {
-        std::fprintf(stderr, "perceive: cannot write %s\n", out_path);
-        return 1;
-    }
+    return big;
+}
+
+// The Percept in words on stdout.
+void print_percept(vision::Pipeline& pipe, const vision::Percept& p) {
+    const vision::View<const std::uint8_t> map = pipe.class_map();
+    const vision::ObjectObservation* objs[3] = {&p.ball, &p.goal, &p.line};
     const char* names[3] = {"ball", "goal", "line"};
     std::printf("classifier %s, work image %dx%d, %d regions, run overflows %u, region overflows %u\n",
-                pipe->classifier().name(), map.width, map.height, rf.num_regions(), p.run_overflows,
+                pipe.classifier().name(), map.width, map.height, pipe.regions().num_regions(), p.run_overflows,
                 p.region_overflows);
     for (int i = 0; i < 3; ++i) {
         const vision::ObjectObservation& o = *objs[i];
@@ -137,5 +125,47 @@ int main(int argc, char** argv) {
                     l.roundness, l.compactness, l.convexity, l.phi, l.cont_length, l.mean_length, l.sr_row2,
                     l.sr_col2, l.ic_row, l.ic_col, l.ic_radius);
     }
+}
+
+int run(Options& o) {
+    vision::VisionConfig& cfg = o.cfg;
+    std::string err;
+    cv::Mat rgb = tools::read_rgb(o.in, err);
+    if (rgb.empty()) {
+        std::fprintf(stderr, "perceive: %s\n", err.c_str());
+        return 1;
+    }
+    const int f = rgb.cols / vision::kWorkWidth;
+    if (rgb.cols % vision::kWorkWidth == 0 && rgb.rows == f * vision::kWorkHeight && f >= 1 && f <= 8) {
+        cfg.resize_factor = f;
+    } else {
+        std::fprintf(stderr, "perceive: %s is %dx%d; resized to 160x120 first\n", o.in, rgb.cols, rgb.rows);
+        cv::Mat small;
+        cv::resize(rgb, small, cv::Size(160, 120), 0, 0, cv::INTER_AREA);
+        rgb = small;
+        cfg.resize_factor = 2;
+    }
+    auto pipe = std::make_unique<vision::Pipeline>();
+    const char* perr = nullptr;
+    if (!pipe->init(cfg, &perr)) {
+        std::fprintf(stderr, "perceive: %s\n", perr);
+        return 1;
+    }
+    vision::Percept p;
+    for (int i = 0; i < o.frames; ++i) pipe->process(tools::as_view(rgb), i, p);
+    if (!cv::imwrite(o.out_path, perception_image(*pipe, cfg, p, o.scale))) {
+        std::fprintf(stderr, "perceive: cannot write %s\n", o.out_path);
+        return 1;
+    }
+    print_percept(*pipe, p);
     return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    const int rc = parse_options(argc, argv, o);
+    if (rc != kGoOn) return rc;
+    return run(o);
 }

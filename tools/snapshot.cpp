@@ -107,80 +107,90 @@ cv::Mat top_view(const hal::sim::WorldConfig& wc, const vision::CameraModel& cm,
     return img;
 }
 
-}  // namespace
+constexpr int kGoOn = -1;  // parse_options: no exit yet, go on
 
-int main(int argc, char** argv) {
+struct Options {
     hal::sim::SimConfig cfg;
     double robot[3] = {-40, 0, 0}, ball[2] = {40, 0};
     int trial[3] = {0, 0, 0};
     bool clean = false;
     long frame = 0;
     std::string out = "snapshot.png", cam_out;
+};
+
+// The command line into `o`: kGoOn, or the exit code 2.
+int parse_options(int argc, char** argv, Options& o) {
+    hal::sim::SimConfig& cfg = o.cfg;
     for (int i = 1; i < argc; ++i) {
         const char* a = argv[i];
         const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
         if (!std::strcmp(a, "--robot") && v) {
-            if (!parse_list(v, robot, 3)) { std::fprintf(stderr, "snapshot: --robot wants X,Y,DEG, got '%s'\n", v); return 2; }
+            if (!parse_list(v, o.robot, 3)) { std::fprintf(stderr, "snapshot: --robot wants X,Y,DEG, got '%s'\n", v); return 2; }
             ++i;
         } else if (!std::strcmp(a, "--ball") && v) {
-            if (!parse_list(v, ball, 2)) { std::fprintf(stderr, "snapshot: --ball wants X,Y, got '%s'\n", v); return 2; }
+            if (!parse_list(v, o.ball, 2)) { std::fprintf(stderr, "snapshot: --ball wants X,Y, got '%s'\n", v); return 2; }
             ++i;
         } else if (!std::strcmp(a, "--trial") && v) {
             double t[3];
             if (!parse_list(v, t, 3)) { std::fprintf(stderr, "snapshot: --trial wants B,R,O, got '%s'\n", v); return 2; }
-            for (int k = 0; k < 3; ++k) trial[k] = static_cast<int>(t[k]);
+            for (int k = 0; k < 3; ++k) o.trial[k] = static_cast<int>(t[k]);
             ++i;
         } else if (!std::strcmp(a, "--seed") && v) {
             if (!cli::int_arg("snapshot", "--seed", v, 0, 9223372036854775807LL, cfg.camera.seed)) return 2;
             cfg.world.seed = cfg.camera.seed;
             ++i;
         } else if (!std::strcmp(a, "--frame") && v) {
-            if (!cli::int_arg("snapshot", "--frame", v, 0, 1000000000, frame)) return 2;
+            if (!cli::int_arg("snapshot", "--frame", v, 0, 1000000000, o.frame)) return 2;
             ++i;
         } else if (!std::strcmp(a, "--out") && v) {
-            out = v;
+            o.out = v;
             ++i;
         } else if (!std::strcmp(a, "--camera-out") && v) {
-            cam_out = v;
+            o.cam_out = v;
             ++i;
         } else if (!std::strcmp(a, "--clean")) {
-            clean = true;
+            o.clean = true;
         } else {
             std::fprintf(stderr, "snapshot: unknown or incomplete argument '%s'\n", a);
             usage();
             return 2;
         }
     }
-    if (clean) {
+    if (o.clean) {
         cfg.camera.noise = cfg.camera.gain_drift = cfg.camera.vignetting = cfg.camera.yuyv_chroma = false;
     }
-    hal::sim::SceneState s;
-    if (trial[0]) {
+    return kGoOn;
+}
+
+// The robot and ball of --trial, or of --robot / --ball: false (printed) for a bad trial.
+bool place(const Options& o, hal::sim::SceneState& s) {
+    if (o.trial[0]) {
         hal::sim::InitialPoses p;
         char err[200];
-        if (!hal::sim::initial_poses(hal::sim::Triplet{trial[0], trial[1], trial[2]}, cfg.world, p, err, sizeof err)) {
+        if (!hal::sim::initial_poses(hal::sim::Triplet{o.trial[0], o.trial[1], o.trial[2]}, o.cfg.world, p, err,
+                                     sizeof err)) {
             std::fprintf(stderr, "snapshot: %s\n", err);
-            return 2;
+            return false;
         }
         s.robot = p.robot;
         s.ball_x_cm = p.ball_x_cm;
         s.ball_y_cm = p.ball_y_cm;
     } else {
-        s.robot = hal::sim::Pose2{robot[0], robot[1], robot[2] * M_PI / 180};
-        s.ball_x_cm = ball[0];
-        s.ball_y_cm = ball[1];
+        s.robot = hal::sim::Pose2{o.robot[0], o.robot[1], o.robot[2] * M_PI / 180};
+        s.ball_x_cm = o.ball[0];
+        s.ball_y_cm = o.ball[1];
     }
-    hal::sim::World world(cfg.world);
-    hal::sim::SimCamera cam(world, cfg.camera);
-    hal::CameraFrame f;
-    hal::sim::LabelImage labels;
-    cam.render_scene(s, frame, frame * cfg.camera.frame_period_us, f, &labels);
+    return true;
+}
 
+// Camera, ground truth and top view side by side under their titles.
+cv::Mat contact_sheet(const Options& o, const hal::sim::SceneState& s, const hal::CameraFrame& f,
+                      const hal::sim::LabelImage& labels) {
     const int k = 3;
     cv::Mat camm, labm;
     cv::resize(to_mat(f.image), camm, cv::Size(), k, k, cv::INTER_NEAREST);
     cv::resize(labels_mat(labels), labm, cv::Size(), k, k, cv::INTER_NEAREST);
-    cv::Mat top = top_view(cfg.world, cfg.camera.model, s, 1.6);
+    cv::Mat top = top_view(o.cfg.world, o.cfg.camera.model, s, 1.6);
     const int H = std::max(camm.rows, top.rows);
     cv::Mat sheet(H + 24, camm.cols + labm.cols + top.cols + 16, CV_8UC3, cv::Scalar(255, 255, 255));
     camm.copyTo(sheet(cv::Rect(0, 24, camm.cols, camm.rows)));
@@ -189,20 +199,40 @@ int main(int argc, char** argv) {
     char title[200];
     std::snprintf(title, sizeof title, "robot (%.0f, %.0f, %.0f deg)  ball (%.0f, %.0f)%s", s.robot.x_cm,
                   s.robot.y_cm, s.robot.theta_rad * 180 / M_PI, s.ball_x_cm, s.ball_y_cm,
-                  clean ? "  clean" : "");
+                  o.clean ? "  clean" : "");
     cv::putText(sheet, "camera", cv::Point(4, 17), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1);
     cv::putText(sheet, "ground truth", cv::Point(camm.cols + 12, 17), cv::FONT_HERSHEY_SIMPLEX, 0.5,
                 cv::Scalar(0, 0, 0), 1);
     cv::putText(sheet, title, cv::Point(camm.cols + labm.cols + 20, 17), cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 cv::Scalar(0, 0, 0), 1);
-    if (!cv::imwrite(out, sheet)) {
-        std::fprintf(stderr, "snapshot: cannot write %s\n", out.c_str());
+    return sheet;
+}
+
+int run(const Options& o) {
+    hal::sim::SceneState s;
+    if (!place(o, s)) return 2;
+    hal::sim::World world(o.cfg.world);
+    hal::sim::SimCamera cam(world, o.cfg.camera);
+    hal::CameraFrame f;
+    hal::sim::LabelImage labels;
+    cam.render_scene(s, o.frame, o.frame * o.cfg.camera.frame_period_us, f, &labels);
+    if (!cv::imwrite(o.out, contact_sheet(o, s, f, labels))) {
+        std::fprintf(stderr, "snapshot: cannot write %s\n", o.out.c_str());
         return 1;
     }
-    if (!cam_out.empty() && !cv::imwrite(cam_out, to_mat(f.image))) {
-        std::fprintf(stderr, "snapshot: cannot write %s\n", cam_out.c_str());
+    if (!o.cam_out.empty() && !cv::imwrite(o.cam_out, to_mat(f.image))) {
+        std::fprintf(stderr, "snapshot: cannot write %s\n", o.cam_out.c_str());
         return 1;
     }
-    std::printf("snapshot: wrote %s\n", out.c_str());
+    std::printf("snapshot: wrote %s\n", o.out.c_str());
     return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    const int rc = parse_options(argc, argv, o);
+    if (rc != kGoOn) return rc;
+    return run(o);
 }

@@ -40,13 +40,18 @@ bool parse_fourcc(const char* s, std::uint32_t& out) {
     return hal::v4l2::pixfmt_from_fourcc(out, f);
 }
 
-}  // namespace
+constexpr int kGoOn = -1;  // parse_options: no exit yet, go on
 
-int main(int argc, char** argv) {
+struct Options {
     hal::v4l2::V4l2Settings s;
     int frames = 100;
     double hz = 17.0;
     std::string png = "v4l2_probe.png";
+};
+
+// The command line into `o`: kGoOn, or the exit code (2: bad usage or settings).
+int parse_options(int argc, char** argv, Options& o) {
+    hal::v4l2::V4l2Settings& s = o.s;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
@@ -77,11 +82,11 @@ int main(int argc, char** argv) {
         } else if (a == "--buffers") {
             if (!cli::int_arg("v4l2_probe", "--buffers", v, 0, 64, s.buffer_count)) return 2;
         } else if (a == "--frames") {
-            if (!cli::int_arg("v4l2_probe", "--frames", v, 0, 1000000000, frames)) return 2;
+            if (!cli::int_arg("v4l2_probe", "--frames", v, 0, 1000000000, o.frames)) return 2;
         } else if (a == "--hz") {
-            if (!cli::real_arg("v4l2_probe", "--hz", v, 0, 1000, hz)) return 2;
+            if (!cli::real_arg("v4l2_probe", "--hz", v, 0, 1000, o.hz)) return 2;
         } else if (a == "--png") {
-            png = v;
+            o.png = v;
         } else {
             return usage();
         }
@@ -90,40 +95,51 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "v4l2_probe: %s\n", why);
         return 2;
     }
-    if (frames <= 0 || hz <= 0) return usage();
+    if (o.frames <= 0 || o.hz <= 0) return usage();
+    return kGoOn;
+}
 
-    hal::MonotonicClock clock;
-    hal::v4l2::V4l2Camera cam(s);
+// Opens the device and prints what the driver agreed to: false for a device that cannot do what
+// was asked (exit 2); a device not there yet is retried by capture() with backoff.
+bool open_camera(const Options& o, hal::Clock& clock, hal::v4l2::V4l2Camera& cam) {
     if (!cam.open(clock.now_us())) {
         std::fprintf(stderr, "v4l2_probe: %s\n", cam.last_error());
-        if (cam.incompatible()) return 2;
+        if (cam.incompatible()) return false;
         std::fprintf(stderr, "v4l2_probe: not available yet; retrying with backoff\n");
-    } else {
-        const hal::v4l2::V4l2Negotiated& n = cam.negotiated();
-        char fc[5];
-        std::printf("device: %s driver=%s card=\"%s\" bus=%s caps=0x%08x\n", s.device.c_str(),
-                    n.driver, n.card, n.bus_info, n.device_caps);
-        std::printf("format: %s %dx%d bytesperline=%d sizeimage=%u field=%u interval=%u/%u "
-                    "buffers=%d\n",
-                    hal::v4l2::fourcc_str(n.pixelformat, fc), n.width, n.height, n.bytesperline,
-                    n.sizeimage, n.field, n.interval_num, n.interval_den, n.buffers);
+        return true;
     }
+    const hal::v4l2::V4l2Negotiated& n = cam.negotiated();
+    char fc[5];
+    std::printf("device: %s driver=%s card=\"%s\" bus=%s caps=0x%08x\n", o.s.device.c_str(),
+                n.driver, n.card, n.bus_info, n.device_caps);
+    std::printf("format: %s %dx%d bytesperline=%d sizeimage=%u field=%u interval=%u/%u "
+                "buffers=%d\n",
+                hal::v4l2::fourcc_str(n.pixelformat, fc), n.width, n.height, n.bytesperline,
+                n.sizeimage, n.field, n.interval_num, n.interval_den, n.buffers);
+    return true;
+}
 
-    auto frame = std::make_unique<hal::CameraFrame>();
-    auto last = std::make_unique<hal::CameraFrame>();
-    bool have = false;
+// What the capture loop measured: the cost of each capture() and the age of each good frame.
+struct Probe {
     std::vector<double> cost_us;
     std::vector<double> age_us;
-    const hal::Micros period_us = static_cast<hal::Micros>(1e6 / hz);
+    std::unique_ptr<hal::CameraFrame> last = std::make_unique<hal::CameraFrame>();  // the last good frame
+    bool have = false;
+};
+
+// --frames captures at --hz, printing each status change.
+void capture_loop(const Options& o, hal::Clock& clock, hal::v4l2::V4l2Camera& cam, Probe& p) {
+    auto frame = std::make_unique<hal::CameraFrame>();
+    const hal::Micros period_us = static_cast<hal::Micros>(1e6 / o.hz);
     hal::Micros next = clock.now_us();
     int prev = -1;
-    for (int i = 0; i < frames; ++i) {
+    for (int i = 0; i < o.frames; ++i) {
         clock.sleep_until_us(next);
         next += period_us;
         const hal::Micros t0 = clock.now_us();
         const hal::CaptureStatus st = cam.capture(*frame, t0);
         const hal::Micros t1 = clock.now_us();
-        cost_us.push_back(static_cast<double>(t1 - t0));
+        p.cost_us.push_back(static_cast<double>(t1 - t0));
         if (static_cast<int>(st) != prev) {
             std::printf("cycle %d: %s%s%s\n", i, hal::capture_status_name(st),
                         st == hal::CaptureStatus::ok ? "" : "  ",
@@ -131,34 +147,53 @@ int main(int argc, char** argv) {
             prev = static_cast<int>(st);
         }
         if (st == hal::CaptureStatus::ok) {
-            age_us.push_back(static_cast<double>(t0 - frame->t_capture_us));
-            std::swap(frame, last);
-            have = true;
+            p.age_us.push_back(static_cast<double>(t0 - frame->t_capture_us));
+            std::swap(frame, p.last);
+            p.have = true;
         }
     }
-    auto median = [](std::vector<double> v) {
-        if (v.empty()) return 0.0;
-        std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-        return v[v.size() / 2];
-    };
-    const double worst = cost_us.empty() ? 0.0 : *std::max_element(cost_us.begin(), cost_us.end());
-    std::printf("capture(): median %.0f us, max %.0f us over %d calls\n", median(cost_us), worst,
-                frames);
-    std::printf("frame age at capture(): median %.0f us\n", median(age_us));
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
+
+int run(const Options& o) {
+    hal::MonotonicClock clock;
+    hal::v4l2::V4l2Camera cam(o.s);
+    if (!open_camera(o, clock, cam)) return 2;
+    Probe p;
+    capture_loop(o, clock, cam, p);
+    const double worst = p.cost_us.empty() ? 0.0 : *std::max_element(p.cost_us.begin(), p.cost_us.end());
+    std::printf("capture(): median %.0f us, max %.0f us over %d calls\n", median(p.cost_us), worst,
+                o.frames);
+    std::printf("frame age at capture(): median %.0f us\n", median(p.age_us));
     char line[512];
     std::printf("counters: %s\n", cam.format_counters(line, sizeof line));
-    if (!have) {
-        std::fprintf(stderr, "v4l2_probe: no frame in %d cycles\n", frames);
+    if (!p.have) {
+        std::fprintf(stderr, "v4l2_probe: no frame in %d cycles\n", o.frames);
         return 1;
     }
-    cv::Mat rgb(last->image.height, last->image.width, CV_8UC3, last->image.px,
+    hal::CameraFrame& last = *p.last;
+    cv::Mat rgb(last.image.height, last.image.width, CV_8UC3, last.image.px,
                 sizeof(vision::Rgb8) * vision::CaptureImage::kStride);
     cv::Mat bgr;
     cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    if (!cv::imwrite(png, bgr)) {
-        std::fprintf(stderr, "v4l2_probe: cannot write %s\n", png.c_str());
+    if (!cv::imwrite(o.png, bgr)) {
+        std::fprintf(stderr, "v4l2_probe: cannot write %s\n", o.png.c_str());
         return 1;
     }
-    std::printf("last frame (sequence %u): %s\n", last->sequence, png.c_str());
+    std::printf("last frame (sequence %u): %s\n", last.sequence, o.png.c_str());
     return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    const int rc = parse_options(argc, argv, o);
+    if (rc != kGoOn) return rc;
+    return run(o);
 }

@@ -65,149 +65,199 @@ bool parse_range(const char* opt, const char* text, double min_lo, bool strict, 
     return true;
 }
 
-}  // namespace
+constexpr int kGoOn = -1;  // parse_options: no exit yet, go on
 
-int main(int argc, char** argv) {
-    if (argc < 4) return usage();
+struct Options {
     int seqs = 0, frames = 0;
     std::uint32_t seed = 0;
-    if (!cli::int_arg("vision_accuracy", "SEQUENCES", argv[1], 1, 1000000, seqs) ||
-        !cli::int_arg("vision_accuracy", "FRAMES", argv[2], 1, 1000000, frames) ||
-        !cli::int_arg("vision_accuracy", "SEED", argv[3], 0, 4294967295LL, seed))
-        return 2;
     vision::VisionConfig base;
     std::string dump;
     hal::sim::SimConfig sc;
     Range gain{sc.camera.gain, sc.camera.gain}, noise{sc.camera.read_noise_dn, sc.camera.read_noise_dn};
+};
+
+// The command line into `o`: kGoOn, or the exit code (2 for usage, 1 for a bad file or range).
+int parse_options(int argc, char** argv, Options& o) {
+    if (argc < 4) return usage();
+    if (!cli::int_arg("vision_accuracy", "SEQUENCES", argv[1], 1, 1000000, o.seqs) ||
+        !cli::int_arg("vision_accuracy", "FRAMES", argv[2], 1, 1000000, o.frames) ||
+        !cli::int_arg("vision_accuracy", "SEED", argv[3], 0, 4294967295LL, o.seed))
+        return 2;
     for (int i = 4; i < argc; i += 2) {
         if (i + 1 >= argc) return usage();
         const std::string a = argv[i];
         if (a == "--config") {
             std::string err;
-            if (!tools::load_vision_ini(argv[i + 1], base, err)) {
+            if (!tools::load_vision_ini(argv[i + 1], o.base, err)) {
                 std::fprintf(stderr, "vision_accuracy: %s\n", err.c_str());
                 return 1;
             }
         } else if (a == "--dump") {
-            dump = argv[i + 1];
+            o.dump = argv[i + 1];
         } else if (a == "--gain") {
-            if (!parse_range("--gain", argv[i + 1], 0.0, true, gain)) return 1;
+            if (!parse_range("--gain", argv[i + 1], 0.0, true, o.gain)) return 1;
         } else if (a == "--noise") {
-            if (!parse_range("--noise", argv[i + 1], 0.0, false, noise)) return 1;
+            if (!parse_range("--noise", argv[i + 1], 0.0, false, o.noise)) return 1;
         } else {
             return usage();
         }
     }
-    auto world = std::make_unique<hal::sim::World>(sc.world);
-    base.camera = sc.camera.model;
+    return kGoOn;
+}
 
-    // Lighting and noise of each placement, drawn once so all classifiers see the same frames.
-    std::vector<hal::sim::CameraSimConfig> looks(static_cast<std::size_t>(seqs), sc.camera);
-    {
-        std::mt19937 crng(seed ^ 0x9E3779B9u);
-        std::uniform_real_distribution<double> u(0, 1);
-        for (hal::sim::CameraSimConfig& c : looks) {
-            c.gain = gain.lo + (gain.hi - gain.lo) * u(crng);
-            c.read_noise_dn = noise.lo + (noise.hi - noise.lo) * u(crng);
+// Pixel and object counts of one classifier, per class (ball, goal, line).
+struct Tally {
+    long tp[3] = {}, fn[3] = {}, fp[3] = {}, present[3] = {}, found[3] = {}, ghost[3] = {};
+};
+
+// A random robot pose that fits and a ball mostly in front of it; returns the turn per frame (rad).
+double place(const hal::sim::WorldConfig& wc, std::mt19937& rng, hal::sim::SceneState& s) {
+    std::uniform_real_distribution<double> u(0, 1);
+    do {
+        s.robot = hal::sim::Pose2{-80 + 160 * u(rng), -50 + 100 * u(rng), -M_PI + 2 * M_PI * u(rng)};
+    } while (!hal::sim::World::robot_fits(wc, s.robot));
+    do {
+        // Mostly in front of the robot, so that the ball is often in view.
+        const double r = 30 + 120 * u(rng), a = s.robot.theta_rad + (-0.6 + 1.2 * u(rng));
+        s.ball_x_cm = s.robot.x_cm + r * std::cos(a);
+        s.ball_y_cm = s.robot.y_cm + r * std::sin(a);
+    } while (!hal::sim::World::ball_fits(wc, s.ball_x_cm, s.ball_y_cm) ||
+             hal::sim::World::ball_clearance(wc, s.robot, s.ball_x_cm, s.ball_y_cm) < 1);
+    return (u(rng) < 0.5 ? -1 : 1) * 0.03;  // rad per frame
+}
+
+// The capture and its work-size labels as PREFIX_NNNNN.png and PREFIX_NNNNN_labels.png.
+bool dump_frame(const std::string& dump, std::int64_t index, const hal::CameraFrame& frame,
+                const hal::sim::WorkLabelImage& work_labels) {
+    cv::Mat bgr(120, 160, CV_8UC3), lab(60, 80, CV_8U);
+    for (int y = 0; y < 120; ++y)
+        for (int x = 0; x < 160; ++x) {
+            const vision::Rgb8 p = frame.image.at(x, y);
+            bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(p.b, p.g, p.r);
+        }
+    for (int y = 0; y < 60; ++y)
+        for (int x = 0; x < 80; ++x) {
+            const int c = vision::resolve_class_bit(work_labels.at(x, y));
+            lab.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(c < 0 ? 0 : c + 1);
+        }
+    char a[600], b[600];
+    std::snprintf(a, sizeof a, "%s_%05lld.png", dump.c_str(), static_cast<long long>(index));
+    std::snprintf(b, sizeof b, "%s_%05lld_labels.png", dump.c_str(), static_cast<long long>(index));
+    if (!cv::imwrite(a, bgr) || !cv::imwrite(b, lab)) {
+        std::fprintf(stderr, "vision_accuracy: cannot write %s\n", a);
+        return false;
+    }
+    return true;
+}
+
+// One frame's class map against the truth labels, into the tally.
+void score_frame(vision::Pipeline& pipe, const vision::Percept& out, const hal::sim::WorkLabelImage& work_labels,
+                 Tally& n) {
+    const vision::View<const std::uint8_t> map = pipe.class_map();
+    long truth_px[3] = {};
+    for (int y = 0; y < map.height; ++y)
+        for (int x = 0; x < map.width; ++x) {
+            const std::uint8_t t = work_labels.at(x, y), c = map.at(x, y);
+            for (int k = 0; k < 3; ++k) {
+                const bool in = (c >> k) & 1, lab = (t >> k) & 1;
+                n.tp[k] += in && lab;
+                n.fn[k] += !in && lab;
+                n.fp[k] += in && !lab;
+                truth_px[k] += lab;
+            }
+        }
+    const bool seen[3] = {out.ball.seen, out.goal.seen, out.line_seen};
+    for (int k = 0; k < 3; ++k) {
+        if (truth_px[k] >= 10) {
+            n.present[k]++;
+            n.found[k] += seen[k];
+        } else if (truth_px[k] == 0 && seen[k]) {
+            n.ghost[k]++;
         }
     }
-    auto frame = std::make_unique<hal::CameraFrame>();
-    auto labels = std::make_unique<hal::sim::LabelImage>();
-    auto work_labels = std::make_unique<hal::sim::WorkLabelImage>();
+}
 
+// Frame buffers of the run, allocated once (too large for the stack).
+struct Buffers {
+    std::unique_ptr<hal::CameraFrame> frame = std::make_unique<hal::CameraFrame>();
+    std::unique_ptr<hal::sim::LabelImage> labels = std::make_unique<hal::sim::LabelImage>();
+    std::unique_ptr<hal::sim::WorkLabelImage> work_labels = std::make_unique<hal::sim::WorkLabelImage>();
+};
+
+// Every sequence through classifier number m (the first also dumps): false on an error.
+bool evaluate(const Options& o, int m, vision::ClassifierKind kind, hal::sim::World& world,
+              const std::vector<hal::sim::CameraSimConfig>& looks, Buffers& buf, Tally& n) {
+    auto pipe = std::make_unique<vision::Pipeline>();
+    vision::VisionConfig cfg = o.base;
+    cfg.camera = o.sc.camera.model;
+    cfg.classifier = kind;
+    const char* perr = nullptr;
+    if (!pipe->init(cfg, &perr)) {
+        std::fprintf(stderr, "vision_accuracy: %s\n", perr);
+        return false;
+    }
+    std::mt19937 rng(o.seed);
+    std::int64_t index = 0;
+    for (int q = 0; q < o.seqs; ++q) {
+        // Init-time for this tool: a camera per placement carries its gain and noise tables.
+        auto cam = std::make_unique<hal::sim::SimCamera>(world, looks[static_cast<std::size_t>(q)]);
+        hal::sim::SceneState s;
+        const double turn = place(o.sc.world, rng, s);
+        for (int i = 0; i < o.frames; ++i, ++index) {
+            s.robot.theta_rad += turn;
+            cam->render_scene(s, index, index * o.sc.camera.frame_period_us, *buf.frame, buf.labels.get());
+            hal::sim::downsample_labels(*buf.labels, *buf.work_labels);
+            if (m == 0 && !o.dump.empty() && !dump_frame(o.dump, index, *buf.frame, *buf.work_labels)) return false;
+            vision::Percept out;
+            pipe->process(vision::view(static_cast<const vision::CaptureImage&>(buf.frame->image)), index, out);
+            score_frame(*pipe, out, *buf.work_labels, n);
+        }
+    }
+    return true;
+}
+
+int run(const Options& o) {
+    auto world = std::make_unique<hal::sim::World>(o.sc.world);
+
+    // Lighting and noise of each placement, drawn once so all classifiers see the same frames.
+    std::vector<hal::sim::CameraSimConfig> looks(static_cast<std::size_t>(o.seqs), o.sc.camera);
+    {
+        std::mt19937 crng(o.seed ^ 0x9E3779B9u);
+        std::uniform_real_distribution<double> u(0, 1);
+        for (hal::sim::CameraSimConfig& c : looks) {
+            c.gain = o.gain.lo + (o.gain.hi - o.gain.lo) * u(crng);
+            c.read_noise_dn = o.noise.lo + (o.noise.hi - o.noise.lo) * u(crng);
+        }
+    }
+    Buffers buf;
     const vision::ClassifierKind kinds[3] = {vision::ClassifierKind::linear, vision::ClassifierKind::bruce,
                                              vision::ClassifierKind::alife};
     const char* names[3] = {"linear", "bruce", "alife"};
     const char* cls[3] = {"ball", "goal", "line"};
-    std::printf("%d sequences x %d frames, seed %u, gain %g:%g, read noise %g:%g DN\n", seqs, frames, seed,
-                gain.lo, gain.hi, noise.lo, noise.hi);
+    std::printf("%d sequences x %d frames, seed %u, gain %g:%g, read noise %g:%g DN\n", o.seqs, o.frames, o.seed,
+                o.gain.lo, o.gain.hi, o.noise.lo, o.noise.hi);
     std::printf("classifier  class  recall  precision  IoU     found/present (>= 10 px)  false objects\n");
     for (int m = 0; m < 3; ++m) {
-        auto pipe = std::make_unique<vision::Pipeline>();
-        vision::VisionConfig cfg = base;
-        cfg.classifier = kinds[m];
-        const char* perr = nullptr;
-        if (!pipe->init(cfg, &perr)) {
-            std::fprintf(stderr, "vision_accuracy: %s\n", perr);
-            return 1;
-        }
-        std::mt19937 rng(seed);
-        std::uniform_real_distribution<double> u(0, 1);
-        long tp[3] = {}, fn[3] = {}, fp[3] = {}, present[3] = {}, found[3] = {}, ghost[3] = {};
-        std::int64_t index = 0;
-        for (int q = 0; q < seqs; ++q) {
-            // Init-time for this tool: a camera per placement carries its gain and noise tables.
-            auto cam = std::make_unique<hal::sim::SimCamera>(*world, looks[static_cast<std::size_t>(q)]);
-            hal::sim::SceneState s;
-            do {
-                s.robot = hal::sim::Pose2{-80 + 160 * u(rng), -50 + 100 * u(rng), -M_PI + 2 * M_PI * u(rng)};
-            } while (!hal::sim::World::robot_fits(sc.world, s.robot));
-            do {
-                // Mostly in front of the robot, so that the ball is often in view.
-                const double r = 30 + 120 * u(rng), a = s.robot.theta_rad + (-0.6 + 1.2 * u(rng));
-                s.ball_x_cm = s.robot.x_cm + r * std::cos(a);
-                s.ball_y_cm = s.robot.y_cm + r * std::sin(a);
-            } while (!hal::sim::World::ball_fits(sc.world, s.ball_x_cm, s.ball_y_cm) ||
-                     hal::sim::World::ball_clearance(sc.world, s.robot, s.ball_x_cm, s.ball_y_cm) < 1);
-            const double turn = (u(rng) < 0.5 ? -1 : 1) * 0.03;  // rad per frame
-            for (int i = 0; i < frames; ++i, ++index) {
-                s.robot.theta_rad += turn;
-                cam->render_scene(s, index, index * sc.camera.frame_period_us, *frame, labels.get());
-                hal::sim::downsample_labels(*labels, *work_labels);
-                if (m == 0 && !dump.empty()) {
-                    cv::Mat bgr(120, 160, CV_8UC3), lab(60, 80, CV_8U);
-                    for (int y = 0; y < 120; ++y)
-                        for (int x = 0; x < 160; ++x) {
-                            const vision::Rgb8 p = frame->image.at(x, y);
-                            bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(p.b, p.g, p.r);
-                        }
-                    for (int y = 0; y < 60; ++y)
-                        for (int x = 0; x < 80; ++x) {
-                            const int c = vision::resolve_class_bit(work_labels->at(x, y));
-                            lab.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(c < 0 ? 0 : c + 1);
-                        }
-                    char a[600], b[600];
-                    std::snprintf(a, sizeof a, "%s_%05lld.png", dump.c_str(), static_cast<long long>(index));
-                    std::snprintf(b, sizeof b, "%s_%05lld_labels.png", dump.c_str(), static_cast<long long>(index));
-                    if (!cv::imwrite(a, bgr) || !cv::imwrite(b, lab)) {
-                        std::fprintf(stderr, "vision_accuracy: cannot write %s\n", a);
-                        return 1;
-                    }
-                }
-                vision::Percept out;
-                pipe->process(vision::view(static_cast<const vision::CaptureImage&>(frame->image)), index, out);
-                const vision::View<const std::uint8_t> map = pipe->class_map();
-                long truth_px[3] = {};
-                for (int y = 0; y < map.height; ++y)
-                    for (int x = 0; x < map.width; ++x) {
-                        const std::uint8_t t = work_labels->at(x, y), c = map.at(x, y);
-                        for (int k = 0; k < 3; ++k) {
-                            const bool in = (c >> k) & 1, lab = (t >> k) & 1;
-                            tp[k] += in && lab;
-                            fn[k] += !in && lab;
-                            fp[k] += in && !lab;
-                            truth_px[k] += lab;
-                        }
-                    }
-                const bool seen[3] = {out.ball.seen, out.goal.seen, out.line_seen};
-                for (int k = 0; k < 3; ++k) {
-                    if (truth_px[k] >= 10) {
-                        present[k]++;
-                        found[k] += seen[k];
-                    } else if (truth_px[k] == 0 && seen[k]) {
-                        ghost[k]++;
-                    }
-                }
-            }
-        }
+        Tally n;
+        if (!evaluate(o, m, kinds[m], *world, looks, buf, n)) return 1;
         // IoU over the pooled pixels of all frames (TP / (TP + FP + FN)), so frames with much of a
         // class weigh more than frames with a few pixels of it.
         for (int k = 0; k < 3; ++k)
             std::printf("%-10s  %-5s  %.4f  %.4f     %.4f  %5ld/%-5ld                 %ld\n", names[m], cls[k],
-                        tp[k] + fn[k] ? static_cast<double>(tp[k]) / (tp[k] + fn[k]) : 0.0,
-                        tp[k] + fp[k] ? static_cast<double>(tp[k]) / (tp[k] + fp[k]) : 0.0,
-                        tp[k] + fp[k] + fn[k] ? static_cast<double>(tp[k]) / (tp[k] + fp[k] + fn[k]) : 0.0,
-                        found[k], present[k], ghost[k]);
+                        n.tp[k] + n.fn[k] ? static_cast<double>(n.tp[k]) / (n.tp[k] + n.fn[k]) : 0.0,
+                        n.tp[k] + n.fp[k] ? static_cast<double>(n.tp[k]) / (n.tp[k] + n.fp[k]) : 0.0,
+                        n.tp[k] + n.fp[k] + n.fn[k]
+                            ? static_cast<double>(n.tp[k]) / (n.tp[k] + n.fp[k] + n.fn[k]) : 0.0,
+                        n.found[k], n.present[k], n.ghost[k]);
     }
     return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    const int rc = parse_options(argc, argv, o);
+    if (rc != kGoOn) return rc;
+    return run(o);
 }
