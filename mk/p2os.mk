@@ -3,7 +3,7 @@
 # FUZZ_CXXFLAGS, FUZZ_SECONDS, FUZZ_RUNS from there). `make fuzz` runs it FUZZ_SECONDS, `make
 # fuzz-short` FUZZ_EMU_RUNS inputs (each simulates up to seconds of robot). Seeds in
 # tests/p2os/corpus_emu (sessions using every command); new inputs in build/<arch>-fuzz/corpus_p2os_emu.
-FUZZ_EMU_SRC := tests/p2os/fuzz_emu.cpp $(wildcard hal/p2os/*.cpp) hal/sim/world.cpp hal/sim/config.cpp
+FUZZ_EMU_SRC := tests/p2os/fuzz_emu.cpp $(wildcard hal/p2os/*.cpp) $(wildcard hal/sim/world*.cpp) hal/sim/config.cpp
 FUZZ_EMU_BIN := $(FUZZ_BUILD)/fuzz_p2os_emu
 FUZZ_EMU_RUNS ?= 10000
 FUZZ_EMU_FLAGS := $(subst -DP2OS_FUZZ_MAIN,-DP2OS_EMU_FUZZ_MAIN,$(FUZZ_CXXFLAGS)) -isystem /usr/include/eigen3

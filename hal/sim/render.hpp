@@ -1,7 +1,8 @@
 // Ray-cast renderer of the simulated field for one camera model. Along an image row the rays'
 // directions are linear in the column (a pinhole row is a plane through the lens), so a row
 // costs a few per-row constants and then four rays at a time in vector registers (sixteen
-// with AVX-512, chosen at run time); nothing is allocated per frame.
+// with AVX-512, chosen at run time); nothing is allocated per frame. render.cpp: set-up and the
+// frame; render_row.cpp: the four-lane row caster; render_avx512.cpp: its sixteen-lane twin.
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -129,6 +130,8 @@ public:
     int grid_height() const { return vision::kCaptureHeight / scale_; }
 
 private:
+    static constexpr float kFar = 1e9f;     // ray parameter of "nothing hit"
+    static constexpr float kMapCell = 2.0f;  // cm, the floor light map's cell
     // Per-row scalars both row paths start from.
     struct RowSetup {
         float dx0, dy0, dz;         // field-frame ray direction of column 0 (plus u (ddx, ddy, 0))

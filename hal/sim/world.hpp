@@ -10,7 +10,8 @@
 
 namespace hal::sim {
 
-// Field and robot geometry in the form the physics step uses (world.cpp builds them).
+// Field and robot geometry in the form the physics step uses (world.cpp builds them;
+// world_geometry.hpp has the helpers that measure against them).
 namespace world_geometry {
 struct Seg {
     double x0, y0, x1, y1;
