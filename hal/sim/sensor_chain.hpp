@@ -1,9 +1,11 @@
 // The simulated camera's sensor chain in integers, shared by its parts (not for other rooms):
-// the fixed-point scales and BT.601 weights, the counter-based noise tables, and the SSSE3 byte
-// packer that the AVX-512 rows fall back on. sim_camera.cpp builds the tables from them,
-// sim_sensor.cpp runs the SSE2 and portable rows, sim_sensor_avx512.cpp the AVX-512 ones.
+// the fixed-point scales and BT.601 weights, the counter-based noise tables, the level and
+// material table indices of four pixels, and the SSSE3 byte packer that the AVX-512 rows fall
+// back on. sim_camera.cpp builds the tables from them, sim_sensor.cpp runs the SSE2 rows,
+// sim_sensor_portable.cpp the plain C++ ones, sim_sensor_avx512.cpp the AVX-512 ones.
 #pragma once
 #include <cstdint>
+#include <cstring>
 
 #include "hal/sim/render.hpp"
 
@@ -41,6 +43,23 @@ constexpr int kRcr = 26411;                      // 1.403 = 1 + 26411 / 2^16
 constexpr int kGcb = 22544, kGcr = 18743;        // 0.344; 0.714 = 1 - 18743 / 2^16
 constexpr int kBcb = 14877;                      // 1.773 = 2 - 14877 / 2^16
 static_assert(kYr + kYg + kYb == 65536, "luma weights sum to one");
+
+// Linear levels of four grid pixels -> table indices (clamped both ways: a lens posed outside
+// the field sees nonsense, never out of the table).
+inline vec::i4 level_index(const float* rad, vec::f4 gv) {
+    const vec::f4 lin = vec::vmin(vec::vmax(vec::load(rad) * gv, vec::f4{} + 0.0f), vec::f4{} + 4095.0f);
+    return __builtin_convertvector(lin + 0.5f, vec::i4);
+}
+
+// Light of four grid pixels times gain x vignetting / table step, and their materials ->
+// material table rows.
+inline vec::i4 mat_index(const float* e, const std::int32_t* m, vec::f4 gf) {
+    const vec::f4 x = vec::vmin(vec::vmax(vec::load(e) * gf, vec::f4{} + 0.0f),
+                                vec::f4{} + static_cast<float>(kMatLevels - 1));
+    vec::i4 k;
+    std::memcpy(&k, m, sizeof k);
+    return __builtin_convertvector(x, vec::i4) + k * kMatLevels;
+}
 
 #if defined(__SSE2__)
 // Planar channel bytes of n pixels (n a multiple of 16) -> n packed 3-byte pixels at dst, with
