@@ -118,6 +118,8 @@ public:
     const char* format_counters(char* buf, std::size_t len) const;
 
 private:
+    static constexpr int kEintrRetries = 8;  // a signal storm must not turn into an unbounded loop
+    static constexpr std::uint32_t kCapture = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     struct Buffer {
         void* addr = nullptr;
         std::size_t length = 0;
