@@ -126,7 +126,12 @@ private:
     };
 
     bool try_open(Micros now_us);
+    // try_open()'s steps (camera_open.cpp).
+    bool check_device();
+    bool select_input();
     bool negotiate_format();
+    bool choose_format(std::uint32_t& chosen);
+    bool set_interval();
     bool setup_buffers();
     void teardown();
     bool start_stream();
@@ -135,6 +140,11 @@ private:
     // Recovery after EIO, POLLERR or a failed QBUF: restart, or close for reopen if repeated.
     CaptureStatus recover_stream(Micros now_us);
     CaptureStatus lose_device(const char* what, int err, Micros now_us);
+    // capture()'s steps (camera_stream.cpp).
+    bool reopen_if_closed(Micros now_us, CaptureStatus& st);
+    int wait_for_frame(pollfd& pfd);
+    bool dequeue_newest(Micros now_us, int& held, v4l2_buffer& hb, bool& saw_bad, CaptureStatus& st);
+    void deliver(int held, const v4l2_buffer& hb, CameraFrame& out, Micros now_us);
     void fail(const char* what, int err);
     void refuse(const char* what);  // fail() and mark incompatible
 

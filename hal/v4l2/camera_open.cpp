@@ -21,25 +21,16 @@ void copy_cstr(char* dst, std::size_t cap, const std::uint8_t* src, std::size_t 
 
 }  // namespace
 
-bool V4l2Camera::try_open(Micros) {
-    teardown();
-    incompatible_ = false;
-    const char* path = settings_.device.c_str();
-    const int fd = sys_.open(path, O_RDWR | O_NONBLOCK);
-    if (fd < 0) {
-        fail("open", errno);
-        return false;
-    }
-    fd_ = fd;
+// The open node is a V4L2 capture device with streaming (and the bus_info asked for); its
+// identity into neg_. false after fail() or refuse(); the caller tears down.
+bool V4l2Camera::check_device() {
     struct stat st {};
     if (sys_.fstat(fd_, &st) < 0) {
         fail("fstat", errno);
-        teardown();
         return false;
     }
     if (!S_ISCHR(st.st_mode)) {
         refuse("not a character device (a V4L2 node is /dev/videoN)");
-        teardown();
         return false;
     }
 
@@ -50,7 +41,6 @@ bool V4l2Camera::try_open(Micros) {
             refuse("VIDIOC_QUERYCAP refused: not a V4L2 device");
         else
             fail("VIDIOC_QUERYCAP", e);
-        teardown();
         return false;
     }
     const std::uint32_t caps =
@@ -66,7 +56,6 @@ bool V4l2Camera::try_open(Micros) {
                       "device_caps 0x%08x lack %s (need VIDEO_CAPTURE and STREAMING)", caps,
                       (caps & V4L2_CAP_VIDEO_CAPTURE) ? "STREAMING" : "VIDEO_CAPTURE");
         refuse(m);
-        teardown();
         return false;
     }
     if (!settings_.bus_info.empty() && settings_.bus_info != neg_.bus_info) {
@@ -74,16 +63,19 @@ bool V4l2Camera::try_open(Micros) {
         std::snprintf(m, sizeof m, "bus_info is \"%s\", settings want \"%s\"", neg_.bus_info,
                       settings_.bus_info.c_str());
         refuse(m);
-        teardown();
         return false;
     }
+    return true;
+}
 
+// The input and TV standard the settings ask for (a missing signal is counted, not fatal).
+// false (incompatible) when the driver refuses them; the caller tears down.
+bool V4l2Camera::select_input() {
     if (settings_.input >= 0) {
         int idx = settings_.input;
         if (xioctl(VIDIOC_S_INPUT, &idx) < 0) {
             fail("VIDIOC_S_INPUT", errno);
             incompatible_ = true;
-            teardown();
             return false;
         }
     }
@@ -99,12 +91,23 @@ bool V4l2Camera::try_open(Micros) {
         if (xioctl(VIDIOC_S_STD, &id) < 0) {
             fail("VIDIOC_S_STD", errno);
             incompatible_ = true;
-            teardown();
             return false;
         }
     }
+    return true;
+}
 
-    if (!negotiate_format() || !setup_buffers() || !start_stream()) {
+bool V4l2Camera::try_open(Micros) {
+    teardown();
+    incompatible_ = false;
+    const char* path = settings_.device.c_str();
+    const int fd = sys_.open(path, O_RDWR | O_NONBLOCK);
+    if (fd < 0) {
+        fail("open", errno);
+        return false;
+    }
+    fd_ = fd;
+    if (!check_device() || !select_input() || !negotiate_format() || !setup_buffers() || !start_stream()) {
         teardown();
         return false;
     }
@@ -117,7 +120,9 @@ bool V4l2Camera::try_open(Micros) {
     return true;
 }
 
-bool V4l2Camera::negotiate_format() {
+// The first of the settings' formats that the driver offers (ENUM_FMT): false (refused, naming
+// what it offers) when none is.
+bool V4l2Camera::choose_format(std::uint32_t& chosen) {
     constexpr int kMaxFormats = 32;
     std::uint32_t offered[kMaxFormats];
     int n_offered = 0;
@@ -132,7 +137,7 @@ bool V4l2Camera::negotiate_format() {
         }
         if (n_offered < kMaxFormats) offered[n_offered++] = d.pixelformat;
     }
-    std::uint32_t chosen = 0;
+    chosen = 0;
     for (std::uint32_t want : settings_.formats) {
         for (int i = 0; want != 0 && chosen == 0 && i < n_offered; ++i)
             if (offered[i] == want) chosen = want;
@@ -152,6 +157,32 @@ bool V4l2Camera::negotiate_format() {
         refuse(m);
         return false;
     }
+    return true;
+}
+
+// The frame interval the settings ask for, where the driver has TIMEPERFRAME; what it agreed
+// to into neg_.
+bool V4l2Camera::set_interval() {
+    v4l2_streamparm sp{};
+    sp.type = kCapture;
+    if (xioctl(VIDIOC_G_PARM, &sp) == 0 && (sp.parm.capture.capability & V4L2_CAP_TIMEPERFRAME)) {
+        if (settings_.interval_den != 0) {
+            sp.parm.capture.timeperframe.numerator = settings_.interval_num;
+            sp.parm.capture.timeperframe.denominator = settings_.interval_den;
+            if (xioctl(VIDIOC_S_PARM, &sp) < 0) {
+                fail("VIDIOC_S_PARM", errno);
+                return false;
+            }
+        }
+        neg_.interval_num = sp.parm.capture.timeperframe.numerator;
+        neg_.interval_den = sp.parm.capture.timeperframe.denominator;
+    }
+    return true;
+}
+
+bool V4l2Camera::negotiate_format() {
+    std::uint32_t chosen = 0;
+    if (!choose_format(chosen)) return false;
 
     v4l2_format f{};
     f.type = kCapture;
@@ -201,22 +232,7 @@ bool V4l2Camera::negotiate_format() {
     neg_.bytesperline = layout_.bytesperline;
     neg_.sizeimage = p.sizeimage;
     neg_.field = p.field;
-
-    v4l2_streamparm sp{};
-    sp.type = kCapture;
-    if (xioctl(VIDIOC_G_PARM, &sp) == 0 && (sp.parm.capture.capability & V4L2_CAP_TIMEPERFRAME)) {
-        if (settings_.interval_den != 0) {
-            sp.parm.capture.timeperframe.numerator = settings_.interval_num;
-            sp.parm.capture.timeperframe.denominator = settings_.interval_den;
-            if (xioctl(VIDIOC_S_PARM, &sp) < 0) {
-                fail("VIDIOC_S_PARM", errno);
-                return false;
-            }
-        }
-        neg_.interval_num = sp.parm.capture.timeperframe.numerator;
-        neg_.interval_den = sp.parm.capture.timeperframe.denominator;
-    }
-    return true;
+    return set_interval();
 }
 
 bool V4l2Camera::setup_buffers() {

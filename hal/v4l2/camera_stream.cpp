@@ -35,23 +35,28 @@ CaptureStatus V4l2Camera::recover_stream(Micros now_us) {
     return CaptureStatus::corrupt;
 }
 
-CaptureStatus V4l2Camera::capture(CameraFrame& out, Micros now_us) {
-    if (fd_ < 0) {
-        if (!wanted_ || now_us < next_open_us_) {
-            ++counters_.lost_calls;
-            return CaptureStatus::device_lost;
-        }
-        if (!try_open(now_us)) {
-            ++counters_.open_failures;
-            ++counters_.lost_calls;
-            backoff_us_ = backoff_us_ == 0 ? settings_.reopen_first_us : 2 * backoff_us_;
-            if (backoff_us_ > settings_.reopen_max_us) backoff_us_ = settings_.reopen_max_us;
-            next_open_us_ = now_us + backoff_us_;
-            return CaptureStatus::device_lost;
-        }
+// Closed: a reopen when one is due (backoff doubling to reopen_max_us). false with the status
+// to return when the device is still not there.
+bool V4l2Camera::reopen_if_closed(Micros now_us, CaptureStatus& st) {
+    if (fd_ >= 0) return true;
+    st = CaptureStatus::device_lost;
+    if (!wanted_ || now_us < next_open_us_) {
+        ++counters_.lost_calls;
+        return false;
     }
+    if (!try_open(now_us)) {
+        ++counters_.open_failures;
+        ++counters_.lost_calls;
+        backoff_us_ = backoff_us_ == 0 ? settings_.reopen_first_us : 2 * backoff_us_;
+        if (backoff_us_ > settings_.reopen_max_us) backoff_us_ = settings_.reopen_max_us;
+        next_open_us_ = now_us + backoff_us_;
+        return false;
+    }
+    return true;
+}
 
-    pollfd pfd{fd_, POLLIN, 0};
+// poll() for a finished buffer within poll_timeout_ms, retried on EINTR: poll's result.
+int V4l2Camera::wait_for_frame(pollfd& pfd) {
     int r = -1;
     for (int i = 0; i <= kEintrRetries; ++i) {
         // After a signal, only look again: the wait budget was spent.
@@ -59,18 +64,12 @@ CaptureStatus V4l2Camera::capture(CameraFrame& out, Micros now_us) {
         if (r >= 0 || errno != EINTR) break;
         ++counters_.eintr_retries;
     }
-    if (r < 0) return lose_device("poll", errno, now_us);
-    if (r == 0) {
-        ++counters_.timeouts;
-        return CaptureStatus::timeout;
-    }
-    if (pfd.revents & (POLLHUP | POLLNVAL))
-        return lose_device("poll: POLLHUP (unplugged?)", 0, now_us);
+    return r;
+}
 
-    // Take every finished buffer, keep the newest, give the older ones straight back.
-    int held = -1;
-    v4l2_buffer hb{};
-    bool saw_bad = false;
+// Takes every finished buffer, keeps the newest good one (held, its buffer hb), gives the older
+// ones straight back. false with the status to return after a DQBUF / QBUF failure.
+bool V4l2Camera::dequeue_newest(Micros now_us, int& held, v4l2_buffer& hb, bool& saw_bad, CaptureStatus& st) {
     for (int i = 0; i <= n_buffers_; ++i) {
         v4l2_buffer b{};
         b.type = kCapture;
@@ -79,10 +78,10 @@ CaptureStatus V4l2Camera::capture(CameraFrame& out, Micros now_us) {
             const int e = errno;
             if (e == EAGAIN) break;
             // A held buffer needs no requeue: STREAMOFF (restart) or close reclaims it.
-            if (e == ENODEV) return lose_device("VIDIOC_DQBUF", e, now_us);
+            if (e == ENODEV) return st = lose_device("VIDIOC_DQBUF", e, now_us), false;
             if (e == EIO) ++counters_.eio;
             fail("VIDIOC_DQBUF", e);
-            return recover_stream(now_us);
+            return st = recover_stream(now_us), false;
         }
         if (have_seq_) {
             const std::uint32_t gap = b.sequence - last_seq_ - 1u;
@@ -111,25 +110,17 @@ CaptureStatus V4l2Camera::capture(CameraFrame& out, Micros now_us) {
         }
         if (give_back >= 0 && !queue(give_back)) {
             const int e = errno;
-            if (e == ENODEV) return lose_device("VIDIOC_QBUF", e, now_us);
+            if (e == ENODEV) return st = lose_device("VIDIOC_QBUF", e, now_us), false;
             if (e == EIO) ++counters_.eio;
             fail("VIDIOC_QBUF", e);
-            return recover_stream(now_us);
+            return st = recover_stream(now_us), false;
         }
     }
+    return true;
+}
 
-    if (held < 0) {
-        if (saw_bad) return CaptureStatus::corrupt;
-        if (pfd.revents & POLLERR) {
-            // POLLERR with the device still there: nothing queued or the stream stopped.
-            ++counters_.poll_errors;
-            fail("poll: POLLERR", 0);
-            return recover_stream(now_us);
-        }
-        ++counters_.timeouts;
-        return CaptureStatus::timeout;
-    }
-
+// The held buffer converted into out with its capture time and sequence, then requeued.
+void V4l2Camera::deliver(int held, const v4l2_buffer& hb, CameraFrame& out, Micros now_us) {
     convert_frame(static_cast<const std::uint8_t*>(buffers_[held].addr), layout_, out.image);
     if ((hb.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC) {
         const Micros ts_us = static_cast<Micros>(hb.timestamp.tv_sec) * 1000000 +
@@ -156,6 +147,38 @@ CaptureStatus V4l2Camera::capture(CameraFrame& out, Micros now_us) {
             recover_stream(now_us);
         }
     }
+}
+
+CaptureStatus V4l2Camera::capture(CameraFrame& out, Micros now_us) {
+    CaptureStatus st = CaptureStatus::ok;
+    if (!reopen_if_closed(now_us, st)) return st;
+
+    pollfd pfd{fd_, POLLIN, 0};
+    const int r = wait_for_frame(pfd);
+    if (r < 0) return lose_device("poll", errno, now_us);
+    if (r == 0) {
+        ++counters_.timeouts;
+        return CaptureStatus::timeout;
+    }
+    if (pfd.revents & (POLLHUP | POLLNVAL))
+        return lose_device("poll: POLLHUP (unplugged?)", 0, now_us);
+
+    int held = -1;
+    v4l2_buffer hb{};
+    bool saw_bad = false;
+    if (!dequeue_newest(now_us, held, hb, saw_bad, st)) return st;
+    if (held < 0) {
+        if (saw_bad) return CaptureStatus::corrupt;
+        if (pfd.revents & POLLERR) {
+            // POLLERR with the device still there: nothing queued or the stream stopped.
+            ++counters_.poll_errors;
+            fail("poll: POLLERR", 0);
+            return recover_stream(now_us);
+        }
+        ++counters_.timeouts;
+        return CaptureStatus::timeout;
+    }
+    deliver(held, hb, out, now_us);
     return CaptureStatus::ok;
 }
 
