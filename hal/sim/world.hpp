@@ -128,6 +128,16 @@ private:
     bool fits(const Pose2& p) const;
     void robot_step(double dt, Pose2& next, bool& blocked_out);
     void ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& blocked);
+    // ball_step()'s parts (world_ball.cpp): the held ball (carried, or released by a shot); the
+    // free ball rolling, off walls and the robot (a squeeze stops the robot); its capture.
+    void held_ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& blocked);
+    void roll_ball(double dt, const Pose2& old_pose, Pose2& pose, bool& blocked);
+    void try_capture(const Pose2& pose);
+    // Velocity of the pocket point (held_y_ across) and the pocket point at y, field frame.
+    void pocket_velocity(const Pose2& p, double& vx, double& vy) const;
+    void pocket_at(const Pose2& p, double y, double& px, double& py) const;
+    // The robot stays at old_pose, wheels stopped and stalled: a ball pinned against a wall.
+    void pin_robot(const Pose2& old_pose, Pose2& pose, bool& blocked);
     void ball_walls(double& x, double& y, double& vx, double& vy, double e) const;
     bool ball_hits_wall(double x, double y, double tol) const;
     // Pushes the ball out of the robot at pose p (moving with v, w); returns true on contact.

@@ -128,58 +128,61 @@ bool World::ball_robot(const Pose2& p, double v, double w, double& x, double& y,
     return contact;
 }
 
-void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& blocked) {
+void World::pocket_velocity(const Pose2& p, double& vx, double& vy) const {
+    double px, py, c, s;
+    cos_sin(p.theta_rad, c, s);
+    to_world(p, c, s, shape_.pocket_x, held_y_, px, py);
+    vx = v_ * c - w_ * (py - p.y_cm);
+    vy = v_ * s + w_ * (px - p.x_cm);
+}
+
+void World::pocket_at(const Pose2& p, double y, double& px, double& py) const {
+    double c, s;
+    cos_sin(p.theta_rad, c, s);
+    to_world(p, c, s, shape_.pocket_x, y, px, py);
+}
+
+void World::pin_robot(const Pose2& old_pose, Pose2& pose, bool& blocked) {
+    pose = old_pose;
+    v_ = w_ = 0;
+    enc_l_cm_s_ = enc_r_cm_s_ = 0;
+    stall_l_ = stall_r_ = true;
+    blocked = true;
+}
+
+void World::held_ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& blocked) {
     const RobotConfig& rc = cfg_.robot;
     const double pocket = shape_.pocket_x;
-    const double half_play = rc.fork_slot_cm / 2 - cfg_.ball.radius_cm;
-    auto pocket_velocity = [&](const Pose2& p, double& vx, double& vy) {
-        double px, py, c, s;
-        cos_sin(p.theta_rad, c, s);
-        to_world(p, c, s, pocket, held_y_, px, py);
-        vx = v_ * c - w_ * (py - p.y_cm);
-        vy = v_ * s + w_ * (px - p.x_cm);
-    };
-    auto pocket_at = [&](const Pose2& p, double y, double& px, double& py) {
-        double c, s;
-        cos_sin(p.theta_rad, c, s);
-        to_world(p, c, s, pocket, y, px, py);
-    };
-
-    if (held_) {
-        // The pocket lip holds the ball until the pull-out (centripetal need of the turn plus
-        // braking) exceeds what it can give while the ball is fast enough to roll over the lip:
-        // a shot is a hard stop after a fast run; a gentle stop or turn keeps the ball.
-        const double a_fwd = (v_ - truth_.trans_cm_s) / dt;
-        const double pull = w_ * w_ * pocket + std::max(0.0, -a_fwd);
-        double px, py;
+    // The pocket lip holds the ball until the pull-out (centripetal need of the turn plus
+    // braking) exceeds what it can give while the ball is fast enough to roll over the lip:
+    // a shot is a hard stop after a fast run; a gentle stop or turn keeps the ball.
+    const double a_fwd = (v_ - truth_.trans_cm_s) / dt;
+    const double pull = w_ * w_ * pocket + std::max(0.0, -a_fwd);
+    double px, py;
+    pocket_at(pose, held_y_, px, py);
+    if (ball_hits_wall(px, py, 0.05)) {
+        // The ball is pinned between fork and wall: the robot cannot move that way.
+        pin_robot(old_pose, pose, blocked);
         pocket_at(pose, held_y_, px, py);
-        if (ball_hits_wall(px, py, 0.05)) {
-            // The ball is pinned between fork and wall: the robot cannot move that way.
-            pose = old_pose;
-            v_ = w_ = 0;
-            enc_l_cm_s_ = enc_r_cm_s_ = 0;
-            stall_l_ = stall_r_ = true;
-            blocked = true;
-            pocket_at(pose, held_y_, px, py);
-        }
-        const double pocket_speed = std::hypot(truth_.trans_cm_s, truth_.rot_rad_s * pocket);
-        if (pull > rc.hold_accel_cm_s2 && pocket_speed >= rc.release_speed_cm_s) {
-            held_ = false;
-            capture_armed_ = false;  // not again until it has left the pocket
-            // Leaves with the pocket's velocity before this step's change of speed.
-            const double tv = truth_.trans_cm_s, tw = truth_.rot_rad_s;
-            double c, s;
-            cos_sin(pose.theta_rad, c, s);
-            bvx_ = tv * c - tw * (py - pose.y_cm);
-            bvy_ = tv * s + tw * (px - pose.x_cm);
-        } else {
-            pocket_velocity(pose, bvx_, bvy_);
-        }
-        bx_ = px;
-        by_ = py;
-        return;
     }
+    const double pocket_speed = std::hypot(truth_.trans_cm_s, truth_.rot_rad_s * pocket);
+    if (pull > rc.hold_accel_cm_s2 && pocket_speed >= rc.release_speed_cm_s) {
+        held_ = false;
+        capture_armed_ = false;  // not again until it has left the pocket
+        // Leaves with the pocket's velocity before this step's change of speed.
+        const double tv = truth_.trans_cm_s, tw = truth_.rot_rad_s;
+        double c, s;
+        cos_sin(pose.theta_rad, c, s);
+        bvx_ = tv * c - tw * (py - pose.y_cm);
+        bvy_ = tv * s + tw * (px - pose.x_cm);
+    } else {
+        pocket_velocity(pose, bvx_, bvy_);
+    }
+    bx_ = px;
+    by_ = py;
+}
 
+void World::roll_ball(double dt, const Pose2& old_pose, Pose2& pose, bool& blocked) {
     const double dec = cfg_.ball.rolling_decel_cm_s2 * dt;
     // A ball at rest: hypot would give 0 <= dec (dec >= 0, check_config) and the branch below
     // the same +0 speeds.
@@ -206,15 +209,15 @@ void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& block
     }
     if (squeezed) {
         // Squeezed against a wall: the ball stops the robot.
-        pose = old_pose;
-        v_ = w_ = 0;
-        enc_l_cm_s_ = enc_r_cm_s_ = 0;
-        stall_l_ = stall_r_ = true;
-        blocked = true;
+        pin_robot(old_pose, pose, blocked);
         ball_walls(bx_, by_, bvx_, bvy_, cfg_.ball.wall_restitution);
         ball_robot(pose, 0, 0, bx_, by_, bvx_, bvy_);
     }
+}
 
+void World::try_capture(const Pose2& pose) {
+    const double pocket = shape_.pocket_x;
+    const double half_play = cfg_.robot.fork_slot_cm / 2 - cfg_.ball.radius_cm;
     // Far from (or too near) the centre for the pocket: no rotation needed to say so.
     const double dx = bx_ - pose.x_cm, dy = by_ - pose.y_cm, dist2 = dx * dx + dy * dy;
     if (dist2 > pocket_far2_ || dist2 < pocket_near2_) {
@@ -230,13 +233,22 @@ void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& block
         double pvx, pvy;
         held_y_ = std::clamp(ry, -half_play, half_play);
         pocket_velocity(pose, pvx, pvy);
-        if (std::hypot(bvx_ - pvx, bvy_ - pvy) < rc.capture_speed_cm_s) {
+        if (std::hypot(bvx_ - pvx, bvy_ - pvy) < cfg_.robot.capture_speed_cm_s) {
             held_ = true;
             to_world(pose, pc, ps, pocket, held_y_, bx_, by_);
             bvx_ = pvx;
             bvy_ = pvy;
         }
     }
+}
+
+void World::ball_step(double dt, const Pose2& old_pose, Pose2& pose, bool& blocked) {
+    if (held_) {
+        held_ball_step(dt, old_pose, pose, blocked);
+        return;
+    }
+    roll_ball(dt, old_pose, pose, blocked);
+    try_capture(pose);
 }
 
 }  // namespace hal::sim
