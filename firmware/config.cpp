@@ -272,6 +272,8 @@ const Key kKeys[] = {
         "safety filter: backing speed among its candidates"),
     F32("behaviors.geometry.safety", "safety_turn_deg_s", behaviors.params.geometry.safety.safety_turn_deg_s, 0, 400,
         "safety filter: turn rate among its candidates"),
+    F32("behaviors.geometry.safety", "safety_unplaced_rot_deg_s", behaviors.params.geometry.safety.safety_unplaced_rot_deg_s,
+        0, 400, "safety filter: until two walls at an angle are known no turn is faster than this (0 = off)"),
     // [behaviors.geometry.way_round] the way round a ball at a wall
     F32("behaviors.geometry.way_round", "via_out_cm", behaviors.params.geometry.way_round.via_out_cm, 0, 200,
         "ball at a known wall, robot off square: approach through a point this far out from it; 0 = off"),

@@ -61,6 +61,13 @@ struct SafetyConfig {
     std::int64_t safety_hold_us = 120000;
     float safety_back_mm_s = 150.0f;
     float safety_turn_deg_s = 40.0f;
+    // Until a corner is known (WallMap::corner_known: two walls at an angle, seen or inferred)
+    // no command turns faster than this (0 = off). Before that the walls beside and behind the
+    // robot are unknown: a robot started 30 cm from its own end wall facing a side wall (robot
+    // cells 7-9) sweeps a bumper corner or fork tip into that end wall when it turns toward it on
+    // the spot, and at 50 deg/s the wall comes into view too late to stop (12 deg of braking at
+    // the base's 100 deg/s^2); slower, the filter stops the turn in time (docs/experiments.md).
+    float safety_unplaced_rot_deg_s = 0.0f;
 };
 
 // ---- the way round: a ball near a known wall (its centre within via_wall_cm), seen

@@ -66,6 +66,9 @@ GeometryReport GeometricLayer::apply(const vision::Percept& p, std::int64_t now_
                                      bool search_forced, Behaviour& winner, MotionCommand& out) {
     GeometryReport r;
     const bool run = on() && winner != Behaviour::shooting;  // a shot goes out as it is
+    const float slow = cfg_.safety.safety_unplaced_rot_deg_s;
+    if (run && slow > 0 && std::fabs(static_cast<float>(out.rot_deg_s)) > slow && !map_.corner_known())
+        out.rot_deg_s = static_cast<std::int32_t>(std::lround(out.rot_deg_s > 0 ? slow : -slow));
     if (run) {
         const GuardVerdict g = guard_.check(playback(), cfg_.guard, p, m, search_forced, now_us, winner, out);
         r.guarded = g.guarded;

@@ -169,6 +169,19 @@ void WallMap::update(const vision::WallProfile& w, const Pose2f& pose, std::int6
     }
 }
 
+bool WallMap::corner_known() const {
+    for (int i = 0; i < known(); ++i) {
+        const WallLine& a = known_line(i);
+        if (i < n_ && a.misfit) continue;
+        for (int j = i + 1; j < known(); ++j) {
+            const WallLine& b = known_line(j);
+            if (j < n_ && b.misfit) continue;
+            if (std::fabs(a.nx * b.nx + a.ny * b.ny) < 0.70710678f) return true;
+        }
+    }
+    return false;
+}
+
 int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const Pose2f& robot) {
     nfixed_ = 0;
     for (int i = 0; i < n_; ++i) lines_[i].misfit = false;

@@ -78,6 +78,9 @@ public:
     const WallLine& known_line(int i) const { return i < n_ ? lines_[i] : fixed_[i - n_]; }
     int size() const { return n_; }
     int known() const { return n_ + nfixed_; }  // seen and inferred
+    // Two known walls (seen, misfits left out, or inferred) at more than 45 deg to each other: a
+    // corner, so where the robot is in the field is known on both axes, not just across one wall.
+    bool corner_known() const;
     const WallLine& line(int i) const { return lines_[i]; }
     std::uint64_t overflows() const { return overflows_; }  // walls dropped to make room (the oldest)
     int last_fits() const { return last_fits_; }            // lines fitted from the last profile

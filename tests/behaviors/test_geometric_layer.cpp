@@ -95,3 +95,40 @@ TEST(GeometricLayer, AFarWallLeavesTheCommandAlone) {
     EXPECT_EQ(out.trans_mm_s, 300);
     EXPECT_GT(r.clearance_cm, 90.0f);
 }
+
+TEST(GeometricLayer, UntilACornerIsKnownNoTurnIsFasterThanTheUnplacedRate) {
+    GeometryConfig cfg;
+    cfg.field_length_cm = 0;  // only the walls seen count
+    cfg.safety.safety_unplaced_rot_deg_s = 25;
+    Layer l(cfg, 150);  // one wall, far ahead: the field is not placed
+    ASSERT_FALSE(l.g.wall_map().corner_known());
+    for (int rot : {50, -50, 20}) {
+        Behaviour winner = Behaviour::finding_ball;
+        MotionCommand out = drive(0, rot);
+        l.g.apply(vision::Percept{}, 100000, l.m, false, winner, out);
+        EXPECT_EQ(out.rot_deg_s, rot > 25 ? 25 : (rot < -25 ? -25 : rot)) << rot;
+    }
+    Behaviour shot = Behaviour::shooting;  // a shot goes out as it is
+    MotionCommand kick = drive(600, 50);
+    l.g.apply(vision::Percept{}, 100000, l.m, false, shot, kick);
+    EXPECT_EQ(kick.rot_deg_s, 50);
+    // A second wall square to the first, 80 cm to the left: a corner, so turns go out as wanted.
+    vision::Percept p;
+    p.t_us = 200000;
+    add_segment(p.wall, 20, 80, 120, 80, 30);
+    l.odo.t_us = 200000;
+    l.g.observe(p, 200000, &l.odo, l.m, false);
+    ASSERT_TRUE(l.g.wall_map().corner_known());
+    Behaviour winner = Behaviour::finding_ball;
+    MotionCommand out = drive(0, 50);
+    l.g.apply(vision::Percept{}, 200000, l.m, false, winner, out);
+    EXPECT_EQ(out.rot_deg_s, 50);
+    // Off (0): the turn goes out as wanted with no corner known.
+    GeometryConfig off = cfg;
+    off.safety.safety_unplaced_rot_deg_s = 0;
+    Layer o(off, 150);
+    MotionCommand fast = drive(0, -50);
+    Behaviour w = Behaviour::finding_ball;
+    o.g.apply(vision::Percept{}, 100000, o.m, false, w, fast);
+    EXPECT_EQ(fast.rot_deg_s, -50);
+}

@@ -50,6 +50,24 @@ TEST(WallMap, SplitsACornerIntoTwoWalls) {
     EXPECT_NEAR(point_clearance(m, 1 - left, 0, 0), 80.0f, 0.5f);
 }
 
+TEST(WallMap, ACornerIsKnownFromTwoWallsAtAnAngleNotFromParallelOnes) {
+    WallMap m;
+    EXPECT_FALSE(m.corner_known());
+    vision::WallProfile a;
+    add_segment(a, 30, 50, 80, 50, 20);  // the left wall
+    m.update(a, Pose2f{}, 0, WallMapConfig{});
+    EXPECT_FALSE(m.corner_known());
+    vision::WallProfile b;
+    add_segment(b, 30, -50, 80, -50, 20);  // the right wall, parallel to it
+    m.update(b, Pose2f{}, 0, WallMapConfig{});
+    ASSERT_EQ(m.size(), 2);
+    EXPECT_FALSE(m.corner_known());
+    vision::WallProfile c;
+    add_segment(c, 90, 40, 90, -40, 25);  // the end wall, square to both
+    m.update(c, Pose2f{}, 0, WallMapConfig{});
+    EXPECT_TRUE(m.corner_known());
+}
+
 TEST(WallMap, KeepsWallsInTheOdometryFrameAndMergesRepeats) {
     WallMap m;
     const WallMapConfig cfg;
