@@ -67,7 +67,7 @@ struct SafetyConfig {
     // cells 7-9) sweeps a bumper corner or fork tip into that end wall when it turns toward it on
     // the spot, and at 50 deg/s the wall comes into view too late to stop (12 deg of braking at
     // the base's 100 deg/s^2); slower, the filter stops the turn in time (docs/experiments.md).
-    float safety_unplaced_rot_deg_s = 0.0f;
+    float safety_unplaced_rot_deg_s = 30.0f;
 };
 
 // ---- the way round: a ball near a known wall (its centre within via_wall_cm), seen

@@ -50,3 +50,27 @@ TEST(ApproachingGoalModule, ActiveHeldWithTheGoalOffCentreItsInputTheGoalsBearin
     EXPECT_TRUE(goal_centred(m, cfg));
     EXPECT_FALSE(approaching_goal_active(m, cfg));
 }
+
+TEST(ApproachingGoalModule, CentredWhenTheHeadingPassesWithinTheAimHalfWidthOfTheGoalsCentre) {
+    const MemoryConfig mc;
+    ApproachingGoalConfig cfg;
+    cfg.goal_centred_deg = 4;
+    cfg.goal_aim_half_cm = 15;
+    Memory m;
+    m.update(holding(true, 10, 70), 0, mc);  // 70 cm * sin 10 deg = 12.2 cm off the centre
+    EXPECT_TRUE(goal_centred(m, cfg));
+    EXPECT_FALSE(approaching_goal_active(m, cfg));
+    m.update(holding(true, -10, 70), 1000, mc);
+    EXPECT_TRUE(goal_centred(m, cfg));
+    m.update(holding(true, 10, 100), 2000, mc);  // 17.4 cm: not
+    EXPECT_FALSE(goal_centred(m, cfg));
+    EXPECT_TRUE(approaching_goal_active(m, cfg));
+    m.update(holding(true, 3, 400), 3000, mc);  // 20.9 cm, but within the bearing
+    EXPECT_TRUE(goal_centred(m, cfg));
+    cfg.goal_aim_half_cm = 0;  // off: the bearing alone
+    m.update(holding(true, 10, 70), 4000, mc);
+    EXPECT_FALSE(goal_centred(m, cfg));
+    m.update(holding(false), 5000, mc);  // no goal in view: never centred
+    cfg.goal_aim_half_cm = 15;
+    EXPECT_FALSE(goal_centred(m, cfg));
+}

@@ -179,6 +179,9 @@ SearchRun search_beside_wall(bool guard, float wall_y_cm, int cycles = 40) {
     BehaviorConfig cfg;
     cfg.stall.visual_stall_us = 0;
     cfg.geometry.wall_guard = guard;
+    // One wall known: the turn would be slowed until a corner is (tested in
+    // test_geometric_layer.cpp); here the guard alone.
+    cfg.geometry.safety.safety_unplaced_rot_deg_s = 0;
     Controller c;
     std::string err;
     EXPECT_TRUE(c.init(cfg, thesis_tree(), err)) << err;
