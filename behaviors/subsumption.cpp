@@ -69,7 +69,10 @@ MotionCommand Controller::step_impl(const vision::Percept& p, std::int64_t now_u
     r.tree_class = collision.tree_class;
     // With the forward gate, a collision answer waits for the level below's command (below),
     // unless a shot is about to start (it drives forward).
-    const bool centred = goal_centred(memory_, cfg_.approaching_goal);
+    // The goal centred, or in line while the safety filter held approaching goal's last command.
+    const bool turn_held = report_.filtered && report_.winner == Behaviour::approaching_goal;
+    const bool centred = goal_centred(memory_, cfg_.approaching_goal) ||
+                         (turn_held && goal_in_line(memory_, cfg_.approaching_goal));
     const bool shot_due = !shooting_.running(now_us) && memory_.ball_held && centred;
     if (collision.ahead && (!(cfg_.avoiding.avoid_min_forward_mm_s > 0) || shot_due)) {
         avoiding_.start(now_us, collision.away, false, last_.trans_mm_s);
