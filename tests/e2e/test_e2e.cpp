@@ -52,8 +52,9 @@ TEST(E2E, ScoresFromAnEasyConfiguration) {
 // Ball cells 1 and 4 are the corners at the goal end (15 cm from both walls). The corner must be
 // regained (ball in the fork) before the goal. The robot starts in each of the nine robot cells
 // facing the goal, two seeds: 36 plays, at least 31 must regain the ball and score within 60 s
-// (measured: 32, with the wall guard and without). The regain rate over --random 1000 x 3 seeds
-// is ~96% (docs/experiments.md) but not the same from every cell (robot cell 2, next to the
+// (measured: 34 with models/avoid-sim.j48, the slow turn until a corner is known and the held
+// turn's in-line shot; 30 without that shot, 29 before both). The regain rate over --random
+// 1000 x 3 seeds is ~96% (docs/experiments.md) but not the same from every cell (robot cell 2, next to the
 // corner, ~75%), so a handful of fixed plays would test a seed, not the behaviour. Every play
 // must be a corner trial without a fault.
 TEST(E2E, RegainsABallFromACornerAndScores) {
