@@ -149,7 +149,7 @@ const Key kKeys[] = {
     F32("behaviors.approaching_goal", "goal_centred_deg", behaviors.params.approaching_goal.goal_centred_deg, 0, 90,
         "approaching goal: centred (shoot) within this bearing"),
     F32("behaviors.approaching_goal", "goal_aim_half_cm", behaviors.params.approaching_goal.goal_aim_half_cm, 0, 100,
-        "approaching goal: also centred when the heading passes this close to the goal's centre (0 = off)"),
+        "approaching goal: its turn held by the safety filter, also centred when the heading passes this close to the goal's centre (0 = off)"),
     F32("behaviors.approaching_goal", "goal_gain_deg_s_per_deg", behaviors.params.approaching_goal.goal_gain_deg_s_per_deg, 0, 100,
         "approaching goal: turn rate per degree of bearing"),
     F32("behaviors.approaching_goal", "goal_max_rot_deg_s", behaviors.params.approaching_goal.goal_max_rot_deg_s, 0, 500,
