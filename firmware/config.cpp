@@ -148,6 +148,8 @@ const Key kKeys[] = {
     // [behaviors.approaching_goal] approaching goal
     F32("behaviors.approaching_goal", "goal_centred_deg", behaviors.params.approaching_goal.goal_centred_deg, 0, 90,
         "approaching goal: centred (shoot) within this bearing"),
+    F32("behaviors.approaching_goal", "goal_aim_half_cm", behaviors.params.approaching_goal.goal_aim_half_cm, 0, 100,
+        "approaching goal: its turn held by the safety filter, also centred when the heading passes this close to the goal's centre (0 = off)"),
     F32("behaviors.approaching_goal", "goal_gain_deg_s_per_deg", behaviors.params.approaching_goal.goal_gain_deg_s_per_deg, 0, 100,
         "approaching goal: turn rate per degree of bearing"),
     F32("behaviors.approaching_goal", "goal_max_rot_deg_s", behaviors.params.approaching_goal.goal_max_rot_deg_s, 0, 500,
@@ -272,6 +274,8 @@ const Key kKeys[] = {
         "safety filter: backing speed among its candidates"),
     F32("behaviors.geometry.safety", "safety_turn_deg_s", behaviors.params.geometry.safety.safety_turn_deg_s, 0, 400,
         "safety filter: turn rate among its candidates"),
+    F32("behaviors.geometry.safety", "safety_unplaced_rot_deg_s", behaviors.params.geometry.safety.safety_unplaced_rot_deg_s,
+        0, 400, "safety filter: until two walls at an angle are known no turn is faster than this (0 = off)"),
     // [behaviors.geometry.way_round] the way round a ball at a wall
     F32("behaviors.geometry.way_round", "via_out_cm", behaviors.params.geometry.way_round.via_out_cm, 0, 200,
         "ball at a known wall, robot off square: approach through a point this far out from it; 0 = off"),

@@ -50,6 +50,24 @@ TEST(WallMap, SplitsACornerIntoTwoWalls) {
     EXPECT_NEAR(point_clearance(m, 1 - left, 0, 0), 80.0f, 0.5f);
 }
 
+TEST(WallMap, ACornerIsKnownFromTwoWallsAtAnAngleNotFromParallelOnes) {
+    WallMap m;
+    EXPECT_FALSE(m.corner_known());
+    vision::WallProfile a;
+    add_segment(a, 30, 50, 80, 50, 20);  // the left wall
+    m.update(a, Pose2f{}, 0, WallMapConfig{});
+    EXPECT_FALSE(m.corner_known());
+    vision::WallProfile b;
+    add_segment(b, 30, -50, 80, -50, 20);  // the right wall, parallel to it
+    m.update(b, Pose2f{}, 0, WallMapConfig{});
+    ASSERT_EQ(m.size(), 2);
+    EXPECT_FALSE(m.corner_known());
+    vision::WallProfile c;
+    add_segment(c, 90, 40, 90, -40, 25);  // the end wall, square to both
+    m.update(c, Pose2f{}, 0, WallMapConfig{});
+    EXPECT_TRUE(m.corner_known());
+}
+
 TEST(WallMap, KeepsWallsInTheOdometryFrameAndMergesRepeats) {
     WallMap m;
     const WallMapConfig cfg;
@@ -161,6 +179,9 @@ SearchRun search_beside_wall(bool guard, float wall_y_cm, int cycles = 40) {
     BehaviorConfig cfg;
     cfg.stall.visual_stall_us = 0;
     cfg.geometry.wall_guard = guard;
+    // One wall known: the turn would be slowed until a corner is (tested in
+    // test_geometric_layer.cpp); here the guard alone.
+    cfg.geometry.safety.safety_unplaced_rot_deg_s = 0;
     Controller c;
     std::string err;
     EXPECT_TRUE(c.init(cfg, thesis_tree(), err)) << err;
