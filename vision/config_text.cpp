@@ -116,9 +116,11 @@ void write_vision_section(std::FILE* out, const VisionConfig& cfg) {
     std::fprintf(out, "; levels: R G B H U V (H: hue 0..255 for 0..360 deg; lo > hi = wrapped)\n");
     for (int k = 0; k < kNumClasses; ++k) {
         const ClassThresholds& c = cfg.thresholds.cls[k];
-        std::fprintf(out, "%s_enabled = %s\n", kClassNames[k], c.enabled ? "true" : "false");
+        // _enabled after _lo / _hi: setting those enables the class, so a disabled class must be
+        // disabled after them to read back disabled.
         std::fprintf(out, "%s_lo = %d %d %d %d %d %d\n", kClassNames[k], c.lo[0], c.lo[1], c.lo[2], c.lo[3], c.lo[4], c.lo[5]);
         std::fprintf(out, "%s_hi = %d %d %d %d %d %d\n", kClassNames[k], c.hi[0], c.hi[1], c.hi[2], c.hi[3], c.hi[4], c.hi[5]);
+        std::fprintf(out, "%s_enabled = %s\n", kClassNames[k], c.enabled ? "true" : "false");
         std::fprintf(out, "%s_min_area_px = %d\n", kClassNames[k], cfg.min_area_px[k]);
     }
     std::fprintf(out, "resize_factor = %d\n", cfg.resize_factor);

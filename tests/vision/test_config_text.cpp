@@ -16,6 +16,7 @@ TEST(ConfigText, WrittenSectionReadsBackToTheSameConfig) {
     a.classifier = ClassifierKind::alife;
     a.thresholds.cls[1].lo[3] = 240;
     a.thresholds.cls[1].hi[3] = 7;
+    a.thresholds.cls[1].enabled = false;  // reads back disabled although _lo / _hi enable a class
     a.min_area_px[2] = 33;
     a.alife_agents = 1234;
     char buf[4096];
