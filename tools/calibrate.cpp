@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/cli/args.hpp"
 #include "tools/vision_tool_io.hpp"
 #include "vision/calibration.hpp"
 #include "vision/resize.hpp"
@@ -79,11 +80,9 @@ int parse_options(int argc, char** argv, Options& o) {
     for (int i = 2; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--tail" && i + 1 < argc) {
-            o.tail = std::atof(argv[++i]);
-            if (o.tail < 0 || o.tail > 0.25) return usage();
+            if (!cli::real_arg("calibrate", "--tail", argv[++i], 0, 0.25, o.tail)) return 2;
         } else if (a == "--margin" && i + 1 < argc) {
-            o.margin = std::atoi(argv[++i]);
-            if (o.margin < 0 || o.margin > 64) return usage();
+            if (!cli::int_arg("calibrate", "--margin", argv[++i], 0, 64, o.margin)) return 2;
         } else if (a == "--config" && i + 1 < argc) {
             std::string err;
             if (!tools::load_vision_ini(argv[++i], o.cfg, err)) {

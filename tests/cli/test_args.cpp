@@ -82,6 +82,8 @@ TEST(ToolArgs, ToolsExitTwoOnMalformedNumbers) {
         {"/viewer --headless --cycles 1e3", "viewer: --cycles \"1e3\""},
         {"/sim_v4l2 --feed x --only 21", "sim_v4l2: --only \"21\""},
         {"/snapshot --seed -1", "snapshot: --seed \"-1\""},
+        {"/calibrate out.ini in.png lab.png --tail 0.3", "calibrate: --tail \"0.3\""},
+        {"/calibrate out.ini in.png lab.png --margin 6x", "calibrate: --margin \"6x\""},
     };
     for (const auto& c : cases) {
         const ProcessResult r = run_process(bin + c.cmd);
