@@ -1,7 +1,8 @@
-// Integer HUV conversion: the portable reference, and the dispatch to the vector kernels
-// (AVX-512 / AVX2 in simd_x86.cpp, NEON in simd_neon.cpp).
+// Integer HUV conversion: the portable reference, its block form for the auto-vectoriser, and
+// the dispatch to the vector kernels (AVX-512 / AVX2 in simd_x86.cpp, NEON in simd_neon.cpp).
 #include "vision/huv.hpp"
 
+#include "vision/autovec.hpp"
 #include "vision/simd_neon.hpp"
 #include "vision/simd_x86.hpp"
 
@@ -49,6 +50,52 @@ inline Huv8 convert(int r, int g, int b) {
     return o;
 }
 
+using autovec::kBlock;
+using i16 = std::int16_t;
+
+// kBlock pixels at a time, the same bytes as convert() (tested on every colour): split into
+// planes, computed in 16-bit lanes where the values fit and the hue by a float division
+// (exact, see docs/vision.md), interleaved again. What the vectoriser turns into vector code on
+// x86-64 (SSE2) and arm64: the plane loops stay scalar on SSE2, which has no 3-way byte shuffle.
+inline void convert_block(const std::uint8_t* __restrict s, std::uint8_t* __restrict o) {
+    std::uint8_t r[kBlock], g[kBlock], b[kBlock];
+    for (int i = 0; i < kBlock; ++i) {
+        r[i] = s[3 * i];
+        g[i] = s[3 * i + 1];
+        b[i] = s[3 * i + 2];
+    }
+    std::uint8_t h[kBlock], u[kBlock], v[kBlock];
+    for (int i = 0; i < kBlock; ++i) {
+        const i16 R = r[i], G = g[i], B = b[i];
+        // floor(x / 256) = floor(floor(x / 2) / 128) keeps every term within 16 bits: the
+        // products sum to [-32640, 0] and the halves plus 64 B (or 64 R) + 64 to [-16256, 16384].
+        const i16 tu = static_cast<i16>(-43 * R - 85 * G);
+        const i16 tv = static_cast<i16>(-107 * G - 21 * B);
+        const i16 uu = static_cast<i16>(128 + ((static_cast<i16>(tu >> 1) + 64 * B + 64) >> 7));
+        const i16 vv = static_cast<i16>(128 + ((static_cast<i16>(tv >> 1) + 64 * R + 64) >> 7));
+        u[i] = static_cast<std::uint8_t>(uu > 255 ? 255 : uu);
+        v[i] = static_cast<std::uint8_t>(vv > 255 ? 255 : vv);
+        const i16 mgb = G > B ? G : B;
+        const i16 mx = R > mgb ? R : mgb;
+        const i16 ngb = G < B ? G : B;
+        const i16 mn = R < ngb ? R : ngb;
+        const i16 d = static_cast<i16>(mx - mn);
+        const i16 num_r = static_cast<i16>(G - B + (G < B ? 6 * d : 0));
+        const i16 num_g = static_cast<i16>(2 * d + B - R);
+        const i16 num_b = static_cast<i16>(4 * d + R - G);
+        const i16 num = mx == R ? num_r : (mx == G ? num_g : num_b);
+        // Grey (d = 0) has num = 0: 0 / 1 = 0, no branch.
+        const float a = static_cast<float>(256 * static_cast<int>(num) + 3 * d);
+        const float den = static_cast<float>(6 * d + (d == 0 ? 1 : 0));
+        h[i] = static_cast<std::uint8_t>(static_cast<int>(a / den) & 255);
+    }
+    for (int i = 0; i < kBlock; ++i) {
+        o[3 * i] = h[i];
+        o[3 * i + 1] = u[i];
+        o[3 * i + 2] = v[i];
+    }
+}
+
 }  // namespace
 
 Huv8 rgb_to_huv(Rgb8 p) { return convert(p.r, p.g, p.b); }
@@ -78,7 +125,11 @@ void rgb_to_huv_portable(View<const Rgb8> src, View<Huv8> dst, int from_x) {
     for (int y = 0; y < src.height; ++y) {
         const Rgb8* s = src.row(y);
         Huv8* o = dst.row(y);
-        for (int x = from_x; x < src.width; ++x) o[x] = convert(s[x].r, s[x].g, s[x].b);
+        int x = from_x;
+        // Targets without IEEE float vectors (armhf) run the integer pixel form: faster there.
+        if constexpr (autovec::kIntFloat)
+            for (; x + kBlock <= src.width; x += kBlock) convert_block(autovec::bytes(s + x), autovec::bytes(o + x));
+        for (; x < src.width; ++x) o[x] = convert(s[x].r, s[x].g, s[x].b);
     }
 }
 

@@ -67,6 +67,17 @@ void BM_resize_160x120(benchmark::State& st) {
     }
 }
 BENCHMARK(BM_resize_160x120);
+// The portable code of the same stage (Isa::portable): what a CPU without a vector path runs.
+void BM_resize_portable_160x120(benchmark::State& st) {
+    static Image<Rgb8, 80, 60> dst;
+    dst.set_size(80, 60);
+    int i = 0;
+    for (auto _ : st) {
+        resize_box(frames160()[i++], 2, view(dst), Isa::portable);
+        benchmark::ClobberMemory();
+    }
+}
+BENCHMARK(BM_resize_portable_160x120);
 
 // Work images (80x60) of the 16 frames, HUV included, for the per-stage benchmarks.
 struct WorkSet {
@@ -102,6 +113,16 @@ void BM_huv_80x60(benchmark::State& st) {
     }
 }
 BENCHMARK(BM_huv_80x60);
+void BM_huv_portable_80x60(benchmark::State& st) {
+    static Image<Huv8, 80, 60> dst;
+    dst.set_size(80, 60);
+    int i = 0;
+    for (auto _ : st) {
+        rgb_to_huv(view(work().rgb[i++ % kFrames]), view(dst), Isa::portable);
+        benchmark::ClobberMemory();
+    }
+}
+BENCHMARK(BM_huv_portable_80x60);
 
 template <class C>
 void classify_bench(benchmark::State& st) {
@@ -122,6 +143,20 @@ void BM_classify_alife_80x60(benchmark::State& st) { classify_bench<AlifeClassif
 BENCHMARK(BM_classify_linear_80x60);
 BENCHMARK(BM_classify_bruce_80x60);
 BENCHMARK(BM_classify_alife_80x60);
+void BM_classify_bruce_portable_80x60(benchmark::State& st) {
+    static BruceClassifier c;
+    c.configure(default_thresholds());
+    c.set_isa(Isa::portable);
+    static Image<std::uint8_t, 80, 60> out;
+    out.set_size(80, 60);
+    int i = 0;
+    for (auto _ : st) {
+        const int k = i++ % kFrames;
+        c.classify(view(work().rgb[k]), view(work().huv[k]), view(out));
+        benchmark::ClobberMemory();
+    }
+}
+BENCHMARK(BM_classify_bruce_portable_80x60);
 
 void BM_regions_80x60(benchmark::State& st) {
     static StaticRegionFinder<4800, 512, 60> f;
@@ -502,6 +537,8 @@ int main(int argc, char** argv) {
         {"BM_features_80x60", "features"},   {"BM_geometry_80x60", "geometry"},
         {"BM_wall_profile_80x60", "wall_profile"}, {"BM_e2e_bruce_160x120", "whole"},
         {"BM_e2e_bruce_portable_160x120", "whole_portable"},
+        {"BM_resize_portable_160x120", "resize_portable"}, {"BM_huv_portable_80x60", "huv_portable"},
+        {"BM_classify_bruce_portable_80x60", "classify_portable"},
     };
     for (const Line& l : stages) {
         const double v = get(l.bench);

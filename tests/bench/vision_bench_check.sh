@@ -10,7 +10,7 @@ bench=$1
 table=$2
 runs=${RUNS:-5}
 tol=${TOLERANCE:-15}
-filter='BM_(resize_160x120|huv_80x60|classify_bruce_80x60|regions_80x60|features_80x60|geometry_80x60|wall_profile_80x60|e2e_bruce_160x120|e2e_bruce_portable_160x120|opencv_e2e_160x120)$'
+filter='BM_(resize_160x120|huv_80x60|classify_bruce_80x60|resize_portable_160x120|huv_portable_80x60|classify_bruce_portable_80x60|regions_80x60|features_80x60|geometry_80x60|wall_profile_80x60|e2e_bruce_160x120|e2e_bruce_portable_160x120|opencv_e2e_160x120)$'
 out=${TMPDIR:-/tmp}/vision-bench-check.$$
 : >"$out"
 i=1

@@ -82,6 +82,52 @@ TEST_P(VectorPath, ResizeEqualsPortableOnEveryColour) {
     }
 }
 
+// The portable loops themselves: on x86-64 and arm64 they run blocks of 16 pixels written for the
+// auto-vectoriser (vision/autovec.hpp), a row's last pixels and other targets the pixel form.
+// Both must give the single-pixel reference's bytes, whatever column a row starts from.
+TEST(PortablePath, HuvBlocksEqualThePixelFormOnEveryColour) {
+    const std::vector<Rgb8>& all = all_colours();
+    std::vector<Huv8> out(all.size());
+    for (int from : {0, 5}) {
+        const int w = from == 0 ? 4096 : 4093;  // whole blocks, then blocks from column 5 and a tail
+        vision::rgb_to_huv_portable(vision::View<const Rgb8>{all.data(), w, 4096, 4096},
+                                    vision::View<Huv8>{out.data(), w, 4096, 4096}, from);
+        for (int y = 0; y < 4096; ++y)
+            for (int x = from; x < w; ++x) {
+                const std::size_t i = static_cast<std::size_t>(y) * 4096 + x;
+                const Huv8 want = vision::rgb_to_huv(all[i]);
+                ASSERT_TRUE(out[i].h == want.h && out[i].u == want.u && out[i].v == want.v)
+                    << "colour " << int(all[i].r) << " " << int(all[i].g) << " " << int(all[i].b) << " from " << from;
+            }
+    }
+}
+
+TEST(PortablePath, ResizeBlocksEqualTheRoundedMeanOfEachBox) {
+    // The all-colours image (every box mixes four colours, every byte value meets every other in
+    // the sums) and noise, at widths with and without a tail, from column 0 and from column 3.
+    std::mt19937 rng(11);
+    std::vector<Rgb8> noise(640 * 64);
+    for (Rgb8& p : noise) p = Rgb8{static_cast<std::uint8_t>(rng()), static_cast<std::uint8_t>(rng()), static_cast<std::uint8_t>(rng())};
+    struct Case { const Rgb8* data; int w, h, stride; };
+    const Case cases[] = {{all_colours().data(), 4096, 4096, 4096}, {all_colours().data(), 4090, 512, 4096},
+                          {noise.data(), 160, 64, 640}, {noise.data(), 638, 64, 640}, {noise.data(), 30, 64, 640}};
+    std::vector<Rgb8> out(2048 * 2048);
+    for (const Case& c : cases)
+        for (int from : {0, 3}) {
+            const int ow = c.w / 2, oh = c.h / 2;
+            vision::resize2_portable(vision::View<const Rgb8>{c.data, c.w, c.h, c.stride}, vision::View<Rgb8>{out.data(), ow, oh, ow}, from);
+            for (int y = 0; y < oh; ++y)
+                for (int x = from; x < ow; ++x) {
+                    const Rgb8* p = c.data + static_cast<std::size_t>(2 * y) * c.stride + 2 * x;
+                    const Rgb8* q = p + c.stride;
+                    const Rgb8 o = out[static_cast<std::size_t>(y) * ow + x];
+                    ASSERT_EQ(o.r, (p[0].r + p[1].r + q[0].r + q[1].r + 2) / 4) << "width " << c.w << " x " << x << " y " << y;
+                    ASSERT_EQ(o.g, (p[0].g + p[1].g + q[0].g + q[1].g + 2) / 4) << "width " << c.w << " x " << x << " y " << y;
+                    ASSERT_EQ(o.b, (p[0].b + p[1].b + q[0].b + q[1].b + 2) / 4) << "width " << c.w << " x " << x << " y " << y;
+                }
+        }
+}
+
 vision::Thresholds random_thresholds(std::mt19937& rng) {
     vision::Thresholds t;
     for (int k = 0; k < vision::kMaxClasses; ++k) {
