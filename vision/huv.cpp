@@ -122,6 +122,7 @@ bool rgb_to_huv(View<const Rgb8> src, View<Huv8> dst, Isa isa, Isa* used) {
 bool rgb_to_huv(View<const Rgb8> src, View<Huv8> dst) { return rgb_to_huv(src, dst, best_isa()); }
 
 void rgb_to_huv_portable(View<const Rgb8> src, View<Huv8> dst, int from_x) {
+    if (from_x >= src.width) return;  // a vector path did every column
     for (int y = 0; y < src.height; ++y) {
         const Rgb8* s = src.row(y);
         Huv8* o = dst.row(y);

@@ -58,6 +58,7 @@ inline void resize2_block_interleaved(const std::uint8_t* __restrict a, const st
 // Blocks of kBlock pixels where the target's vectoriser handles them (autovec.hpp), one pixel at
 // a time otherwise (a scalar target runs the pixel form fastest) and for each row's tail.
 void resize2_portable(View<const Rgb8> src, View<Rgb8> dst, int from_x) {
+    if (from_x >= dst.width) return;  // a vector path did every column
     for (int y = 0; y < dst.height; ++y) {
         const Rgb8* a = src.row(2 * y);
         const Rgb8* b = src.row(2 * y + 1);
