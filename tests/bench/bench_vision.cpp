@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "tests/vision/synth.hpp"
@@ -124,10 +125,12 @@ void BM_huv_portable_80x60(benchmark::State& st) {
 }
 BENCHMARK(BM_huv_portable_80x60);
 
+// Bruce's lookup on the portable code (Isa::portable) when `portable`, else on this CPU's best path.
 template <class C>
-void classify_bench(benchmark::State& st) {
+void classify_bench(benchmark::State& st, bool portable = false) {
     static C c;
     c.configure(default_thresholds());
+    if constexpr (std::is_same_v<C, BruceClassifier>) c.set_isa(portable ? Isa::portable : best_isa());
     static Image<std::uint8_t, 80, 60> out;
     out.set_size(80, 60);
     int i = 0;
@@ -140,22 +143,10 @@ void classify_bench(benchmark::State& st) {
 void BM_classify_linear_80x60(benchmark::State& st) { classify_bench<LinearClassifier>(st); }
 void BM_classify_bruce_80x60(benchmark::State& st) { classify_bench<BruceClassifier>(st); }
 void BM_classify_alife_80x60(benchmark::State& st) { classify_bench<AlifeClassifier>(st); }
+void BM_classify_bruce_portable_80x60(benchmark::State& st) { classify_bench<BruceClassifier>(st, true); }
 BENCHMARK(BM_classify_linear_80x60);
 BENCHMARK(BM_classify_bruce_80x60);
 BENCHMARK(BM_classify_alife_80x60);
-void BM_classify_bruce_portable_80x60(benchmark::State& st) {
-    static BruceClassifier c;
-    c.configure(default_thresholds());
-    c.set_isa(Isa::portable);
-    static Image<std::uint8_t, 80, 60> out;
-    out.set_size(80, 60);
-    int i = 0;
-    for (auto _ : st) {
-        const int k = i++ % kFrames;
-        c.classify(view(work().rgb[k]), view(work().huv[k]), view(out));
-        benchmark::ClobberMemory();
-    }
-}
 BENCHMARK(BM_classify_bruce_portable_80x60);
 
 void BM_regions_80x60(benchmark::State& st) {
