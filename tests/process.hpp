@@ -7,15 +7,18 @@
 #include <cstdio>
 #include <string>
 
-// build/<arch>/tests/test_X -> build/<arch>/bin
-inline std::string bin_dir() {
+// build/<arch>/tests/test_X -> build/<arch>
+inline std::string build_dir() {
     char buf[4096];
     const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
     if (n <= 0) return ".";
     std::string p(buf, static_cast<std::size_t>(n));
     p = p.substr(0, p.rfind('/'));
-    return p.substr(0, p.rfind('/')) + "/bin";
+    return p.substr(0, p.rfind('/'));
 }
+
+// build/<arch>/tests/test_X -> build/<arch>/bin
+inline std::string bin_dir() { return build_dir() + "/bin"; }
 
 struct ProcessResult {
     int status = -1;  // the exit status, or 128 + the signal that ended it

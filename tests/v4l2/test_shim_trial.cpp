@@ -14,26 +14,9 @@
 #include <cstring>
 #include <string>
 
+#include "tests/process.hpp"
+
 namespace {
-
-std::string build_dir() {  // build/<arch>/tests/test_v4l2 -> build/<arch>
-    char buf[4096];
-    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-    std::string p(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
-    p = p.substr(0, p.rfind('/'));
-    return p.substr(0, p.rfind('/'));
-}
-
-std::string run(const std::string& cmd, int& status) {
-    std::string out;
-    std::FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-    if (!f) return out;
-    char buf[4096];
-    std::size_t k;
-    while ((k = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, k);
-    status = pclose(f);
-    return out;
-}
 
 // The row of trial k ("14    (11,9,1) ...") in a program's output.
 std::string row(const std::string& out, int k) {
@@ -61,15 +44,13 @@ TEST(V4l2ShimTrial, RowEqualsTheSimSources) {
     ASSERT_GE(fd, 0);
     close(fd);
     for (int k : {3, 14}) {
-        int st1 = -1, st2 = -1;
-        const std::string via = run("LD_PRELOAD=" + shim + " FAKE_V4L2_FEED=" + feed + " " + b +
-                                        "/bin/sim_v4l2 --feed " + feed + " --only " + std::to_string(k),
-                                    st1);
-        const std::string sim = run(b + "/bin/experiments --thesis --config config/soccer.ini --no-pictures --only " +
-                                        std::to_string(k),
-                                    st2);
-        ASSERT_EQ(st1, 0) << via;
-        ASSERT_EQ(st2, 0) << sim;
+        const ProcessResult r1 = run_process("LD_PRELOAD=" + shim + " FAKE_V4L2_FEED=" + feed + " " + b +
+                                             "/bin/sim_v4l2 --feed " + feed + " --only " + std::to_string(k));
+        const ProcessResult r2 = run_process(
+            b + "/bin/experiments --thesis --config config/soccer.ini --no-pictures --only " + std::to_string(k));
+        const std::string &via = r1.out, &sim = r2.out;
+        ASSERT_EQ(r1.status, 0) << via;
+        ASSERT_EQ(r2.status, 0) << sim;
         const std::string a = row(via, k), e = row(sim, k);
         ASSERT_NE(e, "") << sim;
         ASSERT_NE(a, "") << via;

@@ -15,26 +15,9 @@
 
 #include "tools/viewer/view.hpp"
 
+#include "tests/process.hpp"
+
 namespace {
-
-std::string build_dir() {  // build/<arch>/tests/test_viewer -> build/<arch>
-    char buf[4096];
-    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-    std::string p(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
-    p = p.substr(0, p.rfind('/'));
-    return p.substr(0, p.rfind('/'));
-}
-
-std::string run(const std::string& cmd, int& status) {
-    std::string out;
-    std::FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-    if (!f) return out;
-    char buf[4096];
-    std::size_t k;
-    while ((k = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, k);
-    status = pclose(f);
-    return out;
-}
 
 // An X window dump (xwd's format: big-endian header, colour map, then Z-pixmap rows) as BGR.
 cv::Mat read_xwd(const std::string& path, std::string& err) {
@@ -101,8 +84,9 @@ TEST(Viewer, UnderXvfbTheWindowShowsThePerceptionColours) {
         "/bin/viewer --only 14 --cycles 12 --hold 3 --save " + d + "/canvas.png > " + d +
         "/out.txt 2>&1 & pid=$!; i=0; while [ $i -lt 300 ] && ! grep -q holding " + d +
         "/out.txt; do sleep 0.1; i=$((i+1)); done; sleep 0.5; xwd -root -silent > " + d + "/screen.xwd; wait $pid'";
-    int st = -1;
-    const std::string log = run(cmd, st);
+    const ProcessResult r = run_process(cmd);
+    const int st = r.status;
+    const std::string& log = r.out;
     std::ifstream o(d + "/out.txt");
     std::stringstream out;
     out << o.rdbuf();
