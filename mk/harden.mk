@@ -11,7 +11,7 @@ HARDEN_FUZZ        := ini j48 v4l2
 HARDEN_FUZZ_FLAGS  := $(filter-out -DP2OS_FUZZ_MAIN,$(FUZZ_CXXFLAGS)) -DHARDEN_FUZZ_MAIN
 FUZZ_SRC_ini       := tests/fuzz/fuzz_ini.cpp firmware/config.cpp firmware/config_paths.cpp firmware/ini_text.cpp util/read_file.cpp \
                       vision/config_text.cpp vision/vision_config.cpp
-FUZZ_SRC_j48       := tests/fuzz/fuzz_j48.cpp behaviors/j48.cpp behaviors/line_schema.cpp util/read_file.cpp
+FUZZ_SRC_j48       := tests/fuzz/fuzz_j48.cpp $(wildcard behaviors/j48*.cpp) behaviors/line_schema.cpp util/read_file.cpp
 FUZZ_SRC_v4l2      := tests/fuzz/fuzz_v4l2.cpp hal/v4l2/convert.cpp
 FUZZ_MAXLEN_ini    := 8192
 FUZZ_MAXLEN_j48    := 8192
