@@ -2,7 +2,7 @@
 // alters one pixel fails here. Re-recorded when the output changed on purpose (last: the sensor
 // chain in 16-bit integers and the material tables, whose rounding differs from the float chain's
 // by a DN here and there, and the ball's hit test and shading with fewer divisions and square
-// roots, which round differently; the statistics checks are in test_camera.cpp).
+// roots, which round differently; the statistics checks are in test_camera_sensor.cpp).
 // The hashes are of the x86-64 build (-O2, no FMA contraction); other targets may round
 // differently and are not checked against them.
 #include <gtest/gtest.h>
