@@ -13,6 +13,8 @@ FUZZ_SRC_ini       := tests/fuzz/fuzz_ini.cpp firmware/config.cpp firmware/confi
                       vision/config_text.cpp vision/vision_config.cpp
 FUZZ_SRC_j48       := tests/fuzz/fuzz_j48.cpp $(wildcard behaviors/j48*.cpp) behaviors/line_schema.cpp util/read_file.cpp
 FUZZ_SRC_v4l2      := tests/fuzz/fuzz_v4l2.cpp hal/v4l2/convert.cpp
+# Test-side headers a target includes (the sources above are what it is compiled from).
+FUZZ_HDR_j48       := tests/behaviors/j48_schemas.hpp
 FUZZ_MAXLEN_ini    := 8192
 FUZZ_MAXLEN_j48    := 8192
 FUZZ_MAXLEN_v4l2   := 4096
@@ -26,7 +28,7 @@ FUZZ_SHORT_v4l2    ?= 10000
 FUZZ_LONG_RUNS     ?= 10000000
 
 define harden_fuzz_rule
-$(FUZZ_BUILD)/fuzz_$(1): $(FUZZ_SRC_$(1)) mk/harden.mk $(wildcard firmware/*.hpp behaviors/*.hpp vision/*.hpp hal/v4l2/*.hpp util/*.hpp)
+$(FUZZ_BUILD)/fuzz_$(1): $(FUZZ_SRC_$(1)) $(FUZZ_HDR_$(1)) mk/harden.mk $(wildcard firmware/*.hpp behaviors/*.hpp vision/*.hpp hal/v4l2/*.hpp util/*.hpp)
 	@mkdir -p $$(@D) $(FUZZ_BUILD)/corpus_$(1)
 	@echo "  FUZZ-LD $$@"
 	$(Q)$(FUZZ_CXX) $(HARDEN_FUZZ_FLAGS) $(FUZZ_EXTRA_$(1)) $(FUZZ_SRC_$(1)) -o $$@

@@ -4,14 +4,18 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "behaviors/j48.hpp"
 #include "behaviors/line_schema.hpp"
+#include "tests/behaviors/j48_schemas.hpp"
 
 using behaviors::J48Tree;
+using j48_test::kIris;
+using j48_test::WeatherSchema;
 
 namespace {
 
@@ -61,32 +65,6 @@ std::string thesis_figure_text() {
     }
     return out;
 }
-
-const char* const kIrisNames[] = {"sepallength", "sepalwidth", "petallength", "petalwidth"};
-const behaviors::NumericSchema kIris(kIrisNames, 4);
-
-// weather.numeric: two nominal attributes, to show the schema interface is not numeric-only.
-class WeatherSchema final : public behaviors::AttributeSchema {
-public:
-    int attribute_count() const override { return 4; }
-    int attribute_index(std::string_view n) const override {
-        for (int i = 0; i < 4; ++i)
-            if (n == kNames[i]) return i;
-        return -1;
-    }
-    const char* attribute_name(int i) const override { return kNames[i]; }
-    bool is_nominal(int i) const override { return i == 0 || i == 3; }
-    int value_index(int i, std::string_view v) const override {
-        const char* const* vals = i == 0 ? kOutlook : kWindy;
-        const int n = i == 0 ? 3 : 2;
-        for (int k = 0; k < n; ++k)
-            if (v == vals[k]) return k;
-        return -1;
-    }
-    static constexpr const char* kNames[4] = {"outlook", "temperature", "humidity", "windy"};
-    static constexpr const char* kOutlook[3] = {"sunny", "overcast", "rainy"};
-    static constexpr const char* kWindy[2] = {"TRUE", "FALSE"};
-};
 
 struct LeafCase {
     const char* leaf_line;  // the leaf's line in models/avoid-thesis.j48, indentation included
@@ -177,6 +155,23 @@ const char* const kIrisTree =
     "Number of Leaves  : \t5\n"
     "\n"
     "Size of the tree : \t9\n";
+
+// A comb on sepallength: "sepallength <= k: LEAF (1.0)" / "sepallength > k" nested, the last
+// ">" a leaf too, with the trailer; leaf k (0-based, top to bottom) is labelled label(k). L
+// leaves make 2L-1 nodes.
+std::string comb_model(int leaves, const std::function<std::string(int)>& label) {
+    std::string s = "J48 pruned tree\n---\n\n";
+    std::string indent;
+    for (int k = 0; k < leaves - 1; ++k) {
+        s += indent + "sepallength <= " + std::to_string(k) + ": " + label(k) + " (1.0)\n";
+        s += indent + "sepallength > " + std::to_string(k) +
+             (k == leaves - 2 ? ": " + label(k + 1) + " (1.0)\n" : "\n");
+        indent += "|   ";
+    }
+    s += "\nNumber of Leaves  : \t" + std::to_string(leaves) + "\n\nSize of the tree : \t" +
+         std::to_string(2 * leaves - 1) + "\n";
+    return s;
+}
 
 // kIrisTree with line n (1-based) replaced by s ("" = removed).
 std::string iris_with(int n, const std::string& s, bool remove = false) {
@@ -382,19 +377,7 @@ TEST(J48Parse, SingleLeafTree) {
 }
 
 TEST(J48Parse, CapacityIsExactlyKMaxNodes) {
-    // A comb: "x <= k: a (1.0)" / "x > k" nested; L leaves make 2L-1 nodes.
-    auto comb = [](int leaves) {
-        std::string s = "J48 pruned tree\n---\n\n";
-        std::string indent;
-        for (int k = 0; k < leaves - 1; ++k) {
-            s += indent + "sepallength <= " + std::to_string(k) + ": a (1.0)\n";
-            s += indent + "sepallength > " + std::to_string(k) + (k == leaves - 2 ? ": b (1.0)\n" : "\n");
-            indent += "|   ";
-        }
-        s += "\nNumber of Leaves  : \t" + std::to_string(leaves) + "\n\nSize of the tree : \t" +
-             std::to_string(2 * leaves - 1) + "\n";
-        return s;
-    };
+    auto comb = [](int leaves) { return comb_model(leaves, [leaves](int k) { return k < leaves - 1 ? "a" : "b"; }); };
     static J48Tree t;
     std::string err;
     const int fit = (J48Tree::kMaxNodes + 1) / 2;
@@ -465,16 +448,7 @@ TEST(J48Parse, InternalLineWithoutSubtreeNamesTheBranch) {
 }
 
 TEST(J48Parse, TooManyClassesIsAnError) {
-    std::string s = "J48 pruned tree\n---\n\n";
-    std::string indent;
-    const int leaves = J48Tree::kMaxClasses + 1;
-    for (int k = 0; k < leaves - 1; ++k) {
-        s += indent + "sepallength <= " + std::to_string(k) + ": c" + std::to_string(k) + " (1.0)\n";
-        s += indent + "sepallength > " + std::to_string(k) +
-             (k == leaves - 2 ? ": c" + std::to_string(k + 1) + " (1.0)\n" : "\n");
-        indent += "|   ";
-    }
-    s += "\nNumber of Leaves  : \t9\n\nSize of the tree : \t17\n";
+    const std::string s = comb_model(J48Tree::kMaxClasses + 1, [](int k) { return "c" + std::to_string(k); });
     const std::string err = parse_error(s);
     EXPECT_NE(err.find("more than 8 classes"), std::string::npos) << err;
     EXPECT_EQ(err.rfind("bad.j48:", 0), 0u) << err;

@@ -16,6 +16,7 @@
 
 #include "behaviors/j48.hpp"
 #include "behaviors/line_schema.hpp"
+#include "tests/behaviors/j48_schemas.hpp"
 
 namespace {
 void check(bool ok, const char* what) {
@@ -24,32 +25,6 @@ void check(bool ok, const char* what) {
         std::abort();
     }
 }
-
-const char* const kIrisNames[] = {"sepallength", "sepalwidth", "petallength", "petalwidth"};
-const behaviors::NumericSchema kIris(kIrisNames, 4);
-
-class Weather final : public behaviors::AttributeSchema {
-public:
-    int attribute_count() const override { return 4; }
-    int attribute_index(std::string_view n) const override {
-        for (int i = 0; i < 4; ++i)
-            if (n == kNames[i]) return i;
-        return -1;
-    }
-    const char* attribute_name(int i) const override { return kNames[i]; }
-    bool is_nominal(int i) const override { return i == 0 || i == 3; }
-    int value_index(int i, std::string_view v) const override {
-        const char* const* vals = i == 0 ? kOutlook : kWindy;
-        const int n = i == 0 ? 3 : 2;
-        for (int k = 0; k < n; ++k)
-            if (v == vals[k]) return k;
-        return -1;
-    }
-    static constexpr const char* kNames[4] = {"outlook", "temperature", "humidity", "windy"};
-    static constexpr const char* kOutlook[3] = {"sunny", "overcast", "rainy"};
-    static constexpr const char* kWindy[2] = {"TRUE", "FALSE"};
-};
-const Weather kWeather;
 
 // Values a route may meet: ordinary ones and the hostile ones.
 const double kProbe[] = {0.0, 1.0, 2.0, -1.0, 0.5, 2.920391, 31.0, 1e300, -1e300, 3e9, 40000.0,
@@ -60,7 +35,8 @@ constexpr int kProbes = sizeof kProbe / sizeof kProbe[0];
 
 extern "C" int j48_fuzz_one(const std::uint8_t* data, std::size_t size) {
     if (size == 0) return 0;
-    const behaviors::AttributeSchema* schemas[] = {&behaviors::line_feature_schema(), &kIris, &kWeather};
+    const behaviors::AttributeSchema* schemas[] = {&behaviors::line_feature_schema(), &j48_test::kIris,
+                                                   &j48_test::kWeather};
     const behaviors::AttributeSchema& schema = *schemas[data[0] % 3];
     const std::string_view text(reinterpret_cast<const char*>(data + 1), size - 1);
     static behaviors::J48Tree tree;
