@@ -194,8 +194,77 @@ int main(int argc, char** argv) {
 
 namespace {
 
-int run_main(int argc, char** argv) {
-    Options o;
+// One option of the run (not -h) into o; false after printing why it is refused (its value, or
+// the usage for an unknown option).
+bool apply_option(int c, Options& o) {
+    char* end = nullptr;
+    switch (c) {
+        case 't': o.random_n = 0; break;
+        case 'r':
+            o.random_n = static_cast<int>(std::strtol(optarg, &end, 10));
+            if (*end || o.random_n < 1) { std::fprintf(stderr, "experiments: --random \"%s\": need N >= 1\n", optarg); return false; }
+            break;
+        case 's':
+            o.seed = std::strtoull(optarg, &end, 10);
+            if (*end) { std::fprintf(stderr, "experiments: --seed \"%s\": not an integer\n", optarg); return false; }
+            break;
+        case 'g':
+            if (!parse_range(optarg, o.cond.gain.lo, o.cond.gain.hi)) { std::fprintf(stderr, "experiments: --gain \"%s\": need LO:HI > 0\n", optarg); return false; }
+            break;
+        case 'n':
+            if (!fw::parse_condition_range(optarg, 0, o.cond.noise_dn)) { std::fprintf(stderr, "experiments: --noise \"%s\": need LO:HI >= 0\n", optarg); return false; }
+            break;
+        case 'l':
+            if (!fw::parse_condition_range(optarg, 0, o.cond.latency_ms)) { std::fprintf(stderr, "experiments: --latency-ms \"%s\": need LO:HI >= 0\n", optarg); return false; }
+            break;
+        case 'B':
+            o.cond.blur_fraction = optarg ? std::strtod(optarg, &end) : 1.0;
+            if ((optarg && *end) || o.cond.blur_fraction < 0 || o.cond.blur_fraction > 1) { std::fprintf(stderr, "experiments: --blur=\"%s\": need 0 <= P <= 1\n", optarg); return false; }
+            break;
+        case 'S':
+            if (!fw::parse_condition_range(optarg, 0, o.cond.slip_sigma) || o.cond.slip_sigma.hi > 1) { std::fprintf(stderr, "experiments: --slip \"%s\": need 0 <= LO:HI <= 1\n", optarg); return false; }
+            break;
+        case 'j':
+            o.jobs = static_cast<int>(std::strtol(optarg, &end, 10));
+            if (*end || o.jobs < 1 || o.jobs > 64) { std::fprintf(stderr, "experiments: -j \"%s\": need 1..64\n", optarg); return false; }
+            break;
+        case 'c': o.config = optarg; break;
+        case 'o': o.out_dir = optarg; break;
+        case 'P': o.pictures = false; break;
+        case 'Q': o.progress = false; break;
+        case 'O':
+            o.only = static_cast<int>(std::strtol(optarg, &end, 10));
+            if (*end || o.only < 1) { std::fprintf(stderr, "experiments: --only \"%s\": need K >= 1\n", optarg); return false; }
+            break;
+        case 'T': o.trace = true; break;
+        case 'W': o.touches = true; break;
+        case 'D': o.record = optarg; break;
+        case 'R':
+            o.render_scale = static_cast<int>(std::strtol(optarg, &end, 10));
+            if (*end || (o.render_scale != 1 && o.render_scale != 2)) { std::fprintf(stderr, "experiments: --render-scale \"%s\": need 1 or 2\n", optarg); return false; }
+            break;
+        case 'K':
+            if (std::sscanf(optarg, "%d/%d", &o.shard_k, &o.shard_n) != 2 || o.shard_n < 1 || o.shard_k < 0 ||
+                o.shard_k >= o.shard_n || std::strchr(optarg, '/') != std::strrchr(optarg, '/') ||
+                std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n) != optarg) {
+                std::fprintf(stderr, "experiments: --shard \"%s\": need K/N with 0 <= K < N\n", optarg);
+                return false;
+            }
+            break;
+        case 'F': o.results = optarg; break;
+        case 'X':
+            if (!expt::parse_format(optarg, o.results_format)) {
+                std::fprintf(stderr, "experiments: --results-format \"%s\": need csv or jsonl\n", optarg);
+                return false;
+            }
+            break;
+        default: usage(stderr); return false;  // an unknown option or a missing value
+    }
+    return true;
+}
+
+// The command line into o: -1 to go on, else the exit code (0 after --help, 2 for a bad option).
+int parse_args(int argc, char** argv, Options& o) {
     const option opts[] = {{"thesis", no_argument, nullptr, 't'},      {"random", required_argument, nullptr, 'r'},
                            {"seed", required_argument, nullptr, 's'},  {"gain", required_argument, nullptr, 'g'},
                            {"noise", required_argument, nullptr, 'n'}, {"latency-ms", required_argument, nullptr, 'l'},
@@ -209,85 +278,84 @@ int run_main(int argc, char** argv) {
                            {nullptr, 0, nullptr, 0}};
     int c;
     while ((c = getopt_long(argc, argv, "j:h", opts, nullptr)) != -1) {
-        char* end = nullptr;
-        switch (c) {
-            case 't': o.random_n = 0; break;
-            case 'r':
-                o.random_n = static_cast<int>(std::strtol(optarg, &end, 10));
-                if (*end || o.random_n < 1) { std::fprintf(stderr, "experiments: --random \"%s\": need N >= 1\n", optarg); return 2; }
-                break;
-            case 's':
-                o.seed = std::strtoull(optarg, &end, 10);
-                if (*end) { std::fprintf(stderr, "experiments: --seed \"%s\": not an integer\n", optarg); return 2; }
-                break;
-            case 'g':
-                if (!parse_range(optarg, o.cond.gain.lo, o.cond.gain.hi)) { std::fprintf(stderr, "experiments: --gain \"%s\": need LO:HI > 0\n", optarg); return 2; }
-                break;
-            case 'n':
-                if (!fw::parse_condition_range(optarg, 0, o.cond.noise_dn)) { std::fprintf(stderr, "experiments: --noise \"%s\": need LO:HI >= 0\n", optarg); return 2; }
-                break;
-            case 'l':
-                if (!fw::parse_condition_range(optarg, 0, o.cond.latency_ms)) { std::fprintf(stderr, "experiments: --latency-ms \"%s\": need LO:HI >= 0\n", optarg); return 2; }
-                break;
-            case 'B':
-                o.cond.blur_fraction = optarg ? std::strtod(optarg, &end) : 1.0;
-                if ((optarg && *end) || o.cond.blur_fraction < 0 || o.cond.blur_fraction > 1) { std::fprintf(stderr, "experiments: --blur=\"%s\": need 0 <= P <= 1\n", optarg); return 2; }
-                break;
-            case 'S':
-                if (!fw::parse_condition_range(optarg, 0, o.cond.slip_sigma) || o.cond.slip_sigma.hi > 1) { std::fprintf(stderr, "experiments: --slip \"%s\": need 0 <= LO:HI <= 1\n", optarg); return 2; }
-                break;
-            case 'j':
-                o.jobs = static_cast<int>(std::strtol(optarg, &end, 10));
-                if (*end || o.jobs < 1 || o.jobs > 64) { std::fprintf(stderr, "experiments: -j \"%s\": need 1..64\n", optarg); return 2; }
-                break;
-            case 'c': o.config = optarg; break;
-            case 'o': o.out_dir = optarg; break;
-            case 'P': o.pictures = false; break;
-            case 'Q': o.progress = false; break;
-            case 'O':
-                o.only = static_cast<int>(std::strtol(optarg, &end, 10));
-                if (*end || o.only < 1) { std::fprintf(stderr, "experiments: --only \"%s\": need K >= 1\n", optarg); return 2; }
-                break;
-            case 'T': o.trace = true; break;
-            case 'W': o.touches = true; break;
-            case 'D': o.record = optarg; break;
-            case 'R':
-                o.render_scale = static_cast<int>(std::strtol(optarg, &end, 10));
-                if (*end || (o.render_scale != 1 && o.render_scale != 2)) { std::fprintf(stderr, "experiments: --render-scale \"%s\": need 1 or 2\n", optarg); return 2; }
-                break;
-            case 'K':
-                if (std::sscanf(optarg, "%d/%d", &o.shard_k, &o.shard_n) != 2 || o.shard_n < 1 || o.shard_k < 0 ||
-                    o.shard_k >= o.shard_n || std::strchr(optarg, '/') != std::strrchr(optarg, '/') ||
-                    std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n) != optarg) {
-                    std::fprintf(stderr, "experiments: --shard \"%s\": need K/N with 0 <= K < N\n", optarg);
-                    return 2;
-                }
-                break;
-            case 'F': o.results = optarg; break;
-            case 'X':
-                if (!expt::parse_format(optarg, o.results_format)) {
-                    std::fprintf(stderr, "experiments: --results-format \"%s\": need csv or jsonl\n", optarg);
-                    return 2;
-                }
-                break;
-            case 'h': usage(stdout); return 0;
-            default: usage(stderr); return 2;
+        if (c == 'h') {
+            usage(stdout);
+            return 0;
         }
+        if (!apply_option(c, o)) return 2;
     }
     if (o.record && o.only == 0) {
         std::fprintf(stderr, "experiments: --record needs --only K (one trial's log)\n");
         return 2;
     }
-    fw::Config cfg;
+    return -1;
+}
+
+// The configuration the run plays with: read, and a simulated robot.
+bool load_sim_config(const Options& o, fw::Config& cfg) {
     std::string err;
     if (!fw::load_config(o.config, cfg, err)) {
         std::fprintf(stderr, "%s\n", err.c_str());
-        return 2;
+        return false;
     }
     if (!cfg.robot.simulated()) {
         std::fprintf(stderr, "experiments: %s: [robot] port must be sim\n", o.config);
-        return 2;
+        return false;
     }
+    return true;
+}
+
+// --results FILE: the header and one row per trial; false (and why) when it cannot be written.
+bool write_results(std::FILE* f, const Options& o, const std::vector<expt::TrialRow>& rows) {
+    expt::write_header(f, o.results_format);
+    for (const expt::TrialRow& r : rows) expt::write_row(f, o.results_format, r);
+    if (std::fclose(f) != 0) {
+        std::fprintf(stderr, "experiments: --results %s: %s\n", o.results, std::strerror(errno));
+        return false;
+    }
+    return true;
+}
+
+// --touches: every lost avoiding situation, where and doing what.
+void print_touches(const std::vector<fw::TrialResult>& results) {
+    static const char* kPart[4] = {"left bumper", "right bumper", "left tip", "right tip"};
+    std::printf("\ntouches (lost avoiding situations): trial config t_s opened_s part kind winner trans rot escape robot(x y deg) ball(x y) map-clearance walls(seen+inferred) via\n");
+    int dropped = 0;
+    for (const fw::TrialResult& r : results) {
+        dropped += r.touches_dropped;
+        for (int i = 0; i < r.touch_n; ++i) {
+            const fw::Touch& k = r.touches[i];
+            std::printf("touch %4d (%d,%d,%d) %6.1f %6.1f %-12s %-4s %-16s %5d %4d %d  %6.1f %6.1f %6.1f  %6.1f %6.1f  %6.1f %d+%d %d\n",
+                        r.spec.index, r.spec.triplet.ball_cell, r.spec.triplet.robot_cell, r.spec.triplet.orientation,
+                        static_cast<double>(k.t_s), static_cast<double>(k.opened_s), kPart[k.part & 3],
+                        k.kind ? "ball" : "wall", behaviors::behaviour_name(k.active), k.trans_mm_s, k.rot_deg_s,
+                        k.escape ? 1 : 0, static_cast<double>(k.robot_x_cm), static_cast<double>(k.robot_y_cm),
+                        static_cast<double>(k.robot_theta_rad) * 180 / M_PI, static_cast<double>(k.ball_x_cm),
+                        static_cast<double>(k.ball_y_cm),
+                        static_cast<double>(k.map_clear_cm < 1e8f ? k.map_clear_cm : -99.0f), k.walls, k.inferred, k.via);
+        }
+    }
+    if (dropped) std::printf("touches beyond the per-trial capacity (%d), not listed: %d\n", fw::TrialResult::kMaxTouches, dropped);
+}
+
+// The lines after the report: pictures, results, wall clock and the realtime factor, run:.
+void print_closing(const Options& o, const std::vector<fw::TrialResult>& results,
+                   const std::vector<expt::TrialRow>& rows, double wall_s, int jobs) {
+    const expt::Totals tt = expt::totals(rows);
+    if (o.pictures) std::printf("pictures: %s/trial_NNN.png, %s/summary.png\n", o.out_dir.c_str(), o.out_dir.c_str());
+    if (o.pictures) expt::summary_png(results, o.out_dir + "/summary.png");
+    if (o.results) std::printf("results: %s (%zu rows)\n", o.results, rows.size());
+    std::printf("simulated %.1f s in %.2f s wall clock with %d processes\n", tt.total_s, wall_s, jobs);
+    std::printf("bench: run.realtime_factor %.1f x\n", wall_s > 0 ? tt.total_s / wall_s : 0.0);
+    expt::print_run_line(stdout, rows);
+}
+
+int run_main(int argc, char** argv) {
+    Options o;
+    const int parsed = parse_args(argc, argv, o);
+    if (parsed >= 0) return parsed;
+    fw::Config cfg;
+    if (!load_sim_config(o, cfg)) return 2;
     if (o.pictures) expt::make_dirs(o.out_dir);
     if (o.only && o.shard_n > 1) {
         std::fprintf(stderr, "experiments: --only and --shard do not go together\n");
@@ -323,46 +391,13 @@ int run_main(int argc, char** argv) {
     const expt::SweepId id = sweep_id(o, cfg);
     std::vector<expt::TrialRow> rows;
     for (const fw::TrialResult& r : results) rows.push_back(expt::row_from_result(r, cfg, id));
-    if (results_file) {
-        expt::write_header(results_file, o.results_format);
-        for (const expt::TrialRow& r : rows) expt::write_row(results_file, o.results_format, r);
-        if (std::fclose(results_file) != 0) {
-            std::fprintf(stderr, "experiments: --results %s: %s\n", o.results, std::strerror(errno));
-            return 1;
-        }
-    }
+    if (results_file && !write_results(results_file, o, rows)) return 1;
     // Table 4.3, redone.
     expt::print_report(stdout, rows);
-    const expt::Totals tt = expt::totals(rows);
-    const int errors = tt.errors;
-    if (o.touches) {
-        static const char* kPart[4] = {"left bumper", "right bumper", "left tip", "right tip"};
-        std::printf("\ntouches (lost avoiding situations): trial config t_s opened_s part kind winner trans rot escape robot(x y deg) ball(x y) map-clearance walls(seen+inferred) via\n");
-        int dropped = 0;
-        for (const fw::TrialResult& r : results) {
-            dropped += r.touches_dropped;
-            for (int i = 0; i < r.touch_n; ++i) {
-                const fw::Touch& k = r.touches[i];
-                std::printf("touch %4d (%d,%d,%d) %6.1f %6.1f %-12s %-4s %-16s %5d %4d %d  %6.1f %6.1f %6.1f  %6.1f %6.1f  %6.1f %d+%d %d\n",
-                            r.spec.index, r.spec.triplet.ball_cell, r.spec.triplet.robot_cell, r.spec.triplet.orientation,
-                            static_cast<double>(k.t_s), static_cast<double>(k.opened_s), kPart[k.part & 3],
-                            k.kind ? "ball" : "wall", behaviors::behaviour_name(k.active), k.trans_mm_s, k.rot_deg_s,
-                            k.escape ? 1 : 0, static_cast<double>(k.robot_x_cm), static_cast<double>(k.robot_y_cm),
-                            static_cast<double>(k.robot_theta_rad) * 180 / M_PI, static_cast<double>(k.ball_x_cm),
-                            static_cast<double>(k.ball_y_cm),
-                            static_cast<double>(k.map_clear_cm < 1e8f ? k.map_clear_cm : -99.0f), k.walls, k.inferred, k.via);
-            }
-        }
-        if (dropped) std::printf("touches beyond the per-trial capacity (%d), not listed: %d\n", fw::TrialResult::kMaxTouches, dropped);
-    }
+    if (o.touches) print_touches(results);
     expt::print_lost_conditions(stdout, rows);
-    if (o.pictures) std::printf("pictures: %s/trial_NNN.png, %s/summary.png\n", o.out_dir.c_str(), o.out_dir.c_str());
-    if (o.pictures) expt::summary_png(results, o.out_dir + "/summary.png");
-    if (o.results) std::printf("results: %s (%zu rows)\n", o.results, rows.size());
-    std::printf("simulated %.1f s in %.2f s wall clock with %d processes\n", tt.total_s, wall_s, jobs);
-    std::printf("bench: run.realtime_factor %.1f x\n", wall_s > 0 ? tt.total_s / wall_s : 0.0);
-    expt::print_run_line(stdout, rows);
-    return errors ? 1 : 0;
+    print_closing(o, results, rows, wall_s, jobs);
+    return expt::totals(rows).errors ? 1 : 0;
 }
 
 }  // namespace
