@@ -107,6 +107,14 @@ struct GeometryConfig {
     float field_length_cm = 180.0f;
     float field_width_cm = 120.0f;
     float field_slack_cm = 2.0f;
+    // The field also from where the goal is seen (WallMap::set_goal_point), with no wall behind
+    // it needed: the point goal_range_beyond_cm short of vision's range along its bearing. Vision
+    // ranges the bottom of what it sees inside the goal box: 10 cm beyond the mouth on average at
+    // the default camera, sd 7, -5 to +28 cm (docs/behaviors.md); 0 takes the range itself, so
+    // the end wall behind is placed at most ~7 cm too far and mostly nearer (measured best of
+    // 0, 5, 10: docs/experiments.md). false: only the mouth places the field.
+    bool field_from_goal = true;
+    float goal_range_beyond_cm = 0.0f;
     float camera_x_cm = 15.0f;         // vision's distances are from this point ahead of the centre of rotation
     // The robot's outline (cm from the centre of rotation, x forward): bumper, fork tips, rear.
     float body_front_cm = 26.0f;       // bumper (Pioneer 2-DX body 44 cm long, centre 4 cm ahead)

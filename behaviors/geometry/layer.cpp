@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "vision/image.hpp"
+
 namespace behaviors {
 
 void GeometricLayer::init(const GeometryConfig& cfg) {
@@ -46,9 +48,16 @@ void GeometricLayer::update_mouth(const vision::Percept& p, const Pose2f& f) {
     const float a = f.th_rad + p.goal.bearing_deg * 0.017453293f;
     const float dx = std::cos(a), dy = std::sin(a);
     const float ox = f.x_cm + cfg_.camera_x_cm * std::cos(f.th_rad), oy = f.y_cm + cfg_.camera_x_cm * std::sin(f.th_rad);
+    if (!p.goal.range_ok) return;
+    // Not from a goal cut by the image's edge: its range and bearing are off (10-20 cm long).
+    const bool whole = p.goal.x0 > 0 && p.goal.x1 < vision::kWorkWidth - 1 && p.goal.y1 < vision::kWorkHeight - 1;
+    if (cfg_.field_from_goal && whole) {
+        const float r = p.goal.distance_cm - cfg_.goal_range_beyond_cm;
+        map_.set_goal_point(ox + r * dx, oy + r * dy, cfg_.goal_mouth_half_cm, p.t_us);
+    }
     float t = 0;
     const int i = map_.ray_hit(ox, oy, dx, dy, t);
-    if (i < 0 || !p.goal.range_ok) return;
+    if (i < 0) return;
     const WallLine& L = map_.line(i);
     // Only where the ray meets a wall about as far as vision puts the goal (a ray that grazes a
     // side wall seen, the goal's own wall not yet seen, meets it far away). Vision's goal distance

@@ -83,9 +83,18 @@ void WallMap::set_mouth(float x_cm, float y_cm, float nx, float ny, float half_w
     mouth_half_ = half_width_cm;
 }
 
+void WallMap::set_goal_point(float x_cm, float y_cm, float half_width_cm, std::int64_t now_us) {
+    goal_ok_ = true;
+    goal_x_ = x_cm;
+    goal_y_ = y_cm;
+    goal_half_ = half_width_cm;
+    goal_seen_us_ = now_us;
+}
+
 void WallMap::reset() {
     nfixed_ = 0;
     mouth_ok_ = false;
+    goal_ok_ = goal_placed_ = false;
     n_ = 0;
     last_fits_ = 0;
     overflows_ = 0;
@@ -97,6 +106,7 @@ void WallMap::update(const vision::WallProfile& w, const Pose2f& pose, std::int6
     for (int i = 0; i < n_; ++i)
         if (now_us - lines_[i].seen_us <= cfg.forget_us) lines_[kept++] = lines_[i];
     n_ = kept;
+    if (goal_ok_ && now_us - goal_seen_us_ > cfg.forget_us) goal_ok_ = false;
     last_fits_ = 0;
 
     // The profile's points in range, in column order.
@@ -184,6 +194,7 @@ bool WallMap::corner_known() const {
 
 int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const Pose2f& robot) {
     nfixed_ = 0;
+    goal_placed_ = false;
     for (int i = 0; i < n_; ++i) lines_[i].misfit = false;
     if (n_ == 0) return 0;
     // The reference: the wall whose square (parallel or perpendicular) walls have been seen
@@ -246,12 +257,19 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
             mouth_fits = long_axis == k / 2;
         }
     }
+    // The goal point (no mouth): which seen walls it places, and the slot of the goal's end.
+    const int goal_end = mouth_ok_ ? -1 : goal_slot(slot, sx, sy, length_cm, width_cm, robot, long_axis);
     for (int k = 0; k < 4 && long_axis < 0; ++k) {
         if (slot[k] < 0) continue;
         const WallLine& L = lines_[slot[k]];
         if (L.nx * robot.x_cm + L.ny * robot.y_cm - L.c > width_cm - 10.0f) long_axis = k / 2;
     }
     if (long_axis < 0) return 0;
+    if (goal_end >= 0 && long_axis == goal_end / 2) {
+        goal_placed_ = true;
+        goal_nx_ = sx[goal_end];
+        goal_ny_ = sy[goal_end];
+    }
     for (int k = 0; k < 4; ++k) {
         if (slot[k] >= 0) continue;
         const int opp = k ^ 1;
@@ -262,12 +280,17 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
             w.nx = -o.nx;
             w.ny = -o.ny;
             w.c = -(o.c + span) - slack_cm;
-        } else if (k / 2 != long_axis && mouth_fits) {
-            // A side wall: half the width from the mouth, square to its wall.
-            const float m = sx[k] * mouth_x_ + sy[k] * mouth_y_;
+        } else if (k / 2 != long_axis && (mouth_fits || goal_end >= 0)) {
+            // A side wall: half the width from the mouth (or the goal), square to its wall.
+            const float m = mouth_fits ? sx[k] * mouth_x_ + sy[k] * mouth_y_ : sx[k] * goal_x_ + sy[k] * goal_y_;
             w.nx = sx[k];
             w.ny = sy[k];
             w.c = m - 0.5f * width_cm - slack_cm;
+        } else if (goal_end >= 0 && k == (goal_end ^ 1)) {
+            // The end wall facing the goal: the length from the goal's wall through the goal point.
+            w.nx = sx[k];
+            w.ny = sy[k];
+            w.c = -(sx[goal_end] * goal_x_ + sy[goal_end] * goal_y_ + length_cm) - slack_cm;
         } else {
             continue;
         }
@@ -278,6 +301,41 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
         fixed_[nfixed_++] = w;
     }
     return nfixed_;
+}
+
+int WallMap::goal_slot(const int* slot, const float* sx, const float* sy, float length_cm, float width_cm,
+                       const Pose2f& robot, int& long_axis) const {
+    if (!goal_ok_) return -1;
+    // Each seen wall (the four slots) the goal point is on (0), half the width from (a side
+    // wall) or the length from (the end facing it); any other distance: the point does not
+    // fit the walls (a stale point or a bad range), so it places nothing.
+    constexpr float kTol = 25.0f;
+    int axis = -1, end = -1;
+    for (int k = 0; k < 4; ++k) {
+        if (slot[k] < 0) continue;
+        const WallLine& L = lines_[slot[k]];
+        const float d = L.nx * goal_x_ + L.ny * goal_y_ - L.c;
+        int a = -1, e = -1;
+        if (std::fabs(d) < kTol) {
+            a = k / 2;
+            e = k;
+        } else if (std::fabs(d - length_cm) < kTol) {
+            a = k / 2;
+            e = k ^ 1;
+        } else if (std::fabs(d - 0.5f * width_cm) < kTol) {
+            // A side wall: the goal's end is the one of the other axis facing the robot from the goal.
+            a = 1 - k / 2;
+            e = sx[2 * a] * (robot.x_cm - goal_x_) + sy[2 * a] * (robot.y_cm - goal_y_) > 0 ? 2 * a : 2 * a + 1;
+        } else {
+            return -1;
+        }
+        if ((axis >= 0 && a != axis) || (end >= 0 && e != end)) return -1;
+        axis = a;
+        end = e;
+    }
+    if (end < 0 || (long_axis >= 0 && axis != long_axis)) return -1;
+    long_axis = axis;
+    return end;
 }
 
 int WallMap::ray_hit(float ox, float oy, float dx, float dy, float& t_cm) const {
@@ -302,13 +360,17 @@ float WallMap::clearance(const Pose2f& pose, const Footprint& fp, unsigned mask)
     float best = 1e9f;
     for (int i = 0; i < n_ + nfixed_; ++i) {
         const WallLine& L = i < n_ ? lines_[i] : fixed_[i - n_];
-        // The goal mouth's stretch of this wall, if the mouth is on it.
+        // The goal mouth's stretch of this wall, if the mouth (or, not known, the goal point
+        // that placed the field) is on it.
+        const bool mo = mouth_ok_ || goal_placed_;
+        const float mx = mouth_ok_ ? mouth_x_ : goal_x_, my = mouth_ok_ ? mouth_y_ : goal_y_;
+        const float mnx = mouth_ok_ ? mouth_nx_ : goal_nx_, mny = mouth_ok_ ? mouth_ny_ : goal_ny_;
+        const float mh = mouth_ok_ ? mouth_half_ : goal_half_;
         float mouth_lo = 0, mouth_hi = 0;
-        if (mouth_ok_ && L.nx * mouth_nx_ + L.ny * mouth_ny_ > kCos15 &&
-            std::fabs(L.nx * mouth_x_ + L.ny * mouth_y_ - L.c) < 15.0f) {
-            const float along = -L.ny * mouth_x_ + L.nx * mouth_y_;
-            mouth_lo = along - mouth_half_;
-            mouth_hi = along + mouth_half_;
+        if (mo && L.nx * mnx + L.ny * mny > kCos15 && std::fabs(L.nx * mx + L.ny * my - L.c) < 15.0f) {
+            const float along = -L.ny * mx + L.nx * my;
+            mouth_lo = along - mh;
+            mouth_hi = along + mh;
         }
         for (int k = 0; k < Footprint::kPoints; ++k) {
             if (!(mask >> k & 1u)) continue;

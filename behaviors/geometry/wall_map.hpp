@@ -51,7 +51,7 @@ public:
 
     void reset();
     // Fits straight stretches to the profile (robot frame at pose, the pose the frame was taken
-    // at) and merges them into the map; drops walls not seen for cfg.forget_us.
+    // at) and merges them into the map; drops walls (and the goal point) not seen for cfg.forget_us.
     void update(const vision::WallProfile& w, const Pose2f& pose, std::int64_t now_us, const WallMapConfig& cfg);
     // Smallest clearance (cm) of the footprint's points (those in mask: bit k = point k) to the
     // known walls at pose; 1e9 when the map is empty.
@@ -72,6 +72,15 @@ public:
     // that one (within 15 deg and 15 cm) do not count against it. clear_mouth() forgets it.
     void set_mouth(float x_cm, float y_cm, float nx, float ny, float half_width_cm);
     void clear_mouth() { mouth_ok_ = false; }
+    // Where the goal was last seen (odometry frame, cm): vision's range less how far beyond the
+    // mouth it lies on average, along the bearing; no wall needed. It places the field when the
+    // mouth is not known: a seen wall the field's length from it is the end wall facing the
+    // goal, one half the width from it a side wall; then the end wall facing the goal (the one
+    // behind a robot at its own end) lies the length from the goal, and the side walls half the
+    // width each side of it. Until the mouth is known, the goal's wall (seen or inferred) is
+    // open half_width_cm each side of the point once the point has placed the field.
+    void set_goal_point(float x_cm, float y_cm, float half_width_cm, std::int64_t now_us);
+    void clear_goal_point() { goal_ok_ = goal_placed_ = false; }
     // The first seen wall (misfits left out) the ray from (ox, oy) along unit (dx, dy) meets,
     // approaching it: its index and the distance; -1 if none.
     int ray_hit(float ox, float oy, float dx, float dy, float& t_cm) const;
@@ -86,12 +95,21 @@ public:
     int last_fits() const { return last_fits_; }            // lines fitted from the last profile
 
 private:
+    // The slot (infer_field's numbering) of the end wall the goal point is on, the long axis
+    // set from it; -1 when the point is not known or does not fit the seen walls.
+    int goal_slot(const int* slot, const float* sx, const float* sy, float length_cm, float width_cm,
+                  const Pose2f& robot, int& long_axis) const;
+
     WallLine lines_[kCapacity];
     int n_ = 0;
     WallLine fixed_[4];  // the walls infer_field() added (at most the rectangle's four)
     int nfixed_ = 0;
     bool mouth_ok_ = false;
     float mouth_x_ = 0, mouth_y_ = 0, mouth_nx_ = 0, mouth_ny_ = 0, mouth_half_ = 0;
+    bool goal_ok_ = false;
+    bool goal_placed_ = false;  // infer_field placed the field from the goal point: its wall's normal
+    float goal_x_ = 0, goal_y_ = 0, goal_nx_ = 0, goal_ny_ = 0, goal_half_ = 0;
+    std::int64_t goal_seen_us_ = -1;
     int last_fits_ = 0;
     std::uint64_t overflows_ = 0;
 };

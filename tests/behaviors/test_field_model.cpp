@@ -116,6 +116,50 @@ TEST(FieldModel, SideWallsFollowFromTheMouthAlone) {
     EXPECT_NEAR(clearance_of(m, -100, 10), 22.0f, 0.3f);
 }
 
+TEST(FieldModel, TheGoalSeenPlacesTheEndWallBehind) {
+    // A robot at its own end: a side wall seen 40 cm to the right (y = -40), the goal seen
+    // 150 cm ahead at y = 20 (60 cm from that wall: it is a side wall, the goal on an end wall
+    // ahead). The end wall behind lies 180 cm back from the goal (x = -30), the other side wall
+    // 60 cm left of the goal (y = 80); the goal's own wall is not made up (no mouth is known).
+    WallMap m = map_of({{-20, -40, 40, -40}});
+    m.set_goal_point(150, 20, 25, 0);
+    EXPECT_EQ(m.infer_field(kLength, kWidth, kSlack, Pose2f{}), 2);
+    EXPECT_NEAR(clearance_of(m, -20, 0), 12.0f, 0.3f) << "behind at x = -30, slack 2 cm farther";
+    EXPECT_NEAR(clearance_of(m, 0, 70), 12.0f, 0.3f) << "left at y = 80";
+    EXPECT_NEAR(clearance_of(m, 149, 20), 60.0f, 0.3f) << "only the side walls, 60 cm away: no goal wall made up";
+    // Without the goal point the one wall places nothing.
+    m.clear_goal_point();
+    EXPECT_EQ(m.infer_field(kLength, kWidth, kSlack, Pose2f{}), 0);
+}
+
+TEST(FieldModel, TheGoalSeenFromTheEndWallBehind) {
+    // The end wall behind seen (x = -30) and the goal 180 cm from it at y = 10: the side walls
+    // follow 60 cm each side of the goal; the goal's wall from the seen one, open at the goal.
+    WallMap m = map_of({{-30, 50, -30, -50}});
+    m.set_goal_point(150, 10, 25, 0);
+    EXPECT_EQ(m.infer_field(kLength, kWidth, kSlack, Pose2f{}), 3);
+    EXPECT_NEAR(clearance_of(m, 0, 60), 12.0f, 0.3f);
+    EXPECT_NEAR(clearance_of(m, 0, -40), 12.0f, 0.3f);
+    EXPECT_NEAR(clearance_of(m, 140, 40), 12.0f, 0.3f) << "beside the goal its wall is solid (x = 152)";
+    EXPECT_NEAR(clearance_of(m, 149, 10), 62.0f, 0.3f) << "in front of the goal it is open: the side walls count";
+}
+
+TEST(FieldModel, AGoalPointThatFitsNoWallPlacesNothing) {
+    // The point 100 cm from the only wall seen: neither on it, half the width nor the length
+    // away (a stale point after odometry drift, or a bad range): nothing follows from it.
+    WallMap m = map_of({{-20, -40, 40, -40}});
+    m.set_goal_point(100, 60, 25, 0);
+    EXPECT_EQ(m.infer_field(kLength, kWidth, kSlack, Pose2f{}), 0);
+    EXPECT_EQ(m.known(), 1);
+    // Forgotten like a wall not seen again (WallMapConfig::forget_us).
+    WallMap f = map_of({{-20, -40, 40, -40}});
+    f.set_goal_point(150, 20, 25, 0);
+    vision::WallProfile w;
+    add_segment(w, -20, -40, 40, -40, 30);
+    f.update(w, Pose2f{}, WallMapConfig{}.forget_us + 1000, WallMapConfig{});
+    EXPECT_EQ(f.infer_field(kLength, kWidth, kSlack, Pose2f{}), 0);
+}
+
 TEST(FieldModel, ARobotFarFromAWallMakesItAnEndWall) {
     // One wall 150 cm ahead: farther than the field is wide, so it is an end wall; the other end
     // wall follows 180 cm back. Seen from 100 cm it could be either: nothing.
