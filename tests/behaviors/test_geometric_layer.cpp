@@ -132,3 +132,32 @@ TEST(GeometricLayer, UntilACornerIsKnownNoTurnIsFasterThanTheUnplacedRate) {
     o.g.apply(vision::Percept{}, 100000, o.m, false, w, fast);
     EXPECT_EQ(fast.rot_deg_s, -50);
 }
+
+TEST(GeometricLayer, AWholeGoalSightingPlacesTheEndWallBehindOneCutByTheEdgeDoesNot) {
+    // A robot at the origin heading +x, 40 cm left of a side wall (y = -40), the goal seen
+    // dead ahead 150 cm from the camera (camera_x_cm ahead of the centre): the goal point 60 cm
+    // from the side wall, so the end wall behind lies 180 cm back from it. A goal whose box
+    // touches the image's edge is left out: its range is off.
+    auto known_after = [](bool cut, bool from_goal) {
+        GeometryConfig cfg;
+        cfg.field_from_goal = from_goal;
+        GeometricLayer g;
+        g.init(cfg);
+        Memory m;
+        Odometry odo;
+        odo.valid = true;
+        vision::Percept p;
+        add_segment(p.wall, -20, -40, 40, -40, 30);
+        p.goal.seen = p.goal.range_ok = true;
+        p.goal.distance_cm = 150.0f - cfg.camera_x_cm;
+        p.goal.x0 = cut ? 0 : 30;
+        p.goal.x1 = 50;
+        p.goal.y0 = 10;
+        p.goal.y1 = 20;
+        g.observe(p, 0, &odo, m, false);
+        return g.wall_map().known();
+    };
+    EXPECT_EQ(known_after(false, true), 3) << "the side wall seen, the end wall behind and the other side wall";
+    EXPECT_EQ(known_after(true, true), 1) << "cut by the edge: the side wall alone";
+    EXPECT_EQ(known_after(false, false), 1) << "field_from_goal off";
+}
