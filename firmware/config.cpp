@@ -208,6 +208,8 @@ const Key kKeys[] = {
         "wall guard: turn the other way when a turn would bring the robot's outline near a wall seen before"),
     F32("behaviors.geometry", "goal_mouth_half_cm", behaviors.params.geometry.goal_mouth_half_cm, 0, 500,
         "the goal mouth in a known wall is open this far each side of the goal's bearing; 0 = walls solid"),
+    BOOL("behaviors.geometry", "goal_mouth_rear_solid", behaviors.params.geometry.goal_mouth_rear_solid,
+         "the mouth is open to the bumper and the fork only: to the rear corners it is wall"),
     F32("behaviors.geometry", "field_length_cm", behaviors.params.geometry.field_length_cm, 0, 10000,
         "the field's length (goal end to end wall); with field_width_cm the walls not seen follow from those seen; 0 = unknown"),
     F32("behaviors.geometry", "field_width_cm", behaviors.params.geometry.field_width_cm, 0, 10000, "the field's width; 0 = unknown"),

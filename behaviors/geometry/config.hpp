@@ -101,6 +101,9 @@ struct GeometryConfig {
     // opening of goal_mouth_half_cm each side (the field's 60 cm mouth less 5 cm each side for
     // the error of the bearing); 0 = every wall is solid.
     float goal_mouth_half_cm = 25.0f;
+    // The mouth is open to the bumper and the fork only: the rear corners count it as wall (no
+    // play backs into the goal; a robot there jams sideways between the posts).
+    bool goal_mouth_rear_solid = true;
     // The field's size (a rectangle, the goal mouth in the middle of an end wall): the walls not
     // seen yet follow from those seen (WallMap::infer_field), field_slack_cm farther out than
     // they follow. 0 = not known: only walls seen count.

@@ -17,6 +17,7 @@ void GeometricLayer::init(const GeometryConfig& cfg) {
     for (int k = 0; k < Footprint::kPoints; ++k) {
         footprint_.x_cm[k] = fx[k];
         footprint_.y_cm[k] = fy[k];
+        footprint_.through_mouth[k] = k < 4 || !cfg.goal_mouth_rear_solid;
     }
     reset();
 }

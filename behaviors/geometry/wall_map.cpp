@@ -378,7 +378,7 @@ float WallMap::clearance(const Pose2f& pose, const Footprint& fp, unsigned mask)
             const float py = pose.y_cm + sn * fp.x_cm[k] + cs * fp.y_cm[k];
             const float d = L.nx * px + L.ny * py - L.c;
             if (d >= best) continue;
-            if (mouth_hi > mouth_lo) {
+            if (mouth_hi > mouth_lo && fp.through_mouth[k]) {
                 const float along = -L.ny * px + L.nx * py;
                 if (along > mouth_lo && along < mouth_hi) continue;
             }

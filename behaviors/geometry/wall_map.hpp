@@ -30,6 +30,7 @@ struct Footprint {
     static constexpr int kPoints = 6;
     float x_cm[kPoints] = {};
     float y_cm[kPoints] = {};
+    bool through_mouth[kPoints] = {true, true, true, true, true, true};  // false: the mouth is wall to it
 };
 
 struct WallMapConfig {

@@ -55,6 +55,16 @@ TEST(GoalMouth, PointsInTheMouthDoNotCountAgainstItsWall) {
     EXPECT_NEAR(clearance_of(m, 59, 10), 1.0f, 0.05f);
 }
 
+TEST(GoalMouth, PointsNotLetThroughTheMouthCountItsWall) {
+    // The rear corners (goal_mouth_rear_solid): the mouth is wall to them.
+    WallMap m = map_of({{60, 50, 60, -50}});
+    m.set_mouth(60, 0, m.line(0).nx, m.line(0).ny, 25);
+    Footprint fp = point_at(59, 10);
+    EXPECT_GT(m.clearance(Pose2f{}, fp), 1e8f);
+    for (bool& t : fp.through_mouth) t = false;
+    EXPECT_NEAR(m.clearance(Pose2f{}, fp), 1.0f, 0.05f);
+}
+
 TEST(GoalMouth, RayHitFindsTheWallAhead) {
     const WallMap m = map_of({{60, 50, 60, -50}, {-20, 40, 40, 40}});  // ahead x = 60, left y = 40
     float t = 0;

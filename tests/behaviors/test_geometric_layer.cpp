@@ -161,3 +161,37 @@ TEST(GeometricLayer, AWholeGoalSightingPlacesTheEndWallBehindOneCutByTheEdgeDoes
     EXPECT_EQ(known_after(true, true), 1) << "cut by the edge: the side wall alone";
     EXPECT_EQ(known_after(false, false), 1) << "field_from_goal off";
 }
+
+TEST(GeometricLayer, BackingIntoTheGoalMouthIsHeldOnlyWithTheRearSolid) {
+    // Facing the goal's wall 20 cm ahead (x = -20, heading pi), the goal straight ahead: the
+    // mouth is set on that wall. Then turned round (heading 0, standing): a back-off would take
+    // the rear corners (18 cm behind the centre, 2 cm from the wall line) through the mouth.
+    auto backed = [](bool rear_solid) {
+        GeometryConfig cfg;
+        cfg.goal_mouth_rear_solid = rear_solid;
+        GeometricLayer g;
+        g.init(cfg);
+        Memory m;
+        Odometry odo;
+        odo.valid = true;
+        odo.th_rad = 3.14159265f;
+        vision::Percept p;
+        add_segment(p.wall, 20, 60, 20, -60, 30);
+        p.goal.seen = p.goal.range_ok = true;
+        p.goal.distance_cm = 20.0f - cfg.camera_x_cm + 5.0f;
+        g.observe(p, 0, &odo, m, false);
+        odo.th_rad = 0;
+        for (std::int64_t t = 100000; t <= 200000; t += 100000) {
+            odo.t_us = t;
+            vision::Percept later;
+            later.t_us = t;
+            g.observe(later, t, &odo, m, false);
+        }
+        Behaviour winner = Behaviour::avoiding;
+        MotionCommand out = drive(-200, 0);
+        g.apply(vision::Percept{}, 200000, m, false, winner, out);
+        return out.trans_mm_s;
+    };
+    EXPECT_GT(backed(true), -200) << "the rear corners keep clear of the mouth: the back-off is changed";
+    EXPECT_EQ(backed(false), -200) << "the mouth open to the rear: it goes out as wanted";
+}
