@@ -76,18 +76,18 @@ bool square(float cos_between) { return std::fabs(cos_between) > kCos15 || std::
 
 void WallMap::set_mouth(float x_cm, float y_cm, float nx, float ny, float half_width_cm) {
     mouth_ok_ = true;
-    mouth_x_ = x_cm;
-    mouth_y_ = y_cm;
-    mouth_nx_ = nx;
-    mouth_ny_ = ny;
-    mouth_half_ = half_width_cm;
+    mouth_.x = x_cm;
+    mouth_.y = y_cm;
+    mouth_.nx = nx;
+    mouth_.ny = ny;
+    mouth_.half = half_width_cm;
 }
 
 void WallMap::set_goal_point(float x_cm, float y_cm, float half_width_cm, std::int64_t now_us) {
     goal_ok_ = true;
-    goal_x_ = x_cm;
-    goal_y_ = y_cm;
-    goal_half_ = half_width_cm;
+    goal_.x = x_cm;
+    goal_.y = y_cm;
+    goal_.half = half_width_cm;
     goal_seen_us_ = now_us;
 }
 
@@ -252,7 +252,7 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
     bool mouth_fits = false;
     if (mouth_ok_) {
         for (int k = 0; k < 4; ++k) {
-            if (mouth_nx_ * sx[k] + mouth_ny_ * sy[k] <= kCos15) continue;
+            if (mouth_.nx * sx[k] + mouth_.ny * sy[k] <= kCos15) continue;
             if (long_axis < 0) long_axis = k / 2;
             mouth_fits = long_axis == k / 2;
         }
@@ -267,8 +267,8 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
     if (long_axis < 0) return 0;
     if (goal_end >= 0 && long_axis == goal_end / 2) {
         goal_placed_ = true;
-        goal_nx_ = sx[goal_end];
-        goal_ny_ = sy[goal_end];
+        goal_.nx = sx[goal_end];
+        goal_.ny = sy[goal_end];
     }
     for (int k = 0; k < 4; ++k) {
         if (slot[k] >= 0) continue;
@@ -282,7 +282,7 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
             w.c = -(o.c + span) - slack_cm;
         } else if (k / 2 != long_axis && (mouth_fits || goal_end >= 0)) {
             // A side wall: half the width from the mouth (or the goal), square to its wall.
-            const float m = mouth_fits ? sx[k] * mouth_x_ + sy[k] * mouth_y_ : sx[k] * goal_x_ + sy[k] * goal_y_;
+            const float m = mouth_fits ? sx[k] * mouth_.x + sy[k] * mouth_.y : sx[k] * goal_.x + sy[k] * goal_.y;
             w.nx = sx[k];
             w.ny = sy[k];
             w.c = m - 0.5f * width_cm - slack_cm;
@@ -290,7 +290,7 @@ int WallMap::infer_field(float length_cm, float width_cm, float slack_cm, const 
             // The end wall facing the goal: the length from the goal's wall through the goal point.
             w.nx = sx[k];
             w.ny = sy[k];
-            w.c = -(sx[goal_end] * goal_x_ + sy[goal_end] * goal_y_ + length_cm) - slack_cm;
+            w.c = -(sx[goal_end] * goal_.x + sy[goal_end] * goal_.y + length_cm) - slack_cm;
         } else {
             continue;
         }
@@ -314,7 +314,7 @@ int WallMap::goal_slot(const int* slot, const float* sx, const float* sy, float 
     for (int k = 0; k < 4; ++k) {
         if (slot[k] < 0) continue;
         const WallLine& L = lines_[slot[k]];
-        const float d = L.nx * goal_x_ + L.ny * goal_y_ - L.c;
+        const float d = L.nx * goal_.x + L.ny * goal_.y - L.c;
         int a = -1, e = -1;
         if (std::fabs(d) < kTol) {
             a = k / 2;
@@ -325,7 +325,7 @@ int WallMap::goal_slot(const int* slot, const float* sx, const float* sy, float 
         } else if (std::fabs(d - 0.5f * width_cm) < kTol) {
             // A side wall: the goal's end is the one of the other axis facing the robot from the goal.
             a = 1 - k / 2;
-            e = sx[2 * a] * (robot.x_cm - goal_x_) + sy[2 * a] * (robot.y_cm - goal_y_) > 0 ? 2 * a : 2 * a + 1;
+            e = sx[2 * a] * (robot.x_cm - goal_.x) + sy[2 * a] * (robot.y_cm - goal_.y) > 0 ? 2 * a : 2 * a + 1;
         } else {
             return -1;
         }
@@ -358,19 +358,16 @@ int WallMap::ray_hit(float ox, float oy, float dx, float dy, float& t_cm) const 
 float WallMap::clearance(const Pose2f& pose, const Footprint& fp, unsigned mask) const {
     const float cs = std::cos(pose.th_rad), sn = std::sin(pose.th_rad);
     float best = 1e9f;
+    // The goal mouth, or where it is not known the goal point that placed the field.
+    const Opening* mo = mouth_ok_ ? &mouth_ : goal_placed_ ? &goal_ : nullptr;
     for (int i = 0; i < n_ + nfixed_; ++i) {
         const WallLine& L = i < n_ ? lines_[i] : fixed_[i - n_];
-        // The goal mouth's stretch of this wall, if the mouth (or, not known, the goal point
-        // that placed the field) is on it.
-        const bool mo = mouth_ok_ || goal_placed_;
-        const float mx = mouth_ok_ ? mouth_x_ : goal_x_, my = mouth_ok_ ? mouth_y_ : goal_y_;
-        const float mnx = mouth_ok_ ? mouth_nx_ : goal_nx_, mny = mouth_ok_ ? mouth_ny_ : goal_ny_;
-        const float mh = mouth_ok_ ? mouth_half_ : goal_half_;
+        // The mouth's stretch of this wall, if the mouth is on it.
         float mouth_lo = 0, mouth_hi = 0;
-        if (mo && L.nx * mnx + L.ny * mny > kCos15 && std::fabs(L.nx * mx + L.ny * my - L.c) < 15.0f) {
-            const float along = -L.ny * mx + L.nx * my;
-            mouth_lo = along - mh;
-            mouth_hi = along + mh;
+        if (mo && L.nx * mo->nx + L.ny * mo->ny > kCos15 && std::fabs(L.nx * mo->x + L.ny * mo->y - L.c) < 15.0f) {
+            const float along = -L.ny * mo->x + L.nx * mo->y;
+            mouth_lo = along - mo->half;
+            mouth_hi = along + mo->half;
         }
         for (int k = 0; k < Footprint::kPoints; ++k) {
             if (!(mask >> k & 1u)) continue;

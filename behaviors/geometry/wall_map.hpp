@@ -106,10 +106,14 @@ private:
     WallLine fixed_[4];  // the walls infer_field() added (at most the rectangle's four)
     int nfixed_ = 0;
     bool mouth_ok_ = false;
-    float mouth_x_ = 0, mouth_y_ = 0, mouth_nx_ = 0, mouth_ny_ = 0, mouth_half_ = 0;
+    // An opening in a wall: a point of it on the wall, the wall's normal, half its width.
+    struct Opening {
+        float x = 0, y = 0, nx = 0, ny = 0, half = 0;
+    };
+    Opening mouth_;
     bool goal_ok_ = false;
     bool goal_placed_ = false;  // infer_field placed the field from the goal point: its wall's normal
-    float goal_x_ = 0, goal_y_ = 0, goal_nx_ = 0, goal_ny_ = 0, goal_half_ = 0;
+    Opening goal_;  // the goal point; its normal once infer_field placed the field from it
     std::int64_t goal_seen_us_ = -1;
     int last_fits_ = 0;
     std::uint64_t overflows_ = 0;
