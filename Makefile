@@ -166,9 +166,18 @@ run: check-deps
 	@$(MAKE) --no-print-directory all
 	$(BUILD)/bin/experiments --thesis --config config/soccer.ini --out out/run $(RUN_ARGS)
 
+# tests/run_tests.sh runs TEST_JOBS binaries at once (default 2), the longest first (TEST_FIRST),
+# then one at a time, alone, those whose tests have wall-clock deadlines (TEST_SERIAL: pty and
+# serial-emulator links, the watchdog, signals and real cycles of a running firmware, the live
+# viewer's socket, the crash recorder's timed kills).
+TEST_JOBS   ?= 2
+TEST_FIRST  := docs sweep sim learn vision e2e
+TEST_SERIAL := cli hil onboard p2os recorder viewer
+test_order   = $(foreach a,$(TEST_FIRST),$(filter %/test_$(a),$(1))) $(filter-out $(foreach a,$(TEST_FIRST),%/test_$(a)),$(1))
+RUN_TESTS    = TEST_JOBS=$(TEST_JOBS) TEST_SERIAL='$(addprefix test_,$(TEST_SERIAL))' sh tests/run_tests.sh
 test: check-deps
 	@$(MAKE) --no-print-directory all tests
-	@sh tests/run_tests.sh $(BUILD) $(TEST_BINS) -- "$(MAKE) --no-print-directory fuzz-short"
+	@$(RUN_TESTS) $(BUILD) $(call test_order,$(TEST_BINS)) -- "$(MAKE) --no-print-directory fuzz-short"
 
 # test_docs is left out under the sanitizers: it reruns the tools to regenerate the docs' tables
 # (minutes under ASan), and the code it runs is what the other suites run under them too.
@@ -178,7 +187,7 @@ SAN_TEST_BINS := $(patsubst build/$(ARCH)/%,build/$(ARCH)-san/%,$(filter-out %/t
 SAN_GTEST_FILTER ?= -Cells.EveryTriplet*
 check-san: check-deps
 	@$(MAKE) --no-print-directory SAN=1 all $(SAN_TEST_BINS)
-	@GTEST_FILTER='$(SAN_GTEST_FILTER)' sh tests/run_tests.sh build/$(ARCH)-san $(SAN_TEST_BINS)
+	@GTEST_FILTER='$(SAN_GTEST_FILTER)' $(RUN_TESTS) build/$(ARCH)-san $(call test_order,$(SAN_TEST_BINS))
 
 bench: check-deps
 	@$(MAKE) --no-print-directory bench-bins

@@ -87,7 +87,7 @@ cross-test:
 	@command -v $(CXX) >/dev/null && command -v $(QEMU_$(ARCH)) >/dev/null || \
 	  { echo "cross-test: $(CXX) or $(QEMU_$(ARCH)) missing: run make cross-deps (as root)"; exit 2; }
 	@$(MAKE) --no-print-directory ARCH=$(ARCH) firmware cross-test-bins
-	@sh tests/run_tests.sh $(BUILD) $(CROSS_TEST_BINS)
+	@$(RUN_TESTS) $(BUILD) $(call test_order,$(CROSS_TEST_BINS))
 
 # Installs the cross toolchains, qemu-user and the targets' inih when missing (root, Debian);
 # CROSS_DEPS_ARCHES=arm64 for one target only.
