@@ -111,9 +111,27 @@ bench-bins: $(BENCH_BINS)
 $(BUILD)/obj/%.o: %.cpp
 	@mkdir -p $(@D)
 	@echo "  CXX     $<"
-	$(Q)$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
+	$(Q)$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(if $(filter $@,$(TEST_OBJS)),$(TEST_PCH_FLAGS)) -c $< -o $@
 
 $(BUILD)/obj/tools/%.o $(BUILD)/obj/tests/%.o: CPPFLAGS += $(OPENCV_CFLAGS)
+
+# The test objects (tests/<area>/*.cpp) include tests/pch.hpp first, precompiled once per build
+# with their exact flags: GoogleTest, the C++ library, Eigen and OpenCV headers are parsed once
+# instead of in each of ~100 files (docs/build.md, "Build time"). A flag mismatch is an error, not
+# a silent fall-back. PCH=0 builds without it; cross builds never use it (their GoogleTest headers
+# come from /usr/src/googletest).
+PCH ?= 1
+TEST_OBJS := $(call obj,$(foreach a,$(TEST_AREAS),$(wildcard tests/$(a)/*.cpp)))
+ifeq ($(PCH)-$(ARCH),1-$(HOST_ARCH))
+TEST_PCH       := $(BUILD)/pch/tests/pch.hpp
+TEST_PCH_FLAGS := -include $(TEST_PCH) -Werror=invalid-pch
+$(TEST_OBJS): $(TEST_PCH).gch
+$(TEST_PCH).gch: tests/pch.hpp
+	@mkdir -p $(@D)
+	@echo "  PCH     $<"
+	$(Q)cp $< $(TEST_PCH)
+	$(Q)$(CXX) $(CPPFLAGS) $(OPENCV_CFLAGS) $(CXXFLAGS) -MF $@.d -MT $@ -x c++-header $(TEST_PCH) -o $@
+endif
 
 $(FIRMWARE_BIN): $(call obj,firmware/main.cpp) $(LIBS)
 	@mkdir -p $(@D)

@@ -32,6 +32,8 @@ bins="build/$arch/tests/test_behaviors build/$arch/tests/test_vision"
 if [ -d "$root/build/$arch/obj" ] && [ -z "$(git -C "$root" status --porcelain --untracked-files=no)" ] &&
    ! (cd "$root" && make -n --no-print-directory $bins 2>&1 | grep -q -e ' CXX ' -e ' AR ' -e ' LD '); then
   mkdir -p "build/$arch"
+  # The precompiled header first: the test objects copied after it are newer, so they stay.
+  [ ! -d "$root/build/$arch/pch" ] || cp -r "$root/build/$arch/pch" "build/$arch/"
   cp -r "$root/build/$arch/obj" "$root/build/$arch/lib" "build/$arch/"
   [ ! -d "$root/build/$arch/gen" ] || cp -r "$root/build/$arch/gen" "build/$arch/"
   echo "clone-test: objects of the checkout's build copied in (same commit, clean tree)"
