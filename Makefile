@@ -203,8 +203,12 @@ test: check-deps
 # the 20 thesis layouts' test runs).
 SAN_TEST_BINS := $(patsubst build/$(ARCH)/%,build/$(ARCH)-san/%,$(filter-out %/test_docs,$(TEST_BINS)))
 SAN_GTEST_FILTER ?= -Cells.EveryTriplet*
+# Built under the sanitizers: the firmware, the tools the tests run and the test binaries; not the
+# tools no test runs (SAN_SKIP_TOOLS; the normal build compiles them with the same warnings).
+SAN_SKIP_TOOLS := p2os_drive pioneer_emu sim_cells timing_plot
+SAN_TOOL_BINS  := $(patsubst build/$(ARCH)/%,build/$(ARCH)-san/%,$(filter-out $(addprefix %/,$(SAN_SKIP_TOOLS)),$(TOOL_BINS)))
 check-san: check-deps
-	@$(MAKE) --no-print-directory SAN=1 all $(SAN_TEST_BINS)
+	@$(MAKE) --no-print-directory SAN=1 firmware $(SAN_TOOL_BINS) $(SAN_TEST_BINS)
 	@GTEST_FILTER='$(SAN_GTEST_FILTER)' $(RUN_TESTS) build/$(ARCH)-san $(call test_order,$(SAN_TEST_BINS))
 
 bench: check-deps
