@@ -193,8 +193,9 @@ TEST_FIRST  := docs sweep sim learn vision e2e
 TEST_SERIAL := cli hil onboard p2os recorder viewer
 test_order   = $(foreach a,$(TEST_FIRST),$(filter %/test_$(a),$(1))) $(filter-out $(foreach a,$(TEST_FIRST),%/test_$(a)),$(1))
 RUN_TESTS    = TEST_JOBS=$(TEST_JOBS) TEST_SERIAL='$(addprefix test_,$(TEST_SERIAL))' sh tests/run_tests.sh
+# The fuzz targets (clang) build in the same -j pool as the rest; fuzz-short then only runs them.
 test: check-deps
-	@$(MAKE) --no-print-directory all tests
+	@$(MAKE) --no-print-directory all tests fuzz-bins
 	@$(RUN_TESTS) $(BUILD) $(call test_order,$(TEST_BINS)) -- "$(MAKE) --no-print-directory fuzz-short"
 
 # test_docs is left out under the sanitizers: it reruns the tools to regenerate the docs' tables
@@ -250,11 +251,12 @@ $(FUZZ_P2OS_BIN): $(FUZZ_P2OS_SRC) $(wildcard hal/p2os/*.hpp)
 	@echo "  FUZZ-LD $@"
 	$(Q)$(FUZZ_CXX) $(FUZZ_CXXFLAGS) $(FUZZ_P2OS_SRC) -o $@
 
-.PHONY: fuzz-short
+.PHONY: fuzz-short fuzz-bins
 fuzz:: $(FUZZ_P2OS_BIN)
 	$(FUZZ_P2OS_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=1024 \
 	    -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus_p2os tests/fuzz/corpus_p2os
 
+fuzz-bins:: $(FUZZ_P2OS_BIN)
 fuzz-short:: $(FUZZ_P2OS_BIN)
 	@$(FUZZ_P2OS_BIN) -runs=$(FUZZ_RUNS) -max_len=1024 -seed=1 -artifact_prefix=$(FUZZ_BUILD)/ \
 	    $(FUZZ_BUILD)/corpus_p2os tests/fuzz/corpus_p2os >$(FUZZ_BUILD)/fuzz-short.log 2>&1 || \

@@ -36,6 +36,7 @@ fuzz:: $(FUZZ_BUILD)/fuzz_$(1)
 	    -artifact_prefix=$(FUZZ_BUILD)/$(1)- $(FUZZ_BUILD)/corpus_$(1) tests/fuzz/corpus_$(1)
 
 # The short run starts from the seeds only (not the grown corpus), so make test is repeatable.
+fuzz-bins:: $(FUZZ_BUILD)/fuzz_$(1)
 fuzz-short:: $(FUZZ_BUILD)/fuzz_$(1)
 	@mkdir -p $(FUZZ_BUILD)/short_$(1) && rm -f $(FUZZ_BUILD)/short_$(1)/*
 	@$(FUZZ_BUILD)/fuzz_$(1) -runs=$(FUZZ_SHORT_$(1)) -seed=1 -max_len=$(FUZZ_MAXLEN_$(1)) \

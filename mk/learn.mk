@@ -16,6 +16,7 @@ fuzz:: $(FUZZ_ARFF_BIN)
 	$(FUZZ_ARFF_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
 	    -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus_arff tests/fuzz/corpus_arff
 
+fuzz-bins:: $(FUZZ_ARFF_BIN)
 fuzz-short:: $(FUZZ_ARFF_BIN)
 	@$(FUZZ_ARFF_BIN) -runs=$(FUZZ_ARFF_RUNS) -max_len=4096 -seed=1 -artifact_prefix=$(FUZZ_BUILD)/ \
 	    $(FUZZ_BUILD)/corpus_arff tests/fuzz/corpus_arff >$(FUZZ_BUILD)/fuzz-arff-short.log 2>&1 || \

@@ -17,6 +17,7 @@ fuzz:: $(FUZZ_EMU_BIN)
 	$(FUZZ_EMU_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=512 \
 	    -artifact_prefix=$(FUZZ_BUILD)/emu- $(FUZZ_BUILD)/corpus_p2os_emu tests/p2os/corpus_emu
 
+fuzz-bins:: $(FUZZ_EMU_BIN)
 fuzz-short:: $(FUZZ_EMU_BIN)
 	@$(FUZZ_EMU_BIN) -runs=$(FUZZ_EMU_RUNS) -max_len=256 -seed=1 -artifact_prefix=$(FUZZ_BUILD)/emu- \
 	    $(FUZZ_BUILD)/corpus_p2os_emu tests/p2os/corpus_emu >$(FUZZ_BUILD)/fuzz-short-emu.log 2>&1 || \
