@@ -133,6 +133,14 @@ $(TEST_PCH).gch: tests/pch.hpp
 	$(Q)$(CXX) $(CPPFLAGS) $(OPENCV_CFLAGS) $(CXXFLAGS) -MF $@.d -MT $@ -x c++-header $(TEST_PCH) -o $@
 endif
 
+# Under the sanitizers the test files themselves (not the code they test, which keeps -O1) build
+# at -O0: both sanitizers instrument them the same, and their GoogleTest macros compile in about
+# half the CPU (docs/build.md, "CI and how long it takes"). The precompiled header follows them.
+ifeq ($(SAN),1)
+SAN_TEST_OPT ?= -O0 -g1
+$(TEST_OBJS) $(TEST_PCH:%=%.gch): CXXFLAGS := $(filter-out $(OPT),$(CXXFLAGS)) $(SAN_TEST_OPT)
+endif
+
 $(FIRMWARE_BIN): $(call obj,firmware/main.cpp) $(LIBS)
 	@mkdir -p $(@D)
 	@echo "  LD      $@"
