@@ -111,9 +111,35 @@ bench-bins: $(BENCH_BINS)
 $(BUILD)/obj/%.o: %.cpp
 	@mkdir -p $(@D)
 	@echo "  CXX     $<"
-	$(Q)$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
+	$(Q)$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(if $(filter $@,$(TEST_OBJS)),$(TEST_PCH_FLAGS)) -c $< -o $@
 
 $(BUILD)/obj/tools/%.o $(BUILD)/obj/tests/%.o: CPPFLAGS += $(OPENCV_CFLAGS)
+
+# The test objects (tests/<area>/*.cpp) include tests/pch.hpp first, precompiled once per build
+# with their exact flags: GoogleTest, the C++ library, Eigen and OpenCV headers are parsed once
+# instead of in each of ~100 files (docs/build.md, "Build time"). A flag mismatch is an error, not
+# a silent fall-back. PCH=0 builds without it; cross builds never use it (their GoogleTest headers
+# come from /usr/src/googletest).
+PCH ?= 1
+TEST_OBJS := $(call obj,$(foreach a,$(TEST_AREAS),$(wildcard tests/$(a)/*.cpp)))
+ifeq ($(PCH)-$(ARCH),1-$(HOST_ARCH))
+TEST_PCH       := $(BUILD)/pch/tests/pch.hpp
+TEST_PCH_FLAGS := -include $(TEST_PCH) -Werror=invalid-pch
+$(TEST_OBJS): $(TEST_PCH).gch
+$(TEST_PCH).gch: tests/pch.hpp
+	@mkdir -p $(@D)
+	@echo "  PCH     $<"
+	$(Q)cp $< $(TEST_PCH)
+	$(Q)$(CXX) $(CPPFLAGS) $(OPENCV_CFLAGS) $(CXXFLAGS) -MF $@.d -MT $@ -x c++-header $(TEST_PCH) -o $@
+endif
+
+# Under the sanitizers the test files themselves (not the code they test, which keeps -O1) build
+# at -O0: both sanitizers instrument them the same, and their GoogleTest macros compile in about
+# half the CPU (docs/build.md, "CI and how long it takes"). The precompiled header follows them.
+ifeq ($(SAN),1)
+SAN_TEST_OPT ?= -O0 -g1
+$(TEST_OBJS) $(TEST_PCH:%=%.gch): CXXFLAGS := $(filter-out $(OPT),$(CXXFLAGS)) $(SAN_TEST_OPT)
+endif
 
 $(FIRMWARE_BIN): $(call obj,firmware/main.cpp) $(LIBS)
 	@mkdir -p $(@D)
@@ -166,9 +192,19 @@ run: check-deps
 	@$(MAKE) --no-print-directory all
 	$(BUILD)/bin/experiments --thesis --config config/soccer.ini --out out/run $(RUN_ARGS)
 
+# tests/run_tests.sh runs TEST_JOBS binaries at once (default 2), the longest first (TEST_FIRST),
+# then one at a time, alone, those whose tests have wall-clock deadlines (TEST_SERIAL: pty and
+# serial-emulator links, the watchdog, signals and real cycles of a running firmware, the live
+# viewer's socket, the crash recorder's timed kills).
+TEST_JOBS   ?= 2
+TEST_FIRST  := docs sweep sim learn vision e2e
+TEST_SERIAL := cli hil onboard p2os recorder viewer
+test_order   = $(foreach a,$(TEST_FIRST),$(filter %/test_$(a),$(1))) $(filter-out $(foreach a,$(TEST_FIRST),%/test_$(a)),$(1))
+RUN_TESTS    = TEST_JOBS=$(TEST_JOBS) TEST_SERIAL='$(addprefix test_,$(TEST_SERIAL))' sh tests/run_tests.sh
+# The fuzz targets (clang) build in the same -j pool as the rest; fuzz-short then only runs them.
 test: check-deps
-	@$(MAKE) --no-print-directory all tests
-	@sh tests/run_tests.sh $(BUILD) $(TEST_BINS) -- "$(MAKE) --no-print-directory fuzz-short"
+	@$(MAKE) --no-print-directory all tests fuzz-bins
+	@$(RUN_TESTS) $(BUILD) $(call test_order,$(TEST_BINS)) -- "$(MAKE) --no-print-directory fuzz-short"
 
 # test_docs is left out under the sanitizers: it reruns the tools to regenerate the docs' tables
 # (minutes under ASan), and the code it runs is what the other suites run under them too.
@@ -176,9 +212,13 @@ test: check-deps
 # the 20 thesis layouts' test runs).
 SAN_TEST_BINS := $(patsubst build/$(ARCH)/%,build/$(ARCH)-san/%,$(filter-out %/test_docs,$(TEST_BINS)))
 SAN_GTEST_FILTER ?= -Cells.EveryTriplet*
+# Built under the sanitizers: the firmware, the tools the tests run and the test binaries; not the
+# tools no test runs (SAN_SKIP_TOOLS; the normal build compiles them with the same warnings).
+SAN_SKIP_TOOLS := p2os_drive pioneer_emu sim_cells timing_plot
+SAN_TOOL_BINS  := $(patsubst build/$(ARCH)/%,build/$(ARCH)-san/%,$(filter-out $(addprefix %/,$(SAN_SKIP_TOOLS)),$(TOOL_BINS)))
 check-san: check-deps
-	@$(MAKE) --no-print-directory SAN=1 all $(SAN_TEST_BINS)
-	@GTEST_FILTER='$(SAN_GTEST_FILTER)' sh tests/run_tests.sh build/$(ARCH)-san $(SAN_TEST_BINS)
+	@$(MAKE) --no-print-directory SAN=1 firmware $(SAN_TOOL_BINS) $(SAN_TEST_BINS)
+	@GTEST_FILTER='$(SAN_GTEST_FILTER)' $(RUN_TESTS) build/$(ARCH)-san $(call test_order,$(SAN_TEST_BINS))
 
 bench: check-deps
 	@$(MAKE) --no-print-directory bench-bins
@@ -219,11 +259,12 @@ $(FUZZ_P2OS_BIN): $(FUZZ_P2OS_SRC) $(wildcard hal/p2os/*.hpp)
 	@echo "  FUZZ-LD $@"
 	$(Q)$(FUZZ_CXX) $(FUZZ_CXXFLAGS) $(FUZZ_P2OS_SRC) -o $@
 
-.PHONY: fuzz-short
+.PHONY: fuzz-short fuzz-bins
 fuzz:: $(FUZZ_P2OS_BIN)
 	$(FUZZ_P2OS_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=1024 \
 	    -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus_p2os tests/fuzz/corpus_p2os
 
+fuzz-bins:: $(FUZZ_P2OS_BIN)
 fuzz-short:: $(FUZZ_P2OS_BIN)
 	@$(FUZZ_P2OS_BIN) -runs=$(FUZZ_RUNS) -max_len=1024 -seed=1 -artifact_prefix=$(FUZZ_BUILD)/ \
 	    $(FUZZ_BUILD)/corpus_p2os tests/fuzz/corpus_p2os >$(FUZZ_BUILD)/fuzz-short.log 2>&1 || \
