@@ -30,6 +30,18 @@ struct Layer {
     }
 };
 
+// A layer with valid odometry at the origin, heading th_rad, that has seen nothing yet.
+struct Fresh {
+    GeometricLayer g;
+    Memory m;
+    Odometry odo;
+    explicit Fresh(const GeometryConfig& cfg, float th_rad = 0) {
+        g.init(cfg);
+        odo.valid = true;
+        odo.th_rad = th_rad;
+    }
+};
+
 MotionCommand drive(int trans, int rot) {
     MotionCommand c;
     c.trans_mm_s = trans;
@@ -141,11 +153,7 @@ TEST(GeometricLayer, AWholeGoalSightingPlacesTheEndWallBehindOneCutByTheEdgeDoes
     auto known_after = [](bool cut, bool from_goal) {
         GeometryConfig cfg;
         cfg.field_from_goal = from_goal;
-        GeometricLayer g;
-        g.init(cfg);
-        Memory m;
-        Odometry odo;
-        odo.valid = true;
+        Fresh f(cfg);
         vision::Percept p;
         add_segment(p.wall, -20, -40, 40, -40, 30);
         p.goal.seen = p.goal.range_ok = true;
@@ -154,8 +162,8 @@ TEST(GeometricLayer, AWholeGoalSightingPlacesTheEndWallBehindOneCutByTheEdgeDoes
         p.goal.x1 = 50;
         p.goal.y0 = 10;
         p.goal.y1 = 20;
-        g.observe(p, 0, &odo, m, false);
-        return g.wall_map().known();
+        f.g.observe(p, 0, &f.odo, f.m, false);
+        return f.g.wall_map().known();
     };
     EXPECT_EQ(known_after(false, true), 3) << "the side wall seen, the end wall behind and the other side wall";
     EXPECT_EQ(known_after(true, true), 1) << "cut by the edge: the side wall alone";
@@ -169,27 +177,22 @@ TEST(GeometricLayer, BackingIntoTheGoalMouthIsHeldOnlyWithTheRearSolid) {
     auto backed = [](bool rear_solid) {
         GeometryConfig cfg;
         cfg.goal_mouth_rear_solid = rear_solid;
-        GeometricLayer g;
-        g.init(cfg);
-        Memory m;
-        Odometry odo;
-        odo.valid = true;
-        odo.th_rad = 3.14159265f;
+        Fresh f(cfg, 3.14159265f);
         vision::Percept p;
         add_segment(p.wall, 20, 60, 20, -60, 30);
         p.goal.seen = p.goal.range_ok = true;
         p.goal.distance_cm = 20.0f - cfg.camera_x_cm + 5.0f;
-        g.observe(p, 0, &odo, m, false);
-        odo.th_rad = 0;
+        f.g.observe(p, 0, &f.odo, f.m, false);
+        f.odo.th_rad = 0;
         for (std::int64_t t = 100000; t <= 200000; t += 100000) {
-            odo.t_us = t;
+            f.odo.t_us = t;
             vision::Percept later;
             later.t_us = t;
-            g.observe(later, t, &odo, m, false);
+            f.g.observe(later, t, &f.odo, f.m, false);
         }
         Behaviour winner = Behaviour::avoiding;
         MotionCommand out = drive(-200, 0);
-        g.apply(vision::Percept{}, 200000, m, false, winner, out);
+        f.g.apply(vision::Percept{}, 200000, f.m, false, winner, out);
         return out.trans_mm_s;
     };
     EXPECT_GT(backed(true), -200) << "the rear corners keep clear of the mouth: the back-off is changed";
